@@ -1,0 +1,202 @@
+//! The multi-joint primitive: transformation systems sharing one canonical system and basis.
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::dmp::basis::Basis;
+use crate::error::{Error, Result, check_range};
+
+/// DMP constants. Dimensionless unless stated.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DmpConfig {
+    /// Basis functions per joint. Default 8.
+    pub basis_count: usize,
+    /// Spring gain α_z. Default 25.
+    pub alpha_z: f64,
+    /// Spring ratio β_z; critically damped at α_z / 4. Default 6.25.
+    pub beta_z: f64,
+    /// Phase decay α_x; the phase falls to exp(−α_x) at t = τ. Default 4.6 (1 % at t = τ).
+    pub alpha_x: f64,
+    /// Ridge regularisation of the imitation fit, relative to the mean squared feature. Default 1e-6.
+    pub ridge: f64,
+}
+
+impl Default for DmpConfig {
+    fn default() -> Self {
+        Self {
+            basis_count: 8,
+            alpha_z: 25.0,
+            beta_z: 6.25,
+            alpha_x: 4.6,
+            ridge: 1e-6,
+        }
+    }
+}
+
+impl DmpConfig {
+    /// Checks the fields, naming the bad one as `dmp.<field>`.
+    pub fn validate(&self) -> Result<()> {
+        if !(1..=200).contains(&self.basis_count) {
+            return Err(Error::invalid(
+                "dmp.basis_count",
+                format!("must be in [1, 200], got {}", self.basis_count),
+            ));
+        }
+        check_range("dmp.alpha_z", self.alpha_z, 1e-3, 1e3)?;
+        check_range("dmp.beta_z", self.beta_z, 1e-3, 1e3)?;
+        check_range("dmp.alpha_x", self.alpha_x, 1e-3, 50.0)?;
+        check_range("dmp.ridge", self.ridge, 0.0, 1.0)
+    }
+}
+
+/// A primitive for `dof` joints: start, goal, duration and one weight row per joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dmp {
+    /// Constants.
+    pub config: DmpConfig,
+    /// The shared basis.
+    pub basis: Basis,
+    /// Duration τ (s).
+    pub tau: f64,
+    /// Start y₀ per joint (rad).
+    pub start: Vec<f64>,
+    /// Goal g per joint (rad).
+    pub goal: Vec<f64>,
+    /// Weights, one row per joint, one column per basis function (rad).
+    pub weights: DMatrix<f64>,
+}
+
+/// The state of a primitive being integrated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DmpState {
+    /// Time since the start (s).
+    pub t: f64,
+    /// Position y per joint (rad).
+    pub y: Vec<f64>,
+    /// Scaled velocity z = τ ẏ per joint (rad).
+    pub z: Vec<f64>,
+    /// Acceleration ÿ of the last step per joint (rad/s²).
+    pub ydd: Vec<f64>,
+}
+
+impl Dmp {
+    /// A primitive with zero weights.
+    pub fn new(config: DmpConfig, tau: f64, start: Vec<f64>, goal: Vec<f64>) -> Result<Self> {
+        config.validate()?;
+        check_range("dmp duration", tau, 1e-3, 1e3)?;
+        if start.len() != goal.len() || start.is_empty() {
+            return Err(Error::invalid(
+                "dmp",
+                format!("start has {} joints, goal {}", start.len(), goal.len()),
+            ));
+        }
+        let basis = Basis::new(config.basis_count, config.alpha_x);
+        let weights = DMatrix::zeros(start.len(), basis.len());
+        Ok(Self {
+            config,
+            basis,
+            tau,
+            start,
+            goal,
+            weights,
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.start.len()
+    }
+
+    /// The state at t = 0: at the start, at rest.
+    pub fn initial_state(&self) -> DmpState {
+        DmpState {
+            t: 0.0,
+            y: self.start.clone(),
+            z: vec![0.0; self.dof()],
+            ydd: vec![0.0; self.dof()],
+        }
+    }
+
+    /// The phase at the state's time.
+    pub fn phase(&self, state: &DmpState) -> f64 {
+        self.basis.phase(state.t, self.tau)
+    }
+
+    /// Features φ(x) at the state's time into `out` (length = basis count).
+    pub fn features(&self, state: &DmpState, out: &mut [f64]) {
+        self.basis.features(self.phase(state), out);
+    }
+
+    /// Advances `state` by `dt` seconds with the given forcing term per joint (semi-implicit Euler:
+    /// velocity first, then position with the new velocity).
+    pub fn step(&self, state: &mut DmpState, forcing: &[f64], dt: f64) {
+        let c = &self.config;
+        for j in 0..self.dof() {
+            let zd = (c.alpha_z * (c.beta_z * (self.goal[j] - state.y[j]) - state.z[j]) + forcing[j])
+                / self.tau;
+            state.z[j] += zd * dt;
+            state.y[j] += state.z[j] / self.tau * dt;
+            state.ydd[j] = zd / self.tau;
+        }
+        state.t += dt;
+    }
+
+    /// The forcing term of the primitive's own weights at `state` into `out` (per joint).
+    pub fn own_forcing(&self, state: &DmpState, features: &mut [f64], out: &mut [f64]) {
+        self.features(state, features);
+        for (j, o) in out.iter_mut().enumerate() {
+            *o = (0..features.len()).map(|i| self.weights[(j, i)] * features[i]).sum();
+        }
+    }
+
+    /// Integrates the primitive with its own weights for `steps` steps of `dt`; returns the
+    /// positions (rad) and velocities (rad/s) after each step.
+    pub fn rollout(&self, dt: f64, steps: usize) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let mut state = self.initial_state();
+        let mut phi = vec![0.0; self.basis.len()];
+        let mut f = vec![0.0; self.dof()];
+        let mut q = Vec::with_capacity(steps);
+        let mut qd = Vec::with_capacity(steps);
+        for _ in 0..steps {
+            self.own_forcing(&state, &mut phi, &mut f);
+            self.step(&mut state, &f, dt);
+            q.push(state.y.clone());
+            qd.push(state.z.iter().map(|z| z / self.tau).collect());
+        }
+        (q, qd)
+    }
+}
+
+impl DmpState {
+    /// Velocities ẏ = z / τ (rad/s) into `out`.
+    pub fn velocity(&self, tau: f64, out: &mut [f64]) {
+        for (o, z) in out.iter_mut().zip(&self.z) {
+            *o = z / tau;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_weights_reach_the_goal() {
+        let dmp = Dmp::new(DmpConfig::default(), 0.5, vec![0.0, 1.0], vec![1.0, -0.5]).unwrap();
+        let (q, qd) = dmp.rollout(1e-3, 3000);
+        let last = q.last().unwrap();
+        assert!((last[0] - 1.0).abs() < 1e-4 && (last[1] + 0.5).abs() < 1e-4, "{last:?}");
+        assert!(qd.last().unwrap().iter().all(|v| v.abs() < 1e-3));
+    }
+
+    #[test]
+    fn weights_shape_the_path_but_not_the_goal() {
+        let mut dmp = Dmp::new(DmpConfig::default(), 0.5, vec![0.0], vec![1.0]).unwrap();
+        dmp.weights.fill(50.0);
+        let (q, _) = dmp.rollout(1e-3, 4000);
+        let peak = q.iter().map(|v| v[0]).fold(f64::MIN, f64::max);
+        assert!(peak > 1.05, "forcing should overshoot, peak {peak}");
+        assert!((q.last().unwrap()[0] - 1.0).abs() < 1e-3);
+    }
+}

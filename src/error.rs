@@ -1,0 +1,122 @@
+//! The library's one error type. Every fallible function in nac-sim returns [`Result`].
+//!
+//! Each variant names its culprit (a file, a field, a joint, an option), so that the binary can print
+//! a single line and exit non-zero. Usage and input errors map to exit code 2 (see [`Error::exit_code`]).
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in nac-sim.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// A URDF file is malformed or describes a robot nac-sim cannot simulate.
+    #[error("URDF {path}: {message}")]
+    Urdf {
+        /// The URDF file (or `<string>` for in-memory text).
+        path: PathBuf,
+        /// What is wrong, naming the link or joint.
+        message: String,
+    },
+    /// A JSON file (configuration, demonstration, policy) does not parse or does not fit.
+    #[error("{path}: {message}")]
+    Json {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line and column, or what does not fit.
+        message: String,
+    },
+    /// An option or configuration field is out of range, NaN, or inconsistent with another.
+    #[error("invalid {field}: {message}")]
+    Invalid {
+        /// The option or configuration field, e.g. `dmp.basis_count` or `--rollouts`.
+        field: String,
+        /// What is allowed.
+        message: String,
+    },
+    /// A learner cannot produce an update from the rollouts it was given.
+    #[error("learner {learner}: {message}")]
+    Learner {
+        /// The learner, e.g. `enac`.
+        learner: &'static str,
+        /// Why, e.g. too few rollouts or a rank-deficient regression.
+        message: String,
+    },
+    /// A simulation went non-finite or exploded.
+    #[error("simulation diverged: {0}")]
+    Divergence(String),
+    /// The Rerun recording could not be written.
+    #[error("recording {path}: {message}")]
+    Recording {
+        /// The `.rrd` file or viewer address.
+        path: String,
+        /// What the Rerun SDK said.
+        message: String,
+    },
+    /// The run was interrupted by a signal; its checkpoint and outputs were written.
+    #[error("interrupted by a signal; the run can be resumed from {0}")]
+    Interrupted(PathBuf),
+}
+
+impl Error {
+    /// Builds an [`Error::Invalid`] for `field`.
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds an [`Error::Io`] for `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+
+    /// The process exit code for this error: 2 for usage and input errors (bad files, bad options),
+    /// 1 for failures at run time (divergence, learner, I/O while writing), 130 for an interrupt.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Urdf { .. } | Error::Json { .. } | Error::Invalid { .. } => 2,
+            Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => 2,
+            Error::Interrupted(_) => 130,
+            _ => 1,
+        }
+    }
+}
+
+/// nac-sim's result type.
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Checks that `value` is finite and within `[min, max]`, naming `field` otherwise.
+pub fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::invalid(field, format!("must be a finite number, got {value}")));
+    }
+    if value < min || value > max {
+        return Err(Error::invalid(
+            field,
+            format!("must be in [{min}, {max}], got {value}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that `value` is finite and strictly positive, naming `field` otherwise.
+pub fn check_positive(field: &str, value: f64) -> Result<()> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(Error::invalid(
+            field,
+            format!("must be a finite number > 0, got {value}"),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,304 @@
+//! A [`RobotModel`] inserted into a Rapier world as one fixed-base multibody (reduced coordinates).
+//!
+//! Each link moved by a revolute or continuous joint becomes a dynamic rigid body; links attached by
+//! fixed joints are merged into their parent's body (their mass properties added, their shapes
+//! attached). The joint frames follow URDF: `local_frame1 = origin · R`, `local_frame2 = R`, where
+//! `R` turns Rapier's X axis onto the URDF axis, so the joint's angular X coordinate is the URDF
+//! angle. Limits become joint limits, `effort` the motor's force cap, `<dynamics damping>` the
+//! multibody's implicit viscous damping (N·m·s/rad) and `friction` its dry joint friction (N·m).
+//! Self-contacts are off: the collision geometry only has to meet the world.
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::sim::convert::{from_pose, to_pose, to_vec};
+use crate::sim::urdf::{Geometry, JointKind, RobotModel, Shape};
+
+/// Collision group of the robot's colliders.
+pub const ROBOT_GROUP: Group = Group::GROUP_1;
+
+/// The robot as it lives in a [`PhysicsWorld`].
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// The fixed base body (the root link and links fixed to it).
+    pub base: RigidBodyHandle,
+    /// One body per link group; index 0 is the base.
+    pub bodies: Vec<RigidBodyHandle>,
+    /// For each URDF link: its body index and its pose in that body's frame.
+    pub link_in_body: Vec<(usize, Isometry3<f64>)>,
+    /// For each actuated joint: the multibody link id of the body it moves.
+    pub joint_links: Vec<usize>,
+    /// Effort limit of each actuated joint (N·m).
+    pub effort: Vec<f64>,
+    /// The multibody.
+    pub multibody: MultibodyIndex,
+    /// Colliders of the body that holds the bat (end) link.
+    pub end_colliders: Vec<ColliderHandle>,
+    /// Index into `bodies` of the body that holds the bat (end) link.
+    pub end_body: usize,
+}
+
+/// How colliders of the robot touch the world.
+#[derive(Clone, Copy, Debug)]
+pub struct RobotMaterial {
+    /// Restitution of the end (bat) colliders, combined with the other collider by `Min`.
+    pub end_restitution: f32,
+    /// Friction of all robot colliders.
+    pub friction: f32,
+}
+
+impl Robot {
+    /// Inserts `model` into `world` with its root link at `mount` (world frame), joint angles `q0`
+    /// (rad, one per actuated joint) at rest. `end_link` is the link (e.g. the bat) whose body gets
+    /// CCD and whose colliders are reported as [`Robot::end_colliders`].
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        model: &RobotModel,
+        mount: &Isometry3<f64>,
+        q0: &[f64],
+        end_link: usize,
+        material: RobotMaterial,
+    ) -> Result<Robot> {
+        let dof = model.dof();
+        if q0.len() != dof {
+            return Err(Error::invalid(
+                "start pose",
+                format!("has {} angles but the robot has {dof} joints", q0.len()),
+            ));
+        }
+        // Group links into bodies: a link fixed to its parent lives in the parent's body.
+        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links.len()];
+        let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
+        for joint in &model.joints {
+            let (parent_body, parent_pose) = link_in_body[joint.parent];
+            if joint.kind == JointKind::Fixed {
+                link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
+                body_links[parent_body].push(joint.child);
+            } else {
+                link_in_body[joint.child] = (body_links.len(), Isometry3::identity());
+                body_links.push(vec![joint.child]);
+            }
+        }
+        let world_poses: Vec<Isometry3<f64>> =
+            model.link_poses(q0).iter().map(|p| mount * p).collect();
+        let end_body = link_in_body[end_link].0;
+
+        let mut bodies = Vec::with_capacity(body_links.len());
+        for (b, links) in body_links.iter().enumerate() {
+            let reference = links[0];
+            let mut mprops = MassProperties::default();
+            for &l in links {
+                if let Some(inertial) = &model.links[l].inertial {
+                    let frame = link_in_body[l].1 * inertial.origin;
+                    let m = &inertial.inertia;
+                    let inertia = rapier3d::math::Matrix::from_cols_array(&[
+                        m[(0, 0)] as f32,
+                        m[(1, 0)] as f32,
+                        m[(2, 0)] as f32,
+                        m[(0, 1)] as f32,
+                        m[(1, 1)] as f32,
+                        m[(2, 1)] as f32,
+                        m[(0, 2)] as f32,
+                        m[(1, 2)] as f32,
+                        m[(2, 2)] as f32,
+                    ]);
+                    let local = MassProperties::with_inertia_matrix(
+                        Vector::ZERO,
+                        inertial.mass as f32,
+                        inertia,
+                    );
+                    mprops += local.transform_by(&to_pose(&frame));
+                }
+            }
+            let pose = to_pose(&world_poses[reference]);
+            let builder = if b == 0 {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::dynamic()
+                    .additional_mass_properties(mprops)
+                    .ccd_enabled(b == end_body)
+                    .can_sleep(false)
+            };
+            let handle = world.insert_body(builder.pose(pose));
+            bodies.push(handle);
+        }
+
+        let mut end_colliders = Vec::new();
+        for (l, link) in model.links.iter().enumerate() {
+            let (b, in_body) = link_in_body[l];
+            for shape in &link.collisions {
+                let collider = collider_for(shape, &in_body)
+                    .density(0.0)
+                    .friction(material.friction)
+                    .restitution(if b == end_body { material.end_restitution } else { 0.0 })
+                    .restitution_combine_rule(CoefficientCombineRule::Min)
+                    .collision_groups(InteractionGroups::new(
+                        ROBOT_GROUP,
+                        Group::ALL,
+                        InteractionTestMode::And,
+                    ));
+                let handle = world.insert_collider(collider, Some(bodies[b]));
+                if b == end_body {
+                    end_colliders.push(handle);
+                }
+            }
+        }
+
+        let mut effort = Vec::with_capacity(dof);
+        for joint in model.joints.iter().filter(|j| j.is_actuated()) {
+            let (parent_body, parent_in_body) = link_in_body[joint.parent];
+            let child_body = link_in_body[joint.child].0;
+            let align = UnitQuaternion::rotation_between(&Vector3::x(), &joint.axis)
+                .unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+                });
+            let align = Isometry3::from_parts(Default::default(), align);
+            let mut builder = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
+                .local_frame2(to_pose(&align))
+                .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                .motor_max_force(JointAxis::AngX, joint.effort as f32)
+                .contacts_enabled(false);
+            if joint.kind == JointKind::Revolute {
+                builder = builder.limits(JointAxis::AngX, [joint.lower as f32, joint.upper as f32]);
+            }
+            world
+                .insert_multibody_joint(bodies[parent_body], bodies[child_body], builder.build())
+                .ok_or_else(|| {
+                    Error::invalid("robot", format!("joint '{}' could not be inserted", joint.name))
+                })?;
+            effort.push(joint.effort);
+        }
+
+        let link_id = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();
+        let Some(root_link) = link_id(bodies[0]) else {
+            return Err(Error::invalid("robot", "the robot has no moving joint"));
+        };
+        let mut joint_links = Vec::with_capacity(dof);
+        for joint in model.joints.iter().filter(|j| j.is_actuated()) {
+            let body = bodies[link_in_body[joint.child].0];
+            let id = link_id(body)
+                .ok_or_else(|| Error::invalid("robot", format!("joint '{}' lost", joint.name)))?;
+            joint_links.push(id.id);
+        }
+        let multibody = root_link.multibody;
+
+        // Start pose, damping and friction. The root must be fixed before generalized coordinates
+        // are addressed (see TECH_NOTES: a fresh multibody still counts six root DoFs).
+        let PhysicsWorld {
+            bodies: rb_set,
+            multibody_joints,
+            ..
+        } = world;
+        let mb = multibody_joints
+            .get_multibody_mut(multibody)
+            .ok_or_else(|| Error::invalid("robot", "multibody missing after insertion"))?;
+        mb.set_self_contacts_enabled(false);
+        mb.forward_kinematics(rb_set, true);
+        let ndofs = mb.ndofs();
+        let mut disp = vec![0.0f32; ndofs];
+        let actuated: Vec<_> = model.joints.iter().filter(|j| j.is_actuated()).collect();
+        for (k, &link) in joint_links.iter().enumerate() {
+            let Some(l) = mb.link(link) else { continue };
+            let a = l.assembly_id();
+            disp[a] = q0[k] as f32;
+            mb.damping_mut()[a] = actuated[k].damping as f32;
+            mb.frictions_mut()[a] = actuated[k].friction as f32;
+        }
+        mb.apply_displacements(&disp);
+        mb.forward_kinematics(rb_set, true);
+        mb.update_rigid_bodies(rb_set, true);
+
+        Ok(Robot {
+            base: bodies[0],
+            bodies,
+            link_in_body,
+            joint_links,
+            effort,
+            multibody,
+            end_colliders,
+            end_body,
+        })
+    }
+
+    /// Number of actuated joints.
+    pub fn dof(&self) -> usize {
+        self.joint_links.len()
+    }
+
+    /// Joint angles (rad) and velocities (rad/s) into `q` and `qd`.
+    pub fn joint_state(&self, world: &PhysicsWorld, q: &mut [f64], qd: &mut [f64]) {
+        let Some(mb) = world.multibody_joints.get_multibody(self.multibody) else {
+            return;
+        };
+        for (k, &id) in self.joint_links.iter().enumerate() {
+            if let Some(link) = mb.link(id) {
+                q[k] = link.joint().coords()[3] as f64;
+                qd[k] = mb.joint_velocity(link)[0] as f64;
+            }
+        }
+    }
+
+    /// Sets each joint's motor to track `q_des` (rad) and `qd_des` (rad/s) with gains `kp`
+    /// (N·m/rad) and `kd` (N·m·s/rad); the torque is capped at the URDF effort limit.
+    pub fn set_motor_targets(
+        &self,
+        world: &mut PhysicsWorld,
+        q_des: &[f64],
+        qd_des: &[f64],
+        kp: &[f64],
+        kd: &[f64],
+    ) {
+        let Some(mb) = world.multibody_joints.get_multibody_mut(self.multibody) else {
+            return;
+        };
+        for (k, &id) in self.joint_links.iter().enumerate() {
+            if let Some(link) = mb.link_mut(id) {
+                link.joint.data.set_motor(
+                    JointAxis::AngX,
+                    q_des[k] as f32,
+                    qd_des[k] as f32,
+                    kp[k] as f32,
+                    kd[k] as f32,
+                );
+            }
+        }
+    }
+
+    /// World pose of URDF link `link`.
+    pub fn link_pose(&self, world: &PhysicsWorld, link: usize) -> Isometry3<f64> {
+        let (b, in_body) = self.link_in_body[link];
+        from_pose(world.bodies[self.bodies[b]].position()) * in_body
+    }
+
+    /// Linear velocity (m/s) of the world point `point` attached to URDF link `link`.
+    pub fn point_velocity(&self, world: &PhysicsWorld, link: usize, point: Vector3<f64>) -> Vector3<f64> {
+        let body = &world.bodies[self.bodies[self.link_in_body[link].0]];
+        let v = body.velocity_at_point(to_vec(&point));
+        Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+    }
+}
+
+/// A collider for `shape` in a body whose frame is `in_body` relative to the link frame.
+/// URDF cylinders lie along Z, Rapier's along Y: they are turned by a quarter turn about X.
+pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder {
+    let pose = in_body * shape.origin;
+    match &shape.geometry {
+        Geometry::Cuboid { half_extents } => ColliderBuilder::cuboid(
+            half_extents.x as f32,
+            half_extents.y as f32,
+            half_extents.z as f32,
+        )
+        .position(to_pose(&pose)),
+        Geometry::Sphere { radius } => ColliderBuilder::ball(*radius as f32).position(to_pose(&pose)),
+        Geometry::Capsule { radius, length } => {
+            ColliderBuilder::capsule_z((*length / 2.0) as f32, *radius as f32).position(to_pose(&pose))
+        }
+        Geometry::Cylinder { radius, length } => {
+            let z_to_y = Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);
+            ColliderBuilder::cylinder((*length / 2.0) as f32, *radius as f32)
+                .position(to_pose(&(pose * z_to_y)))
+        }
+    }
+}
