@@ -9,7 +9,9 @@
 
 pub mod dmp;
 pub mod error;
+pub mod record;
 pub mod rng;
 pub mod sim;
+pub mod swing;
 
 pub use error::{Error, Result};

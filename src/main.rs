@@ -1,1 +1,19 @@
-fn main() {}
+//! The `nac-sim` command line. Errors end the process with one line naming the culprit and a
+//! non-zero exit code: 2 for usage and input errors, 1 for run-time failures, 130 on interrupt.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    match cli::run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            let code = error
+                .downcast_ref::<nac_sim::Error>()
+                .map_or(1, nac_sim::Error::exit_code);
+            ExitCode::from(code as u8)
+        }
+    }
+}

@@ -85,8 +85,9 @@ pub struct Landing {
     pub velocity: Vector3<f64>,
     /// Flight time from the start of the integration (s).
     pub time: f64,
-    /// Ball centres along the way, one every `sample_every` steps, ending at the landing point.
-    pub path: Vec<Vector3<f64>>,
+    /// (time since the start of the integration (s), ball centre (m)) along the way, one every
+    /// `sample_every` steps, ending at the landing point.
+    pub path: Vec<(f64, Vector3<f64>)>,
 }
 
 /// Integrates a free flight from position `p` (m) and velocity `v` (m/s) with RK4 steps of `dt`
@@ -101,7 +102,7 @@ pub fn fly_to_ground(
     sample_every: usize,
 ) -> Landing {
     let sample_every = sample_every.max(1);
-    let mut path = vec![p];
+    let mut path = vec![(0.0, p)];
     let mut t = 0.0;
     let mut step = 0usize;
     if p.z <= ball.radius {
@@ -120,7 +121,7 @@ pub fn fly_to_ground(
             let s = (p.z - ball.radius) / (p.z - p1.z);
             let point = p + (p1 - p) * s;
             let velocity = v + (v1 - v) * s;
-            path.push(point);
+            path.push((t + s * dt, point));
             return Landing {
                 point: Vector3::new(point.x, point.y, ball.radius),
                 velocity,
@@ -132,10 +133,10 @@ pub fn fly_to_ground(
         v = v1;
         t += dt;
         if step % sample_every == 0 {
-            path.push(p);
+            path.push((t, p));
         }
     }
-    path.push(p);
+    path.push((t, p));
     Landing {
         point: p,
         velocity: v,

@@ -18,6 +18,38 @@ use crate::sim::urdf::{Geometry, JointKind, RobotModel, Shape};
 /// Collision group of the robot's colliders.
 pub const ROBOT_GROUP: Group = Group::GROUP_1;
 
+/// How the links of a model are grouped into rigid bodies: a link fixed to its parent lives in
+/// the parent's body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyGroups {
+    /// For each link: its body index and its pose in that body's frame.
+    pub link_in_body: Vec<(usize, Isometry3<f64>)>,
+    /// For each body: its links, the reference link (whose frame is the body frame) first.
+    pub body_links: Vec<Vec<usize>>,
+}
+
+impl BodyGroups {
+    /// The grouping of `model`'s links; body 0 holds the root.
+    pub fn of(model: &RobotModel) -> Self {
+        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links.len()];
+        let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
+        for joint in &model.joints {
+            let (parent_body, parent_pose) = link_in_body[joint.parent];
+            if joint.kind == JointKind::Fixed {
+                link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
+                body_links[parent_body].push(joint.child);
+            } else {
+                link_in_body[joint.child] = (body_links.len(), Isometry3::identity());
+                body_links.push(vec![joint.child]);
+            }
+        }
+        Self {
+            link_in_body,
+            body_links,
+        }
+    }
+}
+
 /// The robot as it lives in a [`PhysicsWorld`].
 #[derive(Clone, Debug)]
 pub struct Robot {
@@ -67,19 +99,10 @@ impl Robot {
                 format!("has {} angles but the robot has {dof} joints", q0.len()),
             ));
         }
-        // Group links into bodies: a link fixed to its parent lives in the parent's body.
-        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links.len()];
-        let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
-        for joint in &model.joints {
-            let (parent_body, parent_pose) = link_in_body[joint.parent];
-            if joint.kind == JointKind::Fixed {
-                link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
-                body_links[parent_body].push(joint.child);
-            } else {
-                link_in_body[joint.child] = (body_links.len(), Isometry3::identity());
-                body_links.push(vec![joint.child]);
-            }
-        }
+        let BodyGroups {
+            link_in_body,
+            body_links,
+        } = BodyGroups::of(model);
         let world_poses: Vec<Isometry3<f64>> =
             model.link_poses(q0).iter().map(|p| mount * p).collect();
         let end_body = link_in_body[end_link].0;

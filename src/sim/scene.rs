@@ -1,6 +1,9 @@
 //! The T-ball scene: ground, tee, a regulation baseball resting on the tee, and the arm mounted at
 //! shoulder height beside it. World frame: Z up, gravity (0, 0, −9.81) m/s², the tee at the origin,
 //! the field along +X.
+//!
+//! The tee is a flexible rubber post: it holds the ball (ball–tee contact is simulated) but bends
+//! out of the bat's way, so it has no contact with the robot. The ground touches everything.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -241,7 +244,7 @@ impl Scene {
                 .restitution_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(InteractionGroups::new(
                     TEE_GROUP,
-                    Group::ALL,
+                    BALL_GROUP,
                     InteractionTestMode::And,
                 )),
             Some(tee_body),

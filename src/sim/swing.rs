@@ -107,8 +107,9 @@ pub struct SwingTrace {
     pub q: Vec<Vec<f64>>,
     /// Desired joint angles per row (rad).
     pub q_des: Vec<Vec<f64>>,
-    /// The ball's path after Rapier handed it to the flight integrator (m), ending at the landing.
-    pub flight: Vec<Vector3<f64>>,
+    /// The ball's path after Rapier handed it to the flight integrator: (time of the swing (s),
+    /// ball centre (m)), ending at the landing.
+    pub flight: Vec<(f64, Vector3<f64>)>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -307,7 +308,8 @@ impl SwingSim {
             let flight = fly_to_ground(&self.projectile, p, v, FLIGHT_DT, MAX_FLIGHT_TIME, 10);
             self.landing = Some((flight.point, self.time() + flight.time));
             if let Some(trace) = &mut self.trace {
-                trace.flight = flight.path;
+                let now = self.steps as f64 * self.dt;
+                trace.flight = flight.path.iter().map(|(t, p)| (now + t, *p)).collect();
             }
             self.ball = Ball::Resolved;
         }

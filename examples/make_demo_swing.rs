@@ -1,0 +1,80 @@
+//! Writes `assets/demo_swing.json`, the demonstration that the baseball swing imitates.
+//!
+//! The demonstration is a hand-designed, deliberately modest swing: each joint moves through key
+//! poses (wind-up, contact, follow-through) along quintic segments (rest → contact with a set
+//! velocity and zero acceleration → rest), sampled at 500 Hz. It is flat (no upper-cut) and slow,
+//! so the imitated swing makes contact and sends a line drive a short way into fair territory.
+//!
+//! Run: `cargo run --release --example make_demo_swing [OUT.json]`
+
+use std::io::Write;
+
+/// Joint names, in the URDF's order.
+const JOINTS: [&str; 7] = [
+    "shoulder_yaw",
+    "shoulder_pitch",
+    "shoulder_roll",
+    "elbow",
+    "wrist_roll",
+    "wrist_pitch",
+    "wrist_yaw",
+];
+/// Duration (s), time of contact (s) and sample period (s).
+const DURATION: f64 = 0.60;
+const CONTACT: f64 = 0.36;
+const SAMPLE: f64 = 0.002;
+/// Per joint: wind-up angle, angle and velocity at contact, follow-through angle (rad, rad/s).
+const KEYS: [[f64; 4]; 7] = [
+    [-1.90, 0.00, 9.0, 1.30],  // shoulder_yaw: the swing
+    [0.50, 0.56, 0.0, 0.50],   // shoulder_pitch: arm angled down at the ball
+    [0.00, 0.00, 0.0, 0.00],   // shoulder_roll
+    [-0.60, 0.00, 2.0, -0.20], // elbow: extends into contact
+    [0.00, 0.00, 0.0, 0.00],   // wrist_roll
+    [0.00, 0.00, 0.0, 0.00],   // wrist_pitch
+    [-0.90, 0.00, 3.0, 0.40],  // wrist_yaw: uncocks into contact
+];
+
+/// Quintic from (p0, v0, a0 = 0) to (p1, v1, a1 = 0) over `h` seconds, evaluated at `s` seconds.
+fn quintic(p0: f64, v0: f64, p1: f64, v1: f64, h: f64, s: f64) -> f64 {
+    // Solve for c3..c5 with c0 = p0, c1 = v0, c2 = 0.
+    let d = p1 - p0 - v0 * h;
+    let e = v1 - v0;
+    let c3 = (10.0 * d - 4.0 * e * h) / h.powi(3);
+    let c4 = (-15.0 * d + 7.0 * e * h) / h.powi(4);
+    let c5 = (6.0 * d - 3.0 * e * h) / h.powi(5);
+    p0 + v0 * s + c3 * s.powi(3) + c4 * s.powi(4) + c5 * s.powi(5)
+}
+
+fn main() -> std::io::Result<()> {
+    let out = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "assets/demo_swing.json".to_string());
+    let n = (DURATION / SAMPLE).round() as usize + 1;
+    let mut times = Vec::with_capacity(n);
+    let mut rows = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = k as f64 * SAMPLE;
+        let row: Vec<f64> = KEYS
+            .iter()
+            .map(|&[start, contact, speed, end]| {
+                if t <= CONTACT {
+                    quintic(start, 0.0, contact, speed, CONTACT, t)
+                } else {
+                    quintic(contact, speed, end, 0.0, DURATION - CONTACT, t - CONTACT)
+                }
+            })
+            .collect();
+        times.push(t);
+        rows.push(row);
+    }
+    let demo = serde_json::json!({
+        "description": "Hand-designed demonstration swing for arm7_bat: quintic segments through wind-up, contact (t = 0.36 s) and follow-through key poses, 500 Hz. Written by examples/make_demo_swing.rs.",
+        "joint_names": JOINTS,
+        "time_s": times,
+        "positions_rad": rows,
+    });
+    let mut file = std::fs::File::create(&out)?;
+    writeln!(file, "{}", serde_json::to_string(&demo)?)?;
+    eprintln!("wrote {out}: {n} samples of {} joints", JOINTS.len());
+    Ok(())
+}

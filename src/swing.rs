@@ -1,0 +1,241 @@
+//! A DMP-driven swing: the primitive generates desired joint angles and velocities at the control
+//! rate from a forcing term per joint; the arm tracks them in the T-ball scene.
+//!
+//! The forcing term comes from outside ([`SwingEpisode::step`]), so that the same episode serves a
+//! replay of fixed weights ([`run_swing`]) and a learning policy that explores on the forcing
+//! term. An episode lasts [`SwingSetup::episode_steps`] control periods; physics stops as soon as
+//! the ball is resolved, while the primitive runs on so that the effort of the whole motion counts.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::dmp::{Demonstration, Dmp, DmpConfig, DmpState, fit_weights};
+use crate::error::{Error, Result, check_range};
+use crate::sim::scene::{LoadedRobot, Scene, SceneConfig, resolve_asset};
+use crate::sim::swing::{ControlConfig, SwingOutcome, SwingSim, SwingTrace};
+
+/// How a swing is set up: scene, controller, primitive and timing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SwingConfig {
+    /// The physical scene.
+    pub scene: SceneConfig,
+    /// The joint controller.
+    pub control: ControlConfig,
+    /// The primitive's constants.
+    pub dmp: DmpConfig,
+    /// The demonstration the primitive imitates. Default `assets/demo_swing.json`.
+    pub demonstration: PathBuf,
+    /// Episode length as a multiple of the primitive's duration τ. Default 1.25.
+    pub episode_length: f64,
+    /// After the episode, how long a ball that was hit but is still within reach may take to land
+    /// or leave (s). Default 1.0.
+    pub settle_time: f64,
+    /// Effort cost per unit of Σⱼ ∫ q̈_des,j² dt ((rad/s²)²·s), in metres of flight distance.
+    /// Default 1e-6.
+    pub effort_cost: f64,
+}
+
+impl Default for SwingConfig {
+    fn default() -> Self {
+        Self {
+            scene: SceneConfig::default(),
+            control: ControlConfig::default(),
+            dmp: DmpConfig::default(),
+            demonstration: PathBuf::from("assets/demo_swing.json"),
+            episode_length: 1.25,
+            settle_time: 1.0,
+            effort_cost: 1e-6,
+        }
+    }
+}
+
+impl SwingConfig {
+    /// Checks every field, naming the bad one.
+    pub fn validate(&self) -> Result<()> {
+        self.scene.validate()?;
+        self.control.validate(self.scene.dt)?;
+        self.dmp.validate()?;
+        check_range("episode_length", self.episode_length, 0.1, 10.0)?;
+        check_range("settle_time", self.settle_time, 0.0, 10.0)?;
+        check_range("effort_cost", self.effort_cost, 0.0, 1.0)
+    }
+}
+
+/// Everything a swing episode needs, loaded and checked once, shared by all rollouts.
+#[derive(Clone, Debug)]
+pub struct SwingSetup {
+    /// The configuration it was built from.
+    pub config: SwingConfig,
+    /// The robot.
+    pub robot: LoadedRobot,
+    /// Names of the actuated joints, in order.
+    pub joint_names: Vec<String>,
+    /// The imitation-initialised primitive.
+    pub dmp: Dmp,
+    /// Control period (s).
+    pub control_period: f64,
+    /// Control periods per episode.
+    pub episode_steps: usize,
+}
+
+impl SwingSetup {
+    /// Loads the robot and the demonstration, fits the primitive by imitation.
+    pub fn load(config: SwingConfig) -> Result<Arc<Self>> {
+        config.validate()?;
+        let robot = config.scene.load_robot()?;
+        let joint_names: Vec<String> = robot
+            .model
+            .actuated_joints()
+            .iter()
+            .map(|&j| robot.model.joints[j].name.clone())
+            .collect();
+        let demo_path = resolve_asset(&config.demonstration);
+        let demo = Demonstration::load(&demo_path)?;
+        demo.check_joints(&joint_names, &demo_path)?;
+        let dmp = fit_weights(&demo, config.dmp.clone())?;
+        Self::with_dmp(config, robot, joint_names, dmp)
+    }
+
+    /// A setup with a given primitive (start, goal, duration and weights as given).
+    pub fn with_dmp(
+        config: SwingConfig,
+        robot: LoadedRobot,
+        joint_names: Vec<String>,
+        dmp: Dmp,
+    ) -> Result<Arc<Self>> {
+        if dmp.dof() != joint_names.len() {
+            return Err(Error::invalid(
+                "dmp",
+                format!("has {} joints, the robot {}", dmp.dof(), joint_names.len()),
+            ));
+        }
+        let control_period = 1.0 / config.control.rate_hz;
+        let episode_steps = (config.episode_length * dmp.tau / control_period).ceil() as usize;
+        Ok(Arc::new(Self {
+            config,
+            robot,
+            joint_names,
+            dmp,
+            control_period,
+            episode_steps,
+        }))
+    }
+
+    /// Number of basis functions per joint.
+    pub fn basis_count(&self) -> usize {
+        self.dmp.basis.len()
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dmp.dof()
+    }
+
+    /// The source of the robot model.
+    pub fn urdf_path(&self) -> &Path {
+        &self.robot.model.source
+    }
+}
+
+/// A swing in progress.
+pub struct SwingEpisode {
+    setup: Arc<SwingSetup>,
+    sim: SwingSim,
+    state: DmpState,
+    qd_des: Vec<f64>,
+    steps: usize,
+    effort: f64,
+}
+
+/// The result of a finished swing.
+#[derive(Clone, Debug)]
+pub struct SwingResult {
+    /// What happened to the ball.
+    pub outcome: SwingOutcome,
+    /// Σⱼ ∫ q̈_des,j² dt over the episode ((rad/s²)²·s).
+    pub effort: f64,
+    /// Snapshots, when recorded.
+    pub trace: Option<SwingTrace>,
+}
+
+impl SwingEpisode {
+    /// Starts a swing with the arm at rest at the primitive's start; `record` keeps a trace.
+    pub fn new(setup: Arc<SwingSetup>, record: bool) -> Result<Self> {
+        let scene = Scene::build(&setup.config.scene, &setup.robot, &setup.dmp.start)?;
+        let sim = SwingSim::new(scene, &setup.config.scene, &setup.config.control, record);
+        let state = setup.dmp.initial_state();
+        let dof = setup.dof();
+        Ok(Self {
+            setup,
+            sim,
+            state,
+            qd_des: vec![0.0; dof],
+            steps: 0,
+            effort: 0.0,
+        })
+    }
+
+    /// Features φ(x) of the current phase (length = basis count).
+    pub fn features(&self, out: &mut [f64]) {
+        self.setup.dmp.features(&self.state, out);
+    }
+
+    /// Whether the episode has run its course.
+    pub fn done(&self) -> bool {
+        self.steps >= self.setup.episode_steps
+    }
+
+    /// Control periods taken so far.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Advances one control period with `forcing` (one value per joint, rad); returns the effort
+    /// Σⱼ q̈_des,j² · Δt of this period.
+    pub fn step(&mut self, forcing: &[f64]) -> Result<f64> {
+        let dt = self.setup.control_period;
+        let dmp = &self.setup.dmp;
+        dmp.step(&mut self.state, forcing, dt);
+        self.state.velocity(dmp.tau, &mut self.qd_des);
+        self.sim.control_step(&self.state.y, &self.qd_des)?;
+        self.steps += 1;
+        let effort: f64 = self.state.ydd.iter().map(|a| a * a).sum::<f64>() * dt;
+        self.effort += effort;
+        Ok(effort)
+    }
+
+    /// The physics of the swing.
+    pub fn sim(&self) -> &SwingSim {
+        &self.sim
+    }
+
+    /// Ends the swing and scores it.
+    pub fn finish(self) -> Result<SwingResult> {
+        let (outcome, trace) = self.sim.finish(self.setup.config.settle_time)?;
+        Ok(SwingResult {
+            outcome,
+            effort: self.effort,
+            trace,
+        })
+    }
+}
+
+/// Runs a whole swing with the primitive's forcing term from `weights` (joints × basis, rad).
+pub fn run_swing(setup: &Arc<SwingSetup>, weights: &DMatrix<f64>, record: bool) -> Result<SwingResult> {
+    let mut episode = SwingEpisode::new(setup.clone(), record)?;
+    let nb = setup.basis_count();
+    let mut phi = vec![0.0; nb];
+    let mut forcing = vec![0.0; setup.dof()];
+    while !episode.done() {
+        episode.features(&mut phi);
+        for (j, f) in forcing.iter_mut().enumerate() {
+            *f = (0..nb).map(|i| weights[(j, i)] * phi[i]).sum();
+        }
+        episode.step(&forcing)?;
+    }
+    episode.finish()
+}
