@@ -30,6 +30,28 @@ enum Command {
     /// Simulate one swing of the imitation-initialised primitive (or a saved policy) and report
     /// the ball's flight.
     Swing(SwingArgs),
+    /// Measure speed and size: `bench swing` (physics steps per second, rollout wall time,
+    /// recording size).
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// What to measure.
+    #[arg(value_enum, default_value = "swing")]
+    what: BenchTarget,
+    /// Repetitions per figure (medians are reported).
+    #[arg(long, default_value_t = 30)]
+    repeats: usize,
+    /// Write the figures as JSON here.
+    #[arg(long, value_name = "PATH")]
+    summary: Option<PathBuf>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum BenchTarget {
+    /// The swing simulation.
+    Swing,
 }
 
 /// Options every command shares.
@@ -75,6 +97,7 @@ pub fn run() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Swing(args) => swing(args),
+        Command::Bench(args) => bench(args),
     }
 }
 
@@ -131,13 +154,27 @@ fn swing(args: SwingArgs) -> Result<()> {
         .transpose()?;
     let result = run_swing(&setup, &setup.dmp.weights, recorder.is_some())?;
     let o = &result.outcome;
-    println!("swing of {} ({} joints), imitation-initialised primitive", setup.urdf_path().display(), setup.dof());
-    println!("  contact          {}", if o.contact { "yes" } else { "no (miss)" });
-    println!("  flight distance  {:.2} m ({})", o.flight_distance_m, if o.fair { "fair" } else { "foul or miss" });
+    println!(
+        "swing of {} ({} joints), imitation-initialised primitive",
+        setup.urdf_path().display(),
+        setup.dof()
+    );
+    println!(
+        "  contact          {}",
+        if o.contact { "yes" } else { "no (miss)" }
+    );
+    println!(
+        "  flight distance  {:.2} m ({})",
+        o.flight_distance_m,
+        if o.fair { "fair" } else { "foul or miss" }
+    );
     println!("  exit speed       {:.2} m/s", o.exit_speed_mps);
     println!("  launch angle     {:.1} deg", o.launch_angle_deg);
     println!("  bat speed        {:.2} m/s at contact", o.bat_speed_mps);
-    println!("  landing point    ({:.2}, {:.2}) m", o.landing_point_m[0], o.landing_point_m[1]);
+    println!(
+        "  landing point    ({:.2}, {:.2}) m",
+        o.landing_point_m[0], o.landing_point_m[1]
+    );
     if let Some(recorder) = recorder {
         log_field(&recorder.stream, &setup.config.scene)?;
         log_swing(&recorder.stream, "swing", &setup, &result)?;
@@ -147,21 +184,61 @@ fn swing(args: SwingArgs) -> Result<()> {
         }
     }
     if let Some(path) = &args.common.summary {
-        write_json_atomically(path, &serde_json::json!({
-            "command": "swing",
-            "urdf": setup.urdf_path(),
-            "flight_distance_m": o.flight_distance_m,
-            "exit_speed_mps": o.exit_speed_mps,
-            "launch_angle_deg": o.launch_angle_deg,
-            "contact": o.contact,
-            "fair": o.fair,
-            "landing_point_m": o.landing_point_m,
-            "spray_angle_deg": o.spray_angle_deg,
-            "bat_speed_mps": o.bat_speed_mps,
-            "landing_time_s": o.landing_time_s,
-            "effort": result.effort,
-            "physics_steps": o.physics_steps,
-        }))?;
+        write_json_atomically(
+            path,
+            &serde_json::json!({
+                "command": "swing",
+                "urdf": setup.urdf_path(),
+                "flight_distance_m": o.flight_distance_m,
+                "exit_speed_mps": o.exit_speed_mps,
+                "launch_angle_deg": o.launch_angle_deg,
+                "contact": o.contact,
+                "fair": o.fair,
+                "landing_point_m": o.landing_point_m,
+                "spray_angle_deg": o.spray_angle_deg,
+                "bat_speed_mps": o.bat_speed_mps,
+                "landing_time_s": o.landing_time_s,
+                "effort": result.effort,
+                "physics_steps": o.physics_steps,
+            }),
+        )?;
+    }
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> Result<()> {
+    match args.what {
+        BenchTarget::Swing => {
+            let setup = SwingSetup::load(SwingConfig::default())?;
+            let b = nac_sim::bench::swing(&setup, args.repeats)?;
+            println!(
+                "swing benchmark, medians of {} repetitions, one thread",
+                b.repeats
+            );
+            println!(
+                "  physics steps per second (full scene)  {:.0}",
+                b.steps_per_second
+            );
+            println!(
+                "  one swing rollout incl. flight         {:.2} ms ({} physics steps)",
+                b.rollout_ms, b.rollout_physics_steps
+            );
+            println!(
+                "  free flight to the ground (40 m/s)     {:.3} ms",
+                b.flight_ms
+            );
+            println!(
+                "  swing recorded and logged              {:.2} ms",
+                b.recorded_rollout_ms
+            );
+            println!(
+                "  one-swing recording                    {:.0} KB",
+                b.recording_bytes as f64 / 1024.0
+            );
+            if let Some(path) = &args.summary {
+                write_json_atomically(path, &b)?;
+            }
+        }
     }
     Ok(())
 }

@@ -99,7 +99,10 @@ pub type Result<T> = std::result::Result<T, Error>;
 /// Checks that `value` is finite and within `[min, max]`, naming `field` otherwise.
 pub fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<()> {
     if !value.is_finite() {
-        return Err(Error::invalid(field, format!("must be a finite number, got {value}")));
+        return Err(Error::invalid(
+            field,
+            format!("must be a finite number, got {value}"),
+        ));
     }
     if value < min || value > max {
         return Err(Error::invalid(

@@ -65,7 +65,9 @@ mod tests {
 
     #[test]
     fn streams_are_reproducible_and_distinct() {
-        let a: Vec<u64> = (0..4).map(|_| stream(7, Purpose::Rollout, &[1, 2]).random()).collect();
+        let a: Vec<u64> = (0..4)
+            .map(|_| stream(7, Purpose::Rollout, &[1, 2]).random())
+            .collect();
         assert!(a.windows(2).all(|w| w[0] == w[1]));
         let mut s1 = stream(7, Purpose::Rollout, &[1, 2]);
         let mut s2 = stream(7, Purpose::Rollout, &[2, 1]);

@@ -225,7 +225,11 @@ impl SwingEpisode {
 }
 
 /// Runs a whole swing with the primitive's forcing term from `weights` (joints × basis, rad).
-pub fn run_swing(setup: &Arc<SwingSetup>, weights: &DMatrix<f64>, record: bool) -> Result<SwingResult> {
+pub fn run_swing(
+    setup: &Arc<SwingSetup>,
+    weights: &DMatrix<f64>,
+    record: bool,
+) -> Result<SwingResult> {
     let mut episode = SwingEpisode::new(setup.clone(), record)?;
     let nb = setup.basis_count();
     let mut phi = vec![0.0; nb];

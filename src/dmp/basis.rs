@@ -17,7 +17,11 @@ impl Basis {
         let count = count.max(1);
         let centers: Vec<f64> = (0..count)
             .map(|i| {
-                let s = if count == 1 { 0.0 } else { i as f64 / (count - 1) as f64 };
+                let s = if count == 1 {
+                    0.0
+                } else {
+                    i as f64 / (count - 1) as f64
+                };
                 (-alpha_x * s).exp()
             })
             .collect();

@@ -48,7 +48,10 @@ impl Demonstration {
             return Err("joint_names is empty".into());
         }
         if self.time_s.len() < 3 {
-            return Err(format!("needs at least 3 samples, has {}", self.time_s.len()));
+            return Err(format!(
+                "needs at least 3 samples, has {}",
+                self.time_s.len()
+            ));
         }
         if self.positions_rad.len() != self.time_s.len() {
             return Err(format!(
@@ -59,7 +62,10 @@ impl Demonstration {
         }
         for (k, row) in self.positions_rad.iter().enumerate() {
             if row.len() != n {
-                return Err(format!("positions_rad[{k}] has {} angles, expected {n}", row.len()));
+                return Err(format!(
+                    "positions_rad[{k}] has {} angles, expected {n}",
+                    row.len()
+                ));
             }
             if !row.iter().all(|v| v.is_finite()) {
                 return Err(format!("positions_rad[{k}] has a non-finite angle"));
@@ -69,7 +75,10 @@ impl Demonstration {
             return Err("time_s has a non-finite entry".into());
         }
         if let Some(k) = self.time_s.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(format!("time_s is not strictly increasing at sample {}", k + 1));
+            return Err(format!(
+                "time_s is not strictly increasing at sample {}",
+                k + 1
+            ));
         }
         Ok(())
     }

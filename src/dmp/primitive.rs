@@ -132,9 +132,9 @@ impl Dmp {
     /// velocity first, then position with the new velocity).
     pub fn step(&self, state: &mut DmpState, forcing: &[f64], dt: f64) {
         let c = &self.config;
-        for j in 0..self.dof() {
-            let zd = (c.alpha_z * (c.beta_z * (self.goal[j] - state.y[j]) - state.z[j]) + forcing[j])
-                / self.tau;
+        for (j, f) in forcing.iter().enumerate().take(self.dof()) {
+            let zd =
+                (c.alpha_z * (c.beta_z * (self.goal[j] - state.y[j]) - state.z[j]) + f) / self.tau;
             state.z[j] += zd * dt;
             state.y[j] += state.z[j] / self.tau * dt;
             state.ydd[j] = zd / self.tau;
@@ -146,7 +146,9 @@ impl Dmp {
     pub fn own_forcing(&self, state: &DmpState, features: &mut [f64], out: &mut [f64]) {
         self.features(state, features);
         for (j, o) in out.iter_mut().enumerate() {
-            *o = (0..features.len()).map(|i| self.weights[(j, i)] * features[i]).sum();
+            *o = (0..features.len())
+                .map(|i| self.weights[(j, i)] * features[i])
+                .sum();
         }
     }
 
@@ -186,7 +188,10 @@ mod tests {
         let dmp = Dmp::new(DmpConfig::default(), 0.5, vec![0.0, 1.0], vec![1.0, -0.5]).unwrap();
         let (q, qd) = dmp.rollout(1e-3, 3000);
         let last = q.last().unwrap();
-        assert!((last[0] - 1.0).abs() < 1e-4 && (last[1] + 0.5).abs() < 1e-4, "{last:?}");
+        assert!(
+            (last[0] - 1.0).abs() < 1e-4 && (last[1] + 0.5).abs() < 1e-4,
+            "{last:?}"
+        );
         assert!(qd.last().unwrap().iter().all(|v| v.abs() < 1e-3));
     }
 

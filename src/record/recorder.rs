@@ -29,7 +29,10 @@ pub struct Recorder {
 }
 
 fn partial_path(path: &Path) -> PathBuf {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".partial");
     path.with_file_name(name)
 }
@@ -44,13 +47,14 @@ impl Recorder {
         };
         let (stream, memory) = match &target {
             RecordingTarget::File(path) => {
-                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    if !dir.is_dir() {
-                        return Err(Error::Recording {
-                            path: path.display().to_string(),
-                            message: format!("folder {} does not exist", dir.display()),
-                        });
-                    }
+                if let Some(dir) = path
+                    .parent()
+                    .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
+                {
+                    return Err(Error::Recording {
+                        path: path.display().to_string(),
+                        message: format!("folder {} does not exist", dir.display()),
+                    });
                 }
                 let partial = partial_path(path);
                 let stream = builder
@@ -83,12 +87,10 @@ impl Recorder {
 
     /// Flushes everything and, for a file, moves `<path>.partial` onto `<path>`.
     pub fn finish(self) -> Result<()> {
-        self.stream
-            .flush_blocking()
-            .map_err(|e| Error::Recording {
-                path: format!("{:?}", self.target),
-                message: e.to_string(),
-            })?;
+        self.stream.flush_blocking().map_err(|e| Error::Recording {
+            path: format!("{:?}", self.target),
+            message: e.to_string(),
+        })?;
         if let RecordingTarget::File(path) = &self.target {
             // Dropping the stream closes the file sink before the rename.
             drop(self.stream);

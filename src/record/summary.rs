@@ -14,7 +14,10 @@ pub fn write_json_atomically(path: &Path, value: &impl Serialize) -> Result<()> 
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     let tmp = path.with_file_name(name);
     let write = || -> std::io::Result<()> {

@@ -31,8 +31,14 @@ pub fn log_field(rec: &RecordingStream, scene: &SceneConfig) -> Result<()> {
     let reach = 120.0f32;
     let half = std::f32::consts::FRAC_PI_4;
     let foul = [
-        vec![[0.0, 0.0, 0.01], [reach * half.cos(), reach * half.sin(), 0.01]],
-        vec![[0.0, 0.0, 0.01], [reach * half.cos(), -reach * half.sin(), 0.01]],
+        vec![
+            [0.0, 0.0, 0.01],
+            [reach * half.cos(), reach * half.sin(), 0.01],
+        ],
+        vec![
+            [0.0, 0.0, 0.01],
+            [reach * half.cos(), -reach * half.sin(), 0.01],
+        ],
     ];
     rec.log_static(
         "world/field/foul_lines",
@@ -146,7 +152,10 @@ pub fn log_swing(
                     .map(|s| (s.clone(), [0.6, 0.6, 0.6, 1.0]))
                     .collect()
             } else {
-                link.visuals.iter().map(|v| (v.shape.clone(), v.rgba)).collect()
+                link.visuals
+                    .iter()
+                    .map(|v| (v.shape.clone(), v.rgba))
+                    .collect()
             };
             for (k, (shape, rgba)) in shapes.iter().enumerate() {
                 let path = format!("{body_path}/{}_{k}", link.name);
@@ -232,8 +241,11 @@ pub fn log_swing(
     for (j, joint) in setup.joint_names.iter().enumerate() {
         for (series, rows) in [("actual", &trace.q), ("desired", &trace.q_des)] {
             let entity = format!("{root}/joints/{joint}/{series}");
-            rec.log_static(entity.as_str(), &SeriesLines::new().with_names([format!("{joint} {series} (rad)")]))
-                .map_err(|e| recording_error(&entity, e))?;
+            rec.log_static(
+                entity.as_str(),
+                &SeriesLines::new().with_names([format!("{joint} {series} (rad)")]),
+            )
+            .map_err(|e| recording_error(&entity, e))?;
             let (t, v): (Vec<f64>, Vec<f64>) = trace
                 .time
                 .iter()
@@ -244,8 +256,12 @@ pub fn log_swing(
             let columns = Scalars::new(v)
                 .columns_of_unit_batches()
                 .map_err(|e| recording_error(&entity, e))?;
-            rec.send_columns(entity.as_str(), [TimeColumn::new_duration_secs(SIM_TIME, t)], columns)
-                .map_err(|e| recording_error(&entity, e))?;
+            rec.send_columns(
+                entity.as_str(),
+                [TimeColumn::new_duration_secs(SIM_TIME, t)],
+                columns,
+            )
+            .map_err(|e| recording_error(&entity, e))?;
         }
     }
 

@@ -132,7 +132,7 @@ pub fn fly_to_ground(
         p = p1;
         v = v1;
         t += dt;
-        if step % sample_every == 0 {
+        if step.is_multiple_of(sample_every) {
             path.push((t, p));
         }
     }
@@ -234,7 +234,12 @@ mod tests {
         let t = (vz + (vz * vz + 2.0 * GRAVITY * h).sqrt()) / GRAVITY;
         // RK4 is exact for constant acceleration; only the linear interpolation of the crossing
         // errs: a·dt²/8 = 1.2 µm in height, i.e. ~0.1 µs over the descent at ~16 m/s, ~2 µm in x.
-        assert!((landing.point.x - vx * t).abs() < 1e-5, "{} vs {}", landing.point.x, vx * t);
+        assert!(
+            (landing.point.x - vx * t).abs() < 1e-5,
+            "{} vs {}",
+            landing.point.x,
+            vx * t
+        );
         assert!((landing.time - t).abs() < 1e-6);
     }
 

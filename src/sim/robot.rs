@@ -154,7 +154,11 @@ impl Robot {
                 let collider = collider_for(shape, &in_body)
                     .density(0.0)
                     .friction(material.friction)
-                    .restitution(if b == end_body { material.end_restitution } else { 0.0 })
+                    .restitution(if b == end_body {
+                        material.end_restitution
+                    } else {
+                        0.0
+                    })
                     .restitution_combine_rule(CoefficientCombineRule::Min)
                     .collision_groups(InteractionGroups::new(
                         ROBOT_GROUP,
@@ -189,7 +193,10 @@ impl Robot {
             world
                 .insert_multibody_joint(bodies[parent_body], bodies[child_body], builder.build())
                 .ok_or_else(|| {
-                    Error::invalid("robot", format!("joint '{}' could not be inserted", joint.name))
+                    Error::invalid(
+                        "robot",
+                        format!("joint '{}' could not be inserted", joint.name),
+                    )
                 })?;
             effort.push(joint.effort);
         }
@@ -296,7 +303,12 @@ impl Robot {
     }
 
     /// Linear velocity (m/s) of the world point `point` attached to URDF link `link`.
-    pub fn point_velocity(&self, world: &PhysicsWorld, link: usize, point: Vector3<f64>) -> Vector3<f64> {
+    pub fn point_velocity(
+        &self,
+        world: &PhysicsWorld,
+        link: usize,
+        point: Vector3<f64>,
+    ) -> Vector3<f64> {
         let body = &world.bodies[self.bodies[self.link_in_body[link].0]];
         let v = body.velocity_at_point(to_vec(&point));
         Vector3::new(v.x as f64, v.y as f64, v.z as f64)
@@ -314,9 +326,12 @@ pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder 
             half_extents.z as f32,
         )
         .position(to_pose(&pose)),
-        Geometry::Sphere { radius } => ColliderBuilder::ball(*radius as f32).position(to_pose(&pose)),
+        Geometry::Sphere { radius } => {
+            ColliderBuilder::ball(*radius as f32).position(to_pose(&pose))
+        }
         Geometry::Capsule { radius, length } => {
-            ColliderBuilder::capsule_z((*length / 2.0) as f32, *radius as f32).position(to_pose(&pose))
+            ColliderBuilder::capsule_z((*length / 2.0) as f32, *radius as f32)
+                .position(to_pose(&pose))
         }
         Geometry::Cylinder { radius, length } => {
             let z_to_y = Isometry3::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);

@@ -95,11 +95,21 @@ impl SceneConfig {
         }
         check_range("scene.mount_yaw_deg", self.mount_yaw_deg, -360.0, 360.0)?;
         check_range("scene.tee_height", self.tee_height, 0.05, 3.0)?;
-        check_range("scene.tee_radius", self.tee_radius, 0.001, self.ball_radius.max(0.001))?;
+        check_range(
+            "scene.tee_radius",
+            self.tee_radius,
+            0.001,
+            self.ball_radius.max(0.001),
+        )?;
         check_range("scene.ball_mass", self.ball_mass, 1e-3, 10.0)?;
         check_range("scene.ball_radius", self.ball_radius, 1e-3, 1.0)?;
         check_range("scene.bat_restitution", self.bat_restitution, 0.0, 1.0)?;
-        check_range("scene.ground_restitution", self.ground_restitution, 0.0, 1.0)?;
+        check_range(
+            "scene.ground_restitution",
+            self.ground_restitution,
+            0.0,
+            1.0,
+        )?;
         check_range("scene.tee_restitution", self.tee_restitution, 0.0, 1.0)?;
         check_range("scene.ground_friction", self.ground_friction, 0.0, 2.0)?;
         check_range("scene.ball_friction", self.ball_friction, 0.0, 2.0)?;
@@ -153,13 +163,15 @@ impl SceneConfig {
     pub fn load_robot(&self) -> Result<LoadedRobot> {
         let path = self.resolved_urdf();
         let model = RobotModel::load(&path)?;
-        let end_link = model.link_index(&self.end_link).ok_or_else(|| Error::Urdf {
-            path: path.clone(),
-            message: format!(
-                "has no link '{}' (the configured bat/end link, scene.end_link)",
-                self.end_link
-            ),
-        })?;
+        let end_link = model
+            .link_index(&self.end_link)
+            .ok_or_else(|| Error::Urdf {
+                path: path.clone(),
+                message: format!(
+                    "has no link '{}' (the configured bat/end link, scene.end_link)",
+                    self.end_link
+                ),
+            })?;
         if model.dof() == 0 {
             return Err(Error::Urdf {
                 path,
@@ -179,7 +191,11 @@ pub fn resolve_asset(path: &Path) -> PathBuf {
         return path.to_path_buf();
     }
     let in_tree = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    if in_tree.exists() { in_tree } else { path.to_path_buf() }
+    if in_tree.exists() {
+        in_tree
+    } else {
+        path.to_path_buf()
+    }
 }
 
 /// A robot model with its end (bat) link located.

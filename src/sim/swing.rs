@@ -26,9 +26,9 @@ pub struct ControlConfig {
     /// whole number of physics steps. Default 1000.
     pub rate_hz: f64,
     /// Stiffness per N·m of effort limit (1/rad): kp = this · effort, so the motor gives its full
-    /// torque at an error of 1/this rad. Default 20 (full torque at 0.05 rad ≈ 2.9°).
+    /// torque at an error of 1/this rad. Default 40 (full torque at 0.025 rad ≈ 1.4°).
     pub stiffness_per_effort: f64,
-    /// Damping time (s): kd = this · kp. Default 0.03.
+    /// Damping time (s): kd = this · kp. Default 0.01.
     pub damping_time: f64,
 }
 
@@ -36,8 +36,8 @@ impl Default for ControlConfig {
     fn default() -> Self {
         Self {
             rate_hz: 1000.0,
-            stiffness_per_effort: 20.0,
-            damping_time: 0.03,
+            stiffness_per_effort: 40.0,
+            damping_time: 0.01,
         }
     }
 }
@@ -46,7 +46,12 @@ impl ControlConfig {
     /// Checks the fields and that the control period is a whole number of physics steps of `dt`.
     pub fn validate(&self, dt: f64) -> Result<()> {
         check_range("control.rate_hz", self.rate_hz, 1.0, 100_000.0)?;
-        check_range("control.stiffness_per_effort", self.stiffness_per_effort, 1e-3, 1e6)?;
+        check_range(
+            "control.stiffness_per_effort",
+            self.stiffness_per_effort,
+            1e-3,
+            1e6,
+        )?;
         check_range("control.damping_time", self.damping_time, 0.0, 10.0)?;
         let ratio = 1.0 / (self.rate_hz * dt);
         if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
@@ -181,7 +186,9 @@ impl SwingSim {
             trace: record.then(SwingTrace::default),
             scene,
         };
-        sim.scene.robot.joint_state(&sim.scene.world, &mut sim.q, &mut sim.qd);
+        sim.scene
+            .robot
+            .joint_state(&sim.scene.world, &mut sim.q, &mut sim.qd);
         sim.snapshot(&vec![f64::NAN; dof]);
         sim
     }
@@ -231,9 +238,13 @@ impl SwingSim {
         if self.ball == Ball::Resolved {
             return Ok(());
         }
-        self.scene
-            .robot
-            .set_motor_targets(&mut self.scene.world, q_des, qd_des, &self.kp, &self.kd);
+        self.scene.robot.set_motor_targets(
+            &mut self.scene.world,
+            q_des,
+            qd_des,
+            &self.kp,
+            &self.kd,
+        );
         for _ in 0..self.substeps {
             self.physics_step()?;
             self.snapshot(q_des);
@@ -286,8 +297,7 @@ impl SwingSim {
         };
         if touching && self.contact_time.is_none() {
             self.contact_time = Some(self.time());
-            let body = &self.scene.world.bodies
-                [self.scene.robot.bodies[self.scene.robot.end_body]];
+            let body = &self.scene.world.bodies[self.scene.robot.bodies[self.scene.robot.end_body]];
             let bat_v = body.velocity_at_point(to_vec(&p));
             self.bat_speed = (bat_v.x as f64).hypot(bat_v.y as f64).hypot(bat_v.z as f64);
         }
@@ -353,14 +363,22 @@ impl SwingSim {
         let outcome = SwingOutcome {
             contact,
             fair: contact && self.field.is_fair(&point),
-            flight_distance_m: if contact { self.field.distance(&point) } else { 0.0 },
+            flight_distance_m: if contact {
+                self.field.distance(&point)
+            } else {
+                0.0
+            },
             exit_speed_mps: if contact { v.norm() } else { 0.0 },
             launch_angle_deg: if contact && v.norm() > 0.0 {
                 v.z.atan2(horizontal).to_degrees()
             } else {
                 0.0
             },
-            spray_angle_deg: if contact { self.field.spray_angle_deg(&point) } else { 0.0 },
+            spray_angle_deg: if contact {
+                self.field.spray_angle_deg(&point)
+            } else {
+                0.0
+            },
             landing_point_m: [landing.x, landing.y],
             landing_time_s: landing_time,
             contact_time_s: self.contact_time,

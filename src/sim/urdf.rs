@@ -458,14 +458,17 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
             Unit::new_normalize(Vector3::x())
         } else {
             if !axis_v.iter().all(|v| v.is_finite()) || axis_v.norm() < 1e-9 {
-                return Err(format!("joint '{name}' has axis {axis_v:?}, which is not a direction"));
+                return Err(format!(
+                    "joint '{name}' has axis {axis_v:?}, which is not a direction"
+                ));
             }
             Unit::new_normalize(axis_v)
         };
         let limit = &joint.limit;
         let (lower, upper) = match kind {
             JointKind::Revolute => {
-                if !(limit.lower.is_finite() && limit.upper.is_finite()) || limit.lower >= limit.upper
+                if !(limit.lower.is_finite() && limit.upper.is_finite())
+                    || limit.lower >= limit.upper
                 {
                     return Err(format!(
                         "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower < upper",
@@ -498,10 +501,14 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
             .as_ref()
             .map_or((0.0, 0.0), |d| (d.damping, d.friction));
         if !(damping.is_finite() && damping >= 0.0) {
-            return Err(format!("joint '{name}' has damping {damping} (must be >= 0 N·m·s/rad)"));
+            return Err(format!(
+                "joint '{name}' has damping {damping} (must be >= 0 N·m·s/rad)"
+            ));
         }
         if !(friction.is_finite() && friction >= 0.0) {
-            return Err(format!("joint '{name}' has friction {friction} (must be >= 0 N·m)"));
+            return Err(format!(
+                "joint '{name}' has friction {friction} (must be >= 0 N·m)"
+            ));
         }
         let child = new_index[&index[joint.child.link.as_str()]];
         if kind != JointKind::Fixed && links[child].inertial.is_none() {
@@ -544,7 +551,13 @@ fn material_color(material: Option<&urdf_rs::Material>, named: &[urdf_rs::Materi
     });
     color.map_or(GREY, |c| {
         let v = c.rgba.0;
-        let clamp = |x: f64| if x.is_finite() { x.clamp(0.0, 1.0) as f32 } else { 0.6 };
+        let clamp = |x: f64| {
+            if x.is_finite() {
+                x.clamp(0.0, 1.0) as f32
+            } else {
+                0.6
+            }
+        };
         [clamp(v[0]), clamp(v[1]), clamp(v[2]), clamp(v[3])]
     })
 }
@@ -565,27 +578,44 @@ mod tests {
         let m = RobotModel::from_urdf_str(TWO_LINK, Path::new("t.urdf")).unwrap();
         assert_eq!(m.dof(), 1);
         let j = &m.joints[0];
-        assert_eq!((j.lower, j.upper, j.effort, j.velocity, j.damping), (-1.0, 1.0, 10.0, 3.0, 0.2));
+        assert_eq!(
+            (j.lower, j.upper, j.effort, j.velocity, j.damping),
+            (-1.0, 1.0, 10.0, 3.0, 0.2)
+        );
         assert!((j.axis.z - 1.0).abs() < 1e-12);
     }
 
     #[test]
     fn rejects_bad_inertia() {
         let bad = TWO_LINK.replace(r#"ixx="1""#, r#"ixx="5""#);
-        let err = RobotModel::from_urdf_str(&bad, Path::new("t.urdf")).unwrap_err().to_string();
-        assert!(err.contains("triangle inequality") && err.contains("'b'"), "{err}");
+        let err = RobotModel::from_urdf_str(&bad, Path::new("t.urdf"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("triangle inequality") && err.contains("'b'"),
+            "{err}"
+        );
         let neg = TWO_LINK.replace(r#"izz="1""#, r#"izz="-1""#);
-        let err = RobotModel::from_urdf_str(&neg, Path::new("t.urdf")).unwrap_err().to_string();
+        let err = RobotModel::from_urdf_str(&neg, Path::new("t.urdf"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("not positive definite"), "{err}");
     }
 
     #[test]
     fn rejects_cycles_and_unsupported_types() {
-        let cyc = TWO_LINK.replace("</robot>", r#"<joint name="k" type="fixed"><parent link="b"/><child link="a"/></joint></robot>"#);
-        let err = RobotModel::from_urdf_str(&cyc, Path::new("t.urdf")).unwrap_err().to_string();
+        let cyc = TWO_LINK.replace(
+            "</robot>",
+            r#"<joint name="k" type="fixed"><parent link="b"/><child link="a"/></joint></robot>"#,
+        );
+        let err = RobotModel::from_urdf_str(&cyc, Path::new("t.urdf"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("cycle"), "{err}");
         let pri = TWO_LINK.replace(r#"type="revolute""#, r#"type="prismatic""#);
-        let err = RobotModel::from_urdf_str(&pri, Path::new("t.urdf")).unwrap_err().to_string();
+        let err = RobotModel::from_urdf_str(&pri, Path::new("t.urdf"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("'j'") && err.contains("prismatic"), "{err}");
     }
 }

@@ -1,0 +1,37 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::sync::Arc;
+
+use nac_sim::swing::{SwingConfig, SwingSetup};
+
+/// The repository's root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The shipped arm.
+pub fn arm_urdf() -> PathBuf {
+    root().join("urdf/arm7_bat.urdf")
+}
+
+/// The default swing setup (the shipped arm and demonstration).
+pub fn default_setup() -> Arc<SwingSetup> {
+    SwingSetup::load(SwingConfig::default()).expect("default setup loads")
+}
+
+/// Runs the `nac-sim` binary with `args` in `dir`.
+pub fn nac_sim(dir: &std::path::Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("nac-sim runs")
+}
+
+/// Standard error of a finished command as text.
+pub fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}

@@ -1,0 +1,140 @@
+//! The Rapier multibody built from the URDF puts every link where an independent chain product of
+//! the URDF's origins and axes says it should be.
+
+mod common;
+
+use nac_sim::rng::{Purpose, stream, uniform};
+use nac_sim::sim::scene::{Scene, SceneConfig};
+use nac_sim::sim::swing::{ControlConfig, SwingSim};
+use nalgebra::{Matrix3, Matrix4, Vector3};
+
+/// Homogeneous transform of a URDF `<origin>`: translation, then R = Rz(yaw) Ry(pitch) Rx(roll).
+fn origin(xyz: [f64; 3], rpy: [f64; 3]) -> Matrix4<f64> {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr);
+    let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
+    let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
+    let mut m = Matrix4::identity();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(rz * ry * rx));
+    m[(0, 3)] = xyz[0];
+    m[(1, 3)] = xyz[1];
+    m[(2, 3)] = xyz[2];
+    m
+}
+
+/// Rodrigues' rotation by `angle` about unit `axis`, as a homogeneous transform.
+fn rotation(axis: Vector3<f64>, angle: f64) -> Matrix4<f64> {
+    let k = axis.normalize();
+    let kx = Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);
+    let r = Matrix3::identity() + kx * angle.sin() + kx * kx * (1.0 - angle.cos());
+    let mut m = Matrix4::identity();
+    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    m
+}
+
+/// World transforms of every link by name, straight from urdf-rs, for actuated angles `q`.
+fn chain_product(q: &[f64], mount: Matrix4<f64>) -> Vec<(String, Matrix4<f64>)> {
+    let robot = urdf_rs::read_file(common::arm_urdf()).unwrap();
+    let mut poses = vec![(robot.links[0].name.clone(), mount)];
+    let mut k = 0;
+    // The shipped arm lists joints parent-first, so one pass suffices.
+    for joint in &robot.joints {
+        let parent = poses
+            .iter()
+            .find(|(n, _)| *n == joint.parent.link)
+            .unwrap()
+            .1;
+        let angle = if matches!(joint.joint_type, urdf_rs::JointType::Fixed) {
+            0.0
+        } else {
+            k += 1;
+            q[k - 1]
+        };
+        let t = parent
+            * origin(joint.origin.xyz.0, joint.origin.rpy.0)
+            * rotation(Vector3::from(joint.axis.xyz.0), angle);
+        poses.push((joint.child.link.clone(), t));
+    }
+    poses
+}
+
+fn mount_matrix(config: &SceneConfig) -> Matrix4<f64> {
+    origin(
+        config.mount_position,
+        [0.0, 0.0, config.mount_yaw_deg.to_radians()],
+    )
+}
+
+fn assert_matches(scene: &Scene, q: &[f64], config: &SceneConfig, tolerance: f64) {
+    let model = nac_sim::sim::urdf::RobotModel::load(&common::arm_urdf()).unwrap();
+    for (name, expected) in chain_product(q, mount_matrix(config)) {
+        let link = model.link_index(&name).unwrap();
+        let pose = scene.robot.link_pose(&scene.world, link).to_homogeneous();
+        let position_error =
+            (pose.fixed_view::<3, 1>(0, 3) - expected.fixed_view::<3, 1>(0, 3)).norm();
+        // Orientation as the displacement of a point 1 m along each axis.
+        let rotation_error = (pose.fixed_view::<3, 3>(0, 0) - expected.fixed_view::<3, 3>(0, 0))
+            .abs()
+            .max();
+        assert!(
+            position_error < tolerance,
+            "{name} at q = {q:?}: position off by {position_error} m"
+        );
+        assert!(
+            rotation_error < tolerance,
+            "{name} at q = {q:?}: axes off by {rotation_error} m per m"
+        );
+    }
+}
+
+fn configurations() -> Vec<Vec<f64>> {
+    let model = nac_sim::sim::urdf::RobotModel::load(&common::arm_urdf()).unwrap();
+    let limits: Vec<(f64, f64)> = model
+        .joints
+        .iter()
+        .filter(|j| j.is_actuated())
+        .map(|j| (j.lower, j.upper))
+        .collect();
+    let mut rng = stream(11, Purpose::Fixture, &[]);
+    let mut qs = vec![vec![0.0; 7], vec![-1.9, 0.5, 0.0, -0.6, 0.0, 0.0, -0.9]];
+    for _ in 0..4 {
+        qs.push(
+            limits
+                .iter()
+                .map(|(lo, hi)| uniform(&mut rng, *lo, *hi))
+                .collect(),
+        );
+    }
+    qs
+}
+
+#[test]
+fn start_poses_match_the_chain_product() {
+    let config = SceneConfig::default();
+    let robot = config.load_robot().unwrap();
+    for q in configurations() {
+        let scene = Scene::build(&config, &robot, &q).unwrap();
+        // f32 physics: 1e-4 m leaves room for single-precision rounding over a 2 m chain.
+        assert_matches(&scene, &q, &config, 1e-4);
+    }
+}
+
+#[test]
+fn measured_angles_after_motion_match_the_chain_product() {
+    let config = SceneConfig::default();
+    let robot = config.load_robot().unwrap();
+    let control = ControlConfig::default();
+    let qs = configurations();
+    let scene = Scene::build(&config, &robot, &qs[1]).unwrap();
+    let mut sim = SwingSim::new(scene, &config, &control, false);
+    // Drive towards another configuration for 0.3 s, then compare at the measured angles.
+    let target = &qs[0];
+    for _ in 0..300 {
+        sim.control_step(target, &[0.0; 7]).unwrap();
+    }
+    let q = sim.q().to_vec();
+    assert!((q[0] - qs[1][0]).abs() > 0.5, "the arm moved");
+    assert_matches(sim.scene(), &q, &config, 1e-4);
+}

@@ -1,0 +1,102 @@
+//! The Rerun recording of a swing holds the expected entities, and the `.rrd` file verifies.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use nac_sim::record::{Recorder, RecordingTarget, log_field, log_swing};
+use nac_sim::swing::run_swing;
+
+#[test]
+fn recording_contains_scene_robot_ball_and_plots() {
+    let setup = common::default_setup();
+    let result = run_swing(&setup, &setup.dmp.weights, true).unwrap();
+    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
+    log_field(&recorder.stream, &setup.config.scene).unwrap();
+    log_swing(&recorder.stream, "swing", &setup, &result).unwrap();
+    recorder.stream.flush_blocking().unwrap();
+    let mut entities = BTreeSet::new();
+    let mut ball_rows = 0;
+    for msg in recorder.memory().unwrap().take() {
+        if let rerun::log::LogMsg::ArrowMsg(_, arrow) = msg {
+            let chunk = rerun::log::Chunk::from_arrow_msg(&arrow).unwrap();
+            let path = chunk.entity_path().to_string();
+            if path == "/world/swing/ball" {
+                ball_rows += chunk.num_rows();
+            }
+            entities.insert(path);
+        }
+    }
+    for expected in [
+        "/world",
+        "/world/tee",
+        "/world/field/ground",
+        "/world/swing/robot/upper_arm",
+        "/world/swing/robot/hand",
+        "/world/swing/robot/hand/bat_1",
+        "/world/swing/ball",
+        "/world/swing/ball_path",
+        "/world/swing/landing",
+        "/world/swing/joints/shoulder_yaw/actual",
+        "/world/swing/joints/wrist_yaw/desired",
+        "/world/swing/summary",
+    ] {
+        assert!(
+            entities.contains(expected),
+            "missing {expected}; have {entities:?}"
+        );
+    }
+    // One row per physics step plus the free flight, plus the static radius row.
+    let steps = result.trace.as_ref().unwrap().time.len();
+    assert!(ball_rows > steps, "ball rows {ball_rows} for {steps} steps");
+}
+
+#[test]
+fn swing_command_writes_a_recording_that_verifies() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::nac_sim(
+        dir.path(),
+        &["swing", "--rrd", "s.rrd", "--summary", "s.json"],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for word in ["flight distance", "exit speed", "launch angle"] {
+        assert!(stdout.contains(word), "{stdout}");
+    }
+    let rrd = dir.path().join("s.rrd");
+    let size = std::fs::metadata(&rrd).unwrap().len();
+    assert!(
+        size > 10_000 && size < 5_000_000,
+        "recording size {size} bytes"
+    );
+    assert!(!dir.path().join("s.rrd.partial").exists());
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s.json")).unwrap()).unwrap();
+    for key in [
+        "flight_distance_m",
+        "exit_speed_mps",
+        "launch_angle_deg",
+        "contact",
+        "landing_point_m",
+    ] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}");
+    }
+    // `rerun rrd verify` (PyPI rerun-sdk==0.36.3). CI installs it and sets NAC_SIM_REQUIRE_RERUN=1.
+    let required = std::env::var("NAC_SIM_REQUIRE_RERUN").is_ok_and(|v| v == "1");
+    let home = tempfile::tempdir().unwrap();
+    match std::process::Command::new("rerun")
+        .args(["rrd", "verify"])
+        .arg(&rrd)
+        .env("XDG_CONFIG_HOME", home.path())
+        .env("XDG_DATA_HOME", home.path())
+        .output()
+    {
+        Ok(verify) => assert!(
+            verify.status.success(),
+            "rerun rrd verify: {}",
+            String::from_utf8_lossy(&verify.stderr)
+        ),
+        Err(e) if !required => eprintln!("skipping `rerun rrd verify`: {e}"),
+        Err(e) => panic!("`rerun` CLI required but not runnable: {e}"),
+    }
+}

@@ -1,0 +1,79 @@
+//! Regression on the imitation swing's flight distance, and determinism.
+
+mod common;
+
+use nac_sim::swing::run_swing;
+
+/// The imitation-initialised swing's flight distance (m), measured when this test was written
+/// (arm7_bat.urdf, assets/demo_swing.json, default configuration). Change it only deliberately,
+/// saying why in the commit.
+const GOLDEN_DISTANCE_M: f64 = 6.7025;
+/// Tolerance (m). Perturbing the primitive's weights in their last bits moves the distance by at
+/// most ~4e-5 m (see `tolerance_is_ten_times_the_last_bit_sensitivity`), so 1 mm absorbs
+/// differences in floating-point libraries between x86-64 machines with a wide margin, while a
+/// change of the physics or the controller moves the distance by centimetres.
+const TOLERANCE_M: f64 = 1e-3;
+
+#[test]
+fn imitation_swing_distance_matches_the_golden_value() {
+    let setup = common::default_setup();
+    let result = run_swing(&setup, &setup.dmp.weights, false).unwrap();
+    let o = &result.outcome;
+    assert!(o.contact && o.fair, "{o:?}");
+    assert!(
+        (o.flight_distance_m - GOLDEN_DISTANCE_M).abs() < TOLERANCE_M,
+        "distance {} m, golden {GOLDEN_DISTANCE_M} m",
+        o.flight_distance_m
+    );
+    // The imitated swing is poor, as in the paper: a flat line drive far short of what the arm can do.
+    assert!(
+        o.launch_angle_deg.abs() < 15.0 && o.exit_speed_mps < 20.0,
+        "{o:?}"
+    );
+}
+
+#[test]
+fn tolerance_is_ten_times_the_last_bit_sensitivity() {
+    let setup = common::default_setup();
+    let base = run_swing(&setup, &setup.dmp.weights, false)
+        .unwrap()
+        .outcome
+        .flight_distance_m;
+    for k in 0..4 {
+        let mut w = setup.dmp.weights.clone();
+        for (i, v) in w.iter_mut().enumerate() {
+            *v *= 1.0 + 1e-9 * (((i * 7 + k * 13) % 11) as f64 - 5.0);
+        }
+        let d = run_swing(&setup, &w, false)
+            .unwrap()
+            .outcome
+            .flight_distance_m;
+        assert!(
+            (d - base).abs() < TOLERANCE_M / 10.0,
+            "perturbation {k}: {d} vs {base}"
+        );
+    }
+}
+
+#[test]
+fn the_same_swing_twice_is_bit_identical() {
+    let setup = common::default_setup();
+    let a = run_swing(&setup, &setup.dmp.weights, true).unwrap();
+    let b = run_swing(&setup, &setup.dmp.weights, true).unwrap();
+    assert_eq!(
+        a.outcome.flight_distance_m.to_bits(),
+        b.outcome.flight_distance_m.to_bits()
+    );
+    assert_eq!(
+        a.outcome.exit_speed_mps.to_bits(),
+        b.outcome.exit_speed_mps.to_bits()
+    );
+    assert_eq!(
+        a.outcome.landing_point_m[1].to_bits(),
+        b.outcome.landing_point_m[1].to_bits()
+    );
+    assert_eq!(a.effort.to_bits(), b.effort.to_bits());
+    let (ta, tb) = (a.trace.unwrap(), b.trace.unwrap());
+    assert_eq!(ta.ball, tb.ball);
+    assert_eq!(ta.q, tb.q);
+}

@@ -1,0 +1,317 @@
+//! The shipped arm's URDF: degrees of freedom, limits, mass properties consistent with the
+//! geometry, no overlap of non-adjacent links; and clear errors for bad URDF files.
+
+mod common;
+
+use std::path::Path;
+
+use nac_sim::dmp::Demonstration;
+use nac_sim::sim::robot::collider_for;
+use nac_sim::sim::urdf::{Geometry, JointKind, RobotModel};
+use nalgebra::{Isometry3, Matrix3, Vector3};
+use parry3d::query;
+
+const JOINTS: [&str; 7] = [
+    "shoulder_yaw",
+    "shoulder_pitch",
+    "shoulder_roll",
+    "elbow",
+    "wrist_roll",
+    "wrist_pitch",
+    "wrist_yaw",
+];
+
+#[test]
+fn arm_has_seven_revolute_joints_with_limits() {
+    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let actuated: Vec<_> = model.joints.iter().filter(|j| j.is_actuated()).collect();
+    let names: Vec<&str> = actuated.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, JOINTS);
+    for j in &actuated {
+        assert_eq!(j.kind, JointKind::Revolute, "{}", j.name);
+        assert!(
+            j.lower < 0.0 && j.upper > 0.0 - 1e-9,
+            "{}: [{}, {}]",
+            j.name,
+            j.lower,
+            j.upper
+        );
+        assert!(
+            j.effort >= 40.0 && j.effort <= 250.0,
+            "{}: effort {}",
+            j.name,
+            j.effort
+        );
+        assert!(j.damping > 0.0, "{}: damping", j.name);
+    }
+    let shoulder = &actuated[0];
+    assert_eq!(
+        (shoulder.lower, shoulder.upper, shoulder.effort),
+        (-2.6, 2.2, 250.0)
+    );
+    // Segment lengths: shoulder→elbow 0.30 m, elbow→wrist 0.28 m.
+    let elbow = model.joints.iter().find(|j| j.name == "elbow").unwrap();
+    let wrist = model
+        .joints
+        .iter()
+        .find(|j| j.name == "wrist_roll")
+        .unwrap();
+    assert!((elbow.origin.translation.vector.norm() - 0.30).abs() < 1e-12);
+    assert!((wrist.origin.translation.vector.norm() - 0.28).abs() < 1e-12);
+    // The bat: 0.9 kg, balance point towards the barrel, barrel radius 0.033 m, 0.84 m long.
+    let bat = &model.links[model.link_index("bat").unwrap()];
+    let inertial = bat.inertial.as_ref().unwrap();
+    assert_eq!(inertial.mass, 0.9);
+    let knob = -0.05;
+    let balance = inertial.origin.translation.vector.x - knob;
+    assert!(
+        balance > 0.5 && balance < 0.65,
+        "balance point {balance} m from the knob"
+    );
+    let extent = |g: &Geometry, x: f64| match g {
+        Geometry::Capsule { radius, length } => (
+            x - length / 2.0 - radius,
+            x + length / 2.0 + radius,
+            *radius,
+        ),
+        _ => panic!("bat shapes are capsules"),
+    };
+    let (lo, _, _) = extent(
+        &bat.collisions[0].geometry,
+        bat.collisions[0].origin.translation.vector.x,
+    );
+    let (_, hi, barrel) = extent(
+        &bat.collisions[1].geometry,
+        bat.collisions[1].origin.translation.vector.x,
+    );
+    assert!((hi - lo - 0.84).abs() < 1e-9, "bat length {}", hi - lo);
+    assert!((barrel - 0.033).abs() < 1e-12);
+}
+
+/// Mass properties of a link's shapes (collision, else visual) with the link's mass spread
+/// uniformly by volume, as parry computes them, in the link frame.
+fn shape_mass_properties(
+    model: &RobotModel,
+    link: usize,
+) -> Option<parry3d::mass_properties::MassProperties> {
+    let l = &model.links[link];
+    let shapes: Vec<_> = if l.collisions.is_empty() {
+        l.visuals.iter().map(|v| v.shape.clone()).collect()
+    } else {
+        l.collisions.clone()
+    };
+    let mass = l.inertial.as_ref()?.mass as f32;
+    let colliders: Vec<_> = shapes
+        .iter()
+        .map(|s| collider_for(s, &Isometry3::identity()).density(1.0).build())
+        .collect();
+    let placed = |c: &rapier3d::geometry::Collider| {
+        c.shape().mass_properties(1.0).transform_by(c.position())
+    };
+    let volume: f32 = colliders.iter().map(|c| placed(c).mass()).sum();
+    let mut total = parry3d::mass_properties::MassProperties::default();
+    for c in &colliders {
+        let mut m = placed(c);
+        m.set_mass(m.mass() * mass / volume, true);
+        total += m;
+    }
+    Some(total)
+}
+
+#[test]
+fn inertias_match_the_link_geometry() {
+    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let mut checked = 0;
+    for (l, link) in model.links.iter().enumerate() {
+        let Some(inertial) = &link.inertial else {
+            continue;
+        };
+        let Some(mp) = shape_mass_properties(&model, l) else {
+            continue;
+        };
+        if link.name == "torso" {
+            continue;
+        }
+        let com = mp.local_com;
+        let c = inertial.origin.translation.vector;
+        assert!(
+            (Vector3::new(com.x as f64, com.y as f64, com.z as f64) - c).norm() < 2e-3,
+            "{}: URDF centre of mass {c:?} vs geometry {com:?}",
+            link.name
+        );
+        let m = mp.reconstruct_inertia_matrix();
+        let geometry = Matrix3::from_fn(|r, k| m.col(k)[r] as f64);
+        let urdf = inertial.origin.rotation.to_rotation_matrix()
+            * inertial.inertia
+            * inertial.origin.rotation.to_rotation_matrix().transpose();
+        // 2 % covers rounding in the file and, for the bat, the small overlap of handle and barrel.
+        let rel = (geometry - urdf).norm() / urdf.norm();
+        assert!(
+            rel < 0.02,
+            "{}: inertia differs from its geometry by {:.2} %\nURDF {urdf}\ngeometry {geometry}",
+            link.name,
+            100.0 * rel
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 8, "the seven moving links and the bat are checked");
+}
+
+#[test]
+fn non_adjacent_links_never_overlap_along_the_demonstration() {
+    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let demo = Demonstration::load(&common::root().join("assets/demo_swing.json")).unwrap();
+    let adjacent = |a: usize, b: usize| {
+        model
+            .joints
+            .iter()
+            .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
+    };
+    let mut pairs = 0;
+    for row in demo
+        .positions_rad
+        .iter()
+        .step_by(5)
+        .chain(std::iter::once(&vec![0.0; 7]))
+    {
+        let poses = model.link_poses(row);
+        for a in 0..model.links.len() {
+            for b in (a + 1)..model.links.len() {
+                if adjacent(a, b) {
+                    continue;
+                }
+                for sa in &model.links[a].collisions {
+                    for sb in &model.links[b].collisions {
+                        let ca = collider_for(sa, &poses[a]).build();
+                        let cb = collider_for(sb, &poses[b]).build();
+                        let hit = query::intersection_test(
+                            ca.position(),
+                            ca.shape(),
+                            cb.position(),
+                            cb.shape(),
+                        )
+                        .unwrap()
+                        .intersecting;
+                        assert!(
+                            !hit,
+                            "links '{}' and '{}' overlap",
+                            model.links[a].name, model.links[b].name
+                        );
+                        pairs += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(pairs > 100, "only {pairs} pairs checked");
+}
+
+fn load_err(text: &str) -> String {
+    RobotModel::from_urdf_str(text, Path::new("bad.urdf"))
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn bad_urdf_files_get_clear_errors() {
+    let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    let malformed = load_err(&good.replace("</robot>", ""));
+    assert!(
+        malformed.starts_with("URDF bad.urdf: malformed URDF"),
+        "{malformed}"
+    );
+    let missing_link =
+        load_err(&good.replace(r#"<child link="forearm"/>"#, r#"<child link="forarm"/>"#));
+    assert!(
+        missing_link.contains("bad.urdf")
+            && missing_link.contains("'elbow'")
+            && missing_link.contains("'forarm'"),
+        "{missing_link}"
+    );
+    let negative_mass =
+        load_err(&good.replace(r#"<mass value="1.3"/>"#, r#"<mass value="-1.3"/>"#));
+    assert!(
+        negative_mass.contains("'forearm'") && negative_mass.contains("mass -1.3"),
+        "{negative_mass}"
+    );
+    let floating = load_err(&good.replace(
+        r#"<joint name="elbow" type="revolute">"#,
+        r#"<joint name="elbow" type="floating">"#,
+    ));
+    assert!(
+        floating.contains("'elbow'") && floating.contains("floating"),
+        "{floating}"
+    );
+    let missing = RobotModel::load(Path::new("/nonexistent/arm.urdf")).unwrap_err();
+    assert_eq!(missing.exit_code(), 2);
+    assert!(
+        missing.to_string().contains("/nonexistent/arm.urdf"),
+        "{missing}"
+    );
+}
+
+#[test]
+fn the_binary_rejects_bad_urdf_with_exit_code_2_and_keeps_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    std::fs::write(
+        dir.path().join("bad.urdf"),
+        good.replace(
+            r#"<parent link="upper_arm"/>"#,
+            r#"<parent link="upperarm"/>"#,
+        ),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("swing.rrd"), b"precious").unwrap();
+    let out = common::nac_sim(dir.path(), &["swing", "--urdf", "bad.urdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("bad.urdf") && err.contains("'upperarm'") && err.lines().count() == 1,
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(dir.path().join("swing.rrd")).unwrap(),
+        b"precious"
+    );
+    let out = common::nac_sim(dir.path(), &["swing", "--urdf", "absent.urdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(common::stderr(&out).contains("absent.urdf"));
+}
+
+#[test]
+fn another_arm_with_a_differently_named_end_link_swings() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    std::fs::write(
+        dir.path().join("club.urdf"),
+        good.replace(r#""bat""#, r#""club""#),
+    )
+    .unwrap();
+    let urdf = dir.path().join("club.urdf");
+    let urdf = urdf.to_str().unwrap();
+    let out = common::nac_sim(dir.path(), &["swing", "--urdf", urdf, "--no-rrd"]);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "the default end link 'bat' is missing"
+    );
+    assert!(common::stderr(&out).contains("'bat'"));
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "swing",
+            "--urdf",
+            urdf,
+            "--end-link",
+            "club",
+            "--no-rrd",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("s.json")).unwrap()).unwrap();
+    assert_eq!(summary["contact"], true);
+}
