@@ -10,9 +10,14 @@
 pub mod bench;
 pub mod dmp;
 pub mod error;
+pub mod learn;
+pub mod policy;
 pub mod record;
 pub mod rng;
+pub mod rollout;
 pub mod sim;
 pub mod swing;
+pub mod tasks;
+pub mod train;
 
 pub use error::{Error, Result};

@@ -22,6 +22,8 @@ pub enum Purpose {
     Init = 2,
     /// Test fixtures and benchmarks' synthetic data.
     Fixture = 3,
+    /// Mean-policy evaluation rollouts (start states of stochastic tasks).
+    Evaluation = 4,
 }
 
 /// SplitMix64: a bijective mixer, used to spread seeds and indices over the key.

@@ -1,0 +1,245 @@
+//! Learners: a batch of trajectories in, a parameter step and its diagnostics out. One file per
+//! learner; none knows which task produced the trajectories.
+//!
+//! - [`enac::Enac`]: episodic Natural Actor-Critic (Table 2, Eq. 12).
+//! - [`lstdq::LstdQ`]: LSTD-Q(λ) Natural Actor-Critic (Table 1).
+//! - [`gpomdp::Gpomdp`], [`reinforce::Reinforce`]: vanilla policy gradients with per-component
+//!   variance-optimal baselines.
+//! - [`analytic_lqr`]: exact return, gradient, Fisher matrix and natural gradient of LQRs.
+
+pub mod analytic_lqr;
+pub mod enac;
+pub mod gpomdp;
+pub mod lstdq;
+pub mod reinforce;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result, check_positive, check_range};
+use crate::rollout::Trajectory;
+
+/// The algorithms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Algorithm {
+    /// Episodic Natural Actor-Critic.
+    Enac,
+    /// LSTD-Q(λ) Natural Actor-Critic (needs per-step action noise and critic features).
+    Lstdq,
+    /// GPOMDP with a time- and component-wise optimal baseline.
+    Gpomdp,
+    /// Episodic REINFORCE with a component-wise optimal baseline.
+    Reinforce,
+}
+
+impl Algorithm {
+    /// Its name on the command line and in summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Enac => "enac",
+            Algorithm::Lstdq => "lstdq",
+            Algorithm::Gpomdp => "gpomdp",
+            Algorithm::Reinforce => "reinforce",
+        }
+    }
+
+    /// Whether it follows the natural gradient.
+    pub fn is_natural(self) -> bool {
+        matches!(self, Algorithm::Enac | Algorithm::Lstdq)
+    }
+}
+
+/// How a gradient estimate g becomes a parameter step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum StepRule {
+    /// Δθ = α g.
+    Fixed {
+        /// Learning rate α.
+        alpha: f64,
+    },
+    /// Δθ = ε g / √(gᵀ F̂ g): a step of fixed length ε in the Fisher metric (F̂ estimated from the
+    /// batch's scores), i.e. a fixed KL divergence ≈ ε²/2 between successive policies.
+    Normalized {
+        /// Step length ε in the Fisher metric.
+        epsilon: f64,
+    },
+}
+
+impl StepRule {
+    /// Checks the rule's number, naming it under `field`.
+    pub fn validate(&self, field: &str) -> Result<()> {
+        match self {
+            StepRule::Fixed { alpha } => check_positive(&format!("{field}.alpha"), *alpha),
+            StepRule::Normalized { epsilon } => {
+                check_positive(&format!("{field}.epsilon"), *epsilon)
+            }
+        }
+    }
+
+    /// The step for direction `g` given the Fisher estimate `fisher`.
+    pub fn step(&self, g: &DVector<f64>, fisher: &DMatrix<f64>) -> DVector<f64> {
+        match self {
+            StepRule::Fixed { alpha } => g * *alpha,
+            StepRule::Normalized { epsilon } => {
+                let norm2 = (g.transpose() * fisher * g)[0];
+                if norm2 > 0.0 && norm2.is_finite() {
+                    g * (epsilon / norm2.sqrt())
+                } else {
+                    DVector::zeros(g.len())
+                }
+            }
+        }
+    }
+}
+
+/// Configuration of a learner.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearnerConfig {
+    /// Which algorithm. Default eNAC.
+    pub algorithm: Algorithm,
+    /// Step rule. Default normalised, ε = 0.1.
+    pub step: StepRule,
+    /// Natural learners: update the actor only when the angle between the gradient estimate and
+    /// the one `convergence_lag` batches earlier is at most this (deg); `null` updates every
+    /// batch (eNAC only; LSTD-Q always tests). Default null.
+    pub convergence_angle_deg: Option<f64>,
+    /// τ of the angle test (batches). Default 1.
+    pub convergence_lag: usize,
+    /// Forgetting factor β applied to the statistics after an actor update (0 = start afresh).
+    /// Default 0.
+    pub forgetting: f64,
+    /// LSTD-Q's eligibility λ. Default 0.
+    pub lambda: f64,
+}
+
+impl Default for LearnerConfig {
+    fn default() -> Self {
+        Self {
+            algorithm: Algorithm::Enac,
+            step: StepRule::Normalized { epsilon: 0.1 },
+            convergence_angle_deg: None,
+            convergence_lag: 1,
+            forgetting: 0.0,
+            lambda: 0.0,
+        }
+    }
+}
+
+impl LearnerConfig {
+    /// Checks the fields, naming the bad one as `learner.<field>`.
+    pub fn validate(&self) -> Result<()> {
+        self.step.validate("learner.step")?;
+        if let Some(a) = self.convergence_angle_deg {
+            check_range("learner.convergence_angle_deg", a, 0.0, 180.0)?;
+        }
+        if self.convergence_lag == 0 {
+            return Err(Error::invalid("learner.convergence_lag", "must be >= 1"));
+        }
+        check_range("learner.forgetting", self.forgetting, 0.0, 1.0)?;
+        check_range("learner.lambda", self.lambda, 0.0, 1.0)
+    }
+
+    /// The learner this configures.
+    pub fn build(&self) -> Result<Box<dyn Learner>> {
+        self.validate()?;
+        Ok(match self.algorithm {
+            Algorithm::Enac => Box::new(enac::Enac::new(
+                self.step,
+                self.convergence_angle_deg,
+                self.convergence_lag,
+                self.forgetting,
+            )),
+            Algorithm::Lstdq => Box::new(lstdq::LstdQ::new(
+                self.step,
+                self.convergence_angle_deg.unwrap_or(1.0),
+                self.forgetting,
+                self.lambda,
+            )),
+            Algorithm::Gpomdp => Box::new(gpomdp::Gpomdp::new(self.step)),
+            Algorithm::Reinforce => Box::new(reinforce::Reinforce::new(self.step)),
+        })
+    }
+}
+
+/// What a learner reports about an update.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    /// ‖g‖ of the gradient estimate (natural for natural learners).
+    pub gradient_norm: f64,
+    /// ‖Δθ‖ of the step taken (0 when no step).
+    pub step_norm: f64,
+    /// Angle between this estimate and the one τ batches earlier (deg), if known.
+    pub angle_deg: Option<f64>,
+    /// The learner's estimate of the expected return J (eNAC's offset), if it has one.
+    pub value_estimate: Option<f64>,
+    /// Trajectories the estimate rests on.
+    pub trajectories: usize,
+}
+
+/// An update: the step (none while a natural learner's estimate has not converged) and diagnostics.
+#[derive(Clone, Debug)]
+pub struct Update {
+    /// Δθ, if the actor is to move.
+    pub step: Option<DVector<f64>>,
+    /// The gradient estimate the step follows.
+    pub gradient: DVector<f64>,
+    /// Diagnostics.
+    pub diagnostics: Diagnostics,
+}
+
+/// A learner.
+pub trait Learner: Send {
+    /// Its name.
+    fn name(&self) -> &'static str;
+    /// The fewest trajectories per batch it can work with, for dim θ = `dim`.
+    fn min_batch(&self, dim: usize) -> usize;
+    /// Digests a batch; `gamma` is the task's discount.
+    fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update>;
+}
+
+/// Angle between two vectors (deg); 90° when either is zero.
+pub fn angle_deg(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
+    let (na, nb) = (a.norm(), b.norm());
+    if na == 0.0 || nb == 0.0 {
+        return 90.0;
+    }
+    (a.dot(b) / (na * nb)).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// F̂ = mean of ψψᵀ over the batch, with ψ the discounted score sum of each trajectory.
+pub fn fisher_estimate(batch: &[&Trajectory], gamma: f64) -> DMatrix<f64> {
+    let d = batch.first().map_or(0, |t| t.dim);
+    let mut f = DMatrix::zeros(d, d);
+    for t in batch {
+        let psi = t.discounted_score(gamma);
+        f.ger(1.0, &psi, &psi, 1.0);
+    }
+    if !batch.is_empty() {
+        f /= batch.len() as f64;
+    }
+    f
+}
+
+/// Checks that the batch has trajectories of one dimension and at least `min` of them.
+pub fn check_batch(learner: &'static str, batch: &[&Trajectory], min: usize) -> Result<usize> {
+    if batch.len() < min {
+        return Err(Error::Learner {
+            learner,
+            message: format!(
+                "needs at least {min} trajectories per batch, got {}",
+                batch.len()
+            ),
+        });
+    }
+    let d = batch[0].dim;
+    if batch.iter().any(|t| t.dim != d) {
+        return Err(Error::Learner {
+            learner,
+            message: "trajectories of different parameter dimensions in one batch".into(),
+        });
+    }
+    Ok(d)
+}

@@ -1,0 +1,339 @@
+//! Linear-Gaussian policies: parameters θ, exploration, sampling and ∇θ log π.
+//!
+//! The mean action is linear in task features, `μ(x) = Θ φ(x)` with Θ (actions × features)
+//! stored row-major in θ. Exploration is either
+//! - on the actions, every step: `u ~ N(Θ φ(x), σ² I)`, where σ may itself be a learned
+//!   parameter (the last entry of θ) under one of three parameterisations ([`Sigma`]); or
+//! - on the parameters, once per episode: `Θ̃ ~ N(Θ, diag(s²))`, then `u = Θ̃ φ(x)`.
+//!
+//! The policy knows nothing of what θ means to a task.
+
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::rng::{Rng, standard_normal};
+
+/// How the action noise's standard deviation σ is set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Sigma {
+    /// σ is fixed (not a parameter).
+    Fixed {
+        /// Standard deviation, in action units.
+        sigma: f64,
+    },
+    /// σ is the last parameter itself; kept above `floor` by the learner's step.
+    Direct {
+        /// Smallest σ allowed.
+        floor: f64,
+    },
+    /// σ = floor + 1 / (1 + exp η), η the last parameter (the paper's cart-pole).
+    Logistic {
+        /// σ as η → ∞.
+        floor: f64,
+    },
+}
+
+/// Where the exploration noise enters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Exploration {
+    /// Gaussian noise on every action.
+    Action {
+        /// Its standard deviation.
+        sigma: Sigma,
+    },
+    /// Gaussian noise on the mean parameters, drawn once per episode.
+    Parameter {
+        /// Standard deviation per mean parameter; one value applies to all.
+        sigma: Vec<f64>,
+    },
+}
+
+/// A linear-Gaussian policy.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Policy {
+    /// Number of actions.
+    pub action_dim: usize,
+    /// Number of features per action.
+    pub feature_dim: usize,
+    /// θ: Θ row-major (action_dim · feature_dim entries), then σ's parameter if σ is learned.
+    pub theta: Vec<f64>,
+    /// How it explores.
+    pub exploration: Exploration,
+}
+
+/// What a policy draws at the start of an episode.
+#[derive(Clone, Debug)]
+pub struct EpisodeDraw {
+    /// The mean parameters acted with this episode (Θ̃ under parameter noise, else Θ).
+    pub gains: Vec<f64>,
+    /// ∇θ log p(Θ̃) of the draw (zero without parameter noise).
+    pub score: DVector<f64>,
+}
+
+impl Policy {
+    /// A policy with mean gains `gains` (row-major, actions × features) and `exploration`; a
+    /// learned σ starts at `sigma0` (ignored otherwise).
+    pub fn new(
+        action_dim: usize,
+        feature_dim: usize,
+        gains: Vec<f64>,
+        exploration: Exploration,
+        sigma0: f64,
+    ) -> Result<Self> {
+        if gains.len() != action_dim * feature_dim || action_dim == 0 || feature_dim == 0 {
+            return Err(Error::invalid(
+                "policy",
+                format!(
+                    "{} gains for {action_dim} actions × {feature_dim} features",
+                    gains.len()
+                ),
+            ));
+        }
+        let mut theta = gains;
+        match &exploration {
+            Exploration::Action { sigma } => match sigma {
+                Sigma::Fixed { sigma } => positive("exploration.sigma", *sigma)?,
+                Sigma::Direct { floor } => {
+                    positive("exploration.floor", *floor)?;
+                    if !(sigma0.is_finite() && sigma0 > *floor) {
+                        return Err(Error::invalid(
+                            "sigma",
+                            format!(
+                                "initial σ {sigma0} must be finite and above the floor {floor}"
+                            ),
+                        ));
+                    }
+                    theta.push(sigma0);
+                }
+                Sigma::Logistic { floor } => {
+                    positive("exploration.floor", *floor)?;
+                    let excess = sigma0 - floor;
+                    if !(excess > 0.0 && excess < 1.0) {
+                        return Err(Error::invalid(
+                            "sigma",
+                            format!("initial σ {sigma0} must lie in ({floor}, {})", floor + 1.0),
+                        ));
+                    }
+                    // σ − floor = 1/(1+e^η)  ⇒  η = ln(1/excess − 1).
+                    theta.push((1.0 / excess - 1.0).ln());
+                }
+            },
+            Exploration::Parameter { sigma } => {
+                if sigma.len() != 1 && sigma.len() != theta.len() {
+                    return Err(Error::invalid(
+                        "exploration.sigma",
+                        format!("needs 1 or {} values, got {}", theta.len(), sigma.len()),
+                    ));
+                }
+                for s in sigma {
+                    positive("exploration.sigma", *s)?;
+                }
+            }
+        }
+        Ok(Self {
+            action_dim,
+            feature_dim,
+            theta,
+            exploration,
+        })
+    }
+
+    /// Number of parameters, dim θ.
+    pub fn dim(&self) -> usize {
+        self.theta.len()
+    }
+
+    /// Number of mean parameters (entries of Θ).
+    pub fn gain_dim(&self) -> usize {
+        self.action_dim * self.feature_dim
+    }
+
+    /// The mean gains Θ (row-major).
+    pub fn gains(&self) -> &[f64] {
+        &self.theta[..self.gain_dim()]
+    }
+
+    /// Whether actions are noisy every step.
+    pub fn has_action_noise(&self) -> bool {
+        matches!(self.exploration, Exploration::Action { .. })
+    }
+
+    /// The action noise's σ and dσ/d(its parameter); `None` without action noise.
+    pub fn sigma(&self) -> Option<(f64, f64)> {
+        match &self.exploration {
+            Exploration::Action { sigma } => Some(match sigma {
+                Sigma::Fixed { sigma } => (*sigma, 0.0),
+                Sigma::Direct { .. } => (self.theta[self.gain_dim()], 1.0),
+                Sigma::Logistic { floor } => {
+                    let eta = self.theta[self.gain_dim()];
+                    let s = 1.0 / (1.0 + eta.exp());
+                    (floor + s, -s * (1.0 - s))
+                }
+            }),
+            Exploration::Parameter { .. } => None,
+        }
+    }
+
+    /// Whether σ is a learned parameter.
+    pub fn learns_sigma(&self) -> bool {
+        self.dim() > self.gain_dim()
+    }
+
+    /// Parameter-noise standard deviation of mean parameter `i`.
+    fn parameter_sigma(sigma: &[f64], i: usize) -> f64 {
+        if sigma.len() == 1 { sigma[0] } else { sigma[i] }
+    }
+
+    /// Draws what the episode acts with.
+    pub fn begin_episode(&self, rng: &mut Rng) -> EpisodeDraw {
+        let mut score = DVector::zeros(self.dim());
+        let gains = match &self.exploration {
+            Exploration::Parameter { sigma } => self
+                .gains()
+                .iter()
+                .enumerate()
+                .map(|(i, g)| {
+                    let s = Self::parameter_sigma(sigma, i);
+                    let e = s * standard_normal(rng);
+                    score[i] = e / (s * s);
+                    g + e
+                })
+                .collect(),
+            Exploration::Action { .. } => self.gains().to_vec(),
+        };
+        EpisodeDraw { gains, score }
+    }
+
+    /// The mean action Θφ (with the episode's gains) into `action`.
+    pub fn mean_action(gains: &[f64], features: &[f64], action: &mut [f64]) {
+        let k = features.len();
+        for (a, row) in action.iter_mut().zip(gains.chunks_exact(k)) {
+            *a = row.iter().zip(features).map(|(g, f)| g * f).sum();
+        }
+    }
+
+    /// Samples an action for `features` into `action` and, under action noise, writes
+    /// ∇θ log π(u|x) into `score` (length dim θ; left untouched otherwise).
+    pub fn act(
+        &self,
+        draw: &EpisodeDraw,
+        features: &[f64],
+        rng: &mut Rng,
+        action: &mut [f64],
+        score: &mut [f64],
+    ) {
+        Self::mean_action(&draw.gains, features, action);
+        let Some((sigma, dsigma)) = self.sigma() else {
+            return;
+        };
+        let k = self.feature_dim;
+        let mut sq = 0.0;
+        for (j, a) in action.iter_mut().enumerate() {
+            let e = sigma * standard_normal(rng);
+            *a += e;
+            sq += e * e;
+            for (i, f) in features.iter().enumerate() {
+                score[j * k + i] = e * f / (sigma * sigma);
+            }
+        }
+        if self.learns_sigma() {
+            let m = self.action_dim as f64;
+            // d/dσ log N(u; μ, σ²I) = Σ e²/σ³ − m/σ.
+            score[self.gain_dim()] = (sq / sigma.powi(3) - m / sigma) * dsigma;
+        }
+    }
+
+    /// Applies a step Δθ, keeping a directly parameterised σ above its floor.
+    pub fn apply(&mut self, delta: &DVector<f64>) -> Result<()> {
+        if delta.len() != self.dim() || !delta.iter().all(|d| d.is_finite()) {
+            return Err(Error::Divergence(format!(
+                "parameter step of length {} with non-finite entries or wrong size (dim θ = {})",
+                delta.len(),
+                self.dim()
+            )));
+        }
+        for (t, d) in self.theta.iter_mut().zip(delta.iter()) {
+            *t += d;
+        }
+        if let Exploration::Action {
+            sigma: Sigma::Direct { floor },
+        } = &self.exploration
+        {
+            let i = self.gain_dim();
+            self.theta[i] = self.theta[i].max(*floor);
+        }
+        Ok(())
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<()> {
+    crate::error::check_positive(field, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::{Purpose, stream};
+
+    /// The score's expectation is zero and it matches a finite difference of log π.
+    #[test]
+    fn action_score_is_the_gradient_of_log_density() {
+        let policy = Policy::new(
+            2,
+            2,
+            vec![0.5, -1.0, 2.0, 0.1],
+            Exploration::Action {
+                sigma: Sigma::Logistic { floor: 0.1 },
+            },
+            0.4,
+        )
+        .unwrap();
+        let features = [0.7, -0.3];
+        let mut rng = stream(3, Purpose::Fixture, &[]);
+        let draw = policy.begin_episode(&mut rng);
+        let mut u = [0.0; 2];
+        let mut score = [0.0; 5];
+        policy.act(&draw, &features, &mut rng, &mut u, &mut score);
+        let log_density = |p: &Policy| {
+            let (s, _) = p.sigma().unwrap();
+            let mut mu = [0.0; 2];
+            Policy::mean_action(p.gains(), &features, &mut mu);
+            (0..2)
+                .map(|j| -0.5 * ((u[j] - mu[j]) / s).powi(2) - s.ln())
+                .sum::<f64>()
+        };
+        for i in 0..5 {
+            let h = 1e-6;
+            let (mut plus, mut minus) = (policy.clone(), policy.clone());
+            plus.theta[i] += h;
+            minus.theta[i] -= h;
+            let fd = (log_density(&plus) - log_density(&minus)) / (2.0 * h);
+            assert!((fd - score[i]).abs() < 1e-6, "θ{i}: {fd} vs {}", score[i]);
+        }
+    }
+
+    #[test]
+    fn parameter_score_is_the_gradient_of_the_draw_density() {
+        let policy = Policy::new(
+            1,
+            3,
+            vec![1.0, 2.0, 3.0],
+            Exploration::Parameter {
+                sigma: vec![0.1, 0.2, 0.5],
+            },
+            0.0,
+        )
+        .unwrap();
+        let mut rng = stream(4, Purpose::Fixture, &[]);
+        let draw = policy.begin_episode(&mut rng);
+        for i in 0..3 {
+            let s = [0.1, 0.2, 0.5][i];
+            let expected = (draw.gains[i] - policy.theta[i]) / (s * s);
+            assert!((draw.score[i] - expected).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,185 @@
+//! Running one episode of a task under a policy into a typed record.
+
+use nalgebra::DVector;
+
+use crate::error::{Error, Result};
+use crate::policy::Policy;
+use crate::rng::Rng;
+use crate::tasks::Task;
+
+/// One episode: what the policy saw and did, what it earned, and its scores ∇θ log π.
+#[derive(Clone, Debug)]
+pub struct Trajectory {
+    /// dim θ.
+    pub dim: usize,
+    /// Policy features φ(x_t), one row of `feature_dim` per step.
+    pub features: Vec<f64>,
+    /// Actions u_t, one row of `action_dim` per step.
+    pub actions: Vec<f64>,
+    /// Rewards r_t.
+    pub rewards: Vec<f64>,
+    /// ∇θ log π(u_t|x_t), one row of `dim` per step; empty without action noise.
+    pub step_scores: Vec<f64>,
+    /// ∇θ log p of the episode's parameter draw (zero without parameter noise).
+    pub episode_score: DVector<f64>,
+    /// Critic features of x_0 … x_T, one row of `critic_dim` per state; empty when the task has none.
+    pub critic_features: Vec<f64>,
+    /// Critic features per state.
+    pub critic_dim: usize,
+    /// Whether the episode ended by termination rather than its time limit.
+    pub terminated: bool,
+}
+
+impl Trajectory {
+    /// Number of steps.
+    pub fn len(&self) -> usize {
+        self.rewards.len()
+    }
+
+    /// Whether no step was taken.
+    pub fn is_empty(&self) -> bool {
+        self.rewards.is_empty()
+    }
+
+    /// The score of step `t` (empty slice without action noise).
+    pub fn step_score(&self, t: usize) -> &[f64] {
+        if self.step_scores.is_empty() {
+            &[]
+        } else {
+            &self.step_scores[t * self.dim..(t + 1) * self.dim]
+        }
+    }
+
+    /// Σₜ γᵗ rₜ.
+    pub fn discounted_return(&self, gamma: f64) -> f64 {
+        let mut g = 1.0;
+        let mut sum = 0.0;
+        for r in &self.rewards {
+            sum += g * r;
+            g *= gamma;
+        }
+        sum
+    }
+
+    /// The episode's score plus Σₜ γᵗ ∇θ log π(uₜ|xₜ) (eNAC's regressor).
+    pub fn discounted_score(&self, gamma: f64) -> DVector<f64> {
+        let mut sum = self.episode_score.clone();
+        if !self.step_scores.is_empty() {
+            let mut g = 1.0;
+            for row in self.step_scores.chunks_exact(self.dim) {
+                for (s, v) in sum.iter_mut().zip(row) {
+                    *s += g * v;
+                }
+                g *= gamma;
+            }
+        }
+        sum
+    }
+
+    /// Critic features of state `t` (0 ≤ t ≤ len).
+    pub fn critic(&self, t: usize) -> &[f64] {
+        &self.critic_features[t * self.critic_dim..(t + 1) * self.critic_dim]
+    }
+}
+
+/// A finished episode: its trajectory and the task's outcome.
+#[derive(Clone, Debug)]
+pub struct Rollout<O> {
+    /// The numbers learners use.
+    pub trajectory: Trajectory,
+    /// What the task reports.
+    pub outcome: O,
+}
+
+/// Runs one episode of `task` under `policy`, drawing all noise from `rng`. With `noise` false
+/// the policy acts with its mean (no exploration, zero scores).
+pub fn run_episode<T: Task>(
+    task: &T,
+    policy: &Policy,
+    rng: &mut Rng,
+    noise: bool,
+) -> Result<Rollout<T::Outcome>> {
+    if policy.feature_dim != task.feature_dim() || policy.action_dim != task.action_dim() {
+        return Err(Error::invalid(
+            "policy",
+            format!(
+                "has {} actions × {} features, task {} needs {} × {}",
+                policy.action_dim,
+                policy.feature_dim,
+                task.name(),
+                task.action_dim(),
+                task.feature_dim()
+            ),
+        ));
+    }
+    let (k, m, d, c) = (
+        task.feature_dim(),
+        task.action_dim(),
+        policy.dim(),
+        task.critic_dim(),
+    );
+    let horizon = task.horizon();
+    let mut state = task.reset(rng)?;
+    let draw = if noise {
+        policy.begin_episode(rng)
+    } else {
+        crate::policy::EpisodeDraw {
+            gains: policy.gains().to_vec(),
+            score: DVector::zeros(d),
+        }
+    };
+    let action_noise = noise && policy.has_action_noise();
+    let mut tr = Trajectory {
+        dim: d,
+        features: Vec::with_capacity(horizon * k),
+        actions: Vec::with_capacity(horizon * m),
+        rewards: Vec::with_capacity(horizon),
+        step_scores: Vec::with_capacity(if action_noise { horizon * d } else { 0 }),
+        episode_score: draw.score.clone(),
+        critic_features: Vec::with_capacity((horizon + 1) * c),
+        critic_dim: c,
+        terminated: false,
+    };
+    let mut phi = vec![0.0; k];
+    let mut u = vec![0.0; m];
+    let mut score = vec![0.0; d];
+    let mut critic = vec![0.0; c];
+    for _ in 0..horizon {
+        task.features(&state, &mut phi);
+        if c > 0 {
+            task.critic_features(&state, &mut critic);
+            tr.critic_features.extend_from_slice(&critic);
+        }
+        if action_noise {
+            policy.act(&draw, &phi, rng, &mut u, &mut score);
+            tr.step_scores.extend_from_slice(&score);
+        } else {
+            Policy::mean_action(&draw.gains, &phi, &mut u);
+        }
+        let step = task.step(&mut state, &u, rng)?;
+        if !step.reward.is_finite() {
+            return Err(Error::Divergence(format!(
+                "task {} gave reward {} at step {}",
+                task.name(),
+                step.reward,
+                tr.rewards.len()
+            )));
+        }
+        tr.features.extend_from_slice(&phi);
+        tr.actions.extend_from_slice(&u);
+        tr.rewards.push(step.reward);
+        if step.terminal {
+            tr.terminated = true;
+            break;
+        }
+    }
+    if c > 0 {
+        task.critic_features(&state, &mut critic);
+        tr.critic_features.extend_from_slice(&critic);
+    }
+    let outcome = task.finish(state)?;
+    Ok(Rollout {
+        trajectory: tr,
+        outcome,
+    })
+}

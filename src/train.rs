@@ -1,0 +1,297 @@
+//! The one learning loop: every task, every learner.
+//!
+//! Per update u: evaluate the current mean policy (no exploration; the same evaluation streams
+//! every update, so that the curve compares policies on equal terms), run a batch of exploring
+//! rollouts in parallel, hand their trajectories to the learner, apply its step, tell the
+//! observers. Rollout i of update u draws from `stream(seed, Rollout, [u, i])`, evaluation k from
+//! `stream(seed, Evaluation, [k])`; results are collected in index order, so they are
+//! bit-identical for any number of threads. "Episodes" counts exploring rollouts only.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::learn::{Diagnostics, Learner};
+use crate::policy::Policy;
+use crate::rng::{Purpose, stream};
+use crate::rollout::{Rollout, Trajectory, run_episode};
+use crate::tasks::Task;
+
+/// How long and how wide a learning run is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// Policy updates. Default 50.
+    pub updates: usize,
+    /// Exploring rollouts per update. Default 20.
+    pub rollouts: usize,
+    /// Master seed. Default 1.
+    pub seed: u64,
+    /// Mean-policy rollouts per evaluation (0: none). Default 1.
+    pub evaluation_rollouts: usize,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            updates: 50,
+            rollouts: 20,
+            seed: 1,
+            evaluation_rollouts: 1,
+        }
+    }
+}
+
+impl TrainConfig {
+    /// Checks the fields against the learner's needs for dim θ = `dim`.
+    pub fn validate(&self, learner: &dyn Learner, dim: usize) -> Result<()> {
+        if self.updates == 0 {
+            return Err(Error::invalid("updates", "must be at least 1"));
+        }
+        if self.rollouts == 0 {
+            return Err(Error::invalid("rollouts", "must be at least 1"));
+        }
+        let min = learner.min_batch(dim);
+        if self.rollouts < min {
+            return Err(Error::invalid(
+                "rollouts",
+                format!(
+                    "{} needs at least {min} rollouts per update for dim θ = {dim}, got {}",
+                    learner.name(),
+                    self.rollouts
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One point of the learning curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    /// Updates applied before this point (0: the initial policy).
+    pub update: usize,
+    /// Exploring episodes so far.
+    pub episodes: usize,
+    /// Simulated steps so far (exploring and evaluation rollouts).
+    pub steps: usize,
+    /// Mean discounted return of the mean policy's evaluation rollouts (NaN without evaluation).
+    #[serde(rename = "return")]
+    pub evaluation_return: f64,
+    /// Mean discounted return of the update's exploring batch (NaN for the final point).
+    pub batch_return: f64,
+    /// The learner's diagnostics of the update that follows this point (default for the final point).
+    pub diagnostics: Diagnostics,
+    /// Whether the actor moved at this update.
+    pub applied: bool,
+}
+
+/// What observers see after each update.
+pub struct UpdateContext<'a, T: Task> {
+    /// The task.
+    pub task: &'a T,
+    /// Index of the update just applied (0-based), or `updates` for the final evaluation.
+    pub update: usize,
+    /// The curve point recorded for the policy before this update.
+    pub point: &'a CurvePoint,
+    /// The policy evaluated at that point (before the update).
+    pub evaluated: &'a Policy,
+    /// Its evaluation rollouts.
+    pub evaluation: &'a [Rollout<T::Outcome>],
+    /// The exploring batch (empty for the final point).
+    pub batch: &'a [Rollout<T::Outcome>],
+    /// The policy after the update.
+    pub policy: &'a Policy,
+}
+
+/// An observer of the learning loop (no-op defaults).
+pub trait Observer<T: Task> {
+    /// Called after every update, and once more for the final policy.
+    fn on_update(&mut self, _context: &UpdateContext<'_, T>) -> Result<()> {
+        Ok(())
+    }
+    /// Whether the run should stop after the current update.
+    fn stop_requested(&self) -> bool {
+        false
+    }
+}
+
+/// The state of a run that can be continued: the policy, the learner and the counters.
+pub struct Run {
+    /// The current policy.
+    pub policy: Policy,
+    /// The learner.
+    pub learner: Box<dyn Learner>,
+    /// Updates applied so far.
+    pub update: usize,
+    /// Exploring episodes so far.
+    pub episodes: usize,
+    /// Simulated steps so far.
+    pub steps: usize,
+    /// The curve so far.
+    pub curve: Vec<CurvePoint>,
+}
+
+/// Mean discounted return of rollouts (NaN for none).
+pub fn mean_return<O>(rollouts: &[Rollout<O>], gamma: f64) -> f64 {
+    if rollouts.is_empty() {
+        return f64::NAN;
+    }
+    rollouts
+        .iter()
+        .map(|r| r.trajectory.discounted_return(gamma))
+        .sum::<f64>()
+        / rollouts.len() as f64
+}
+
+/// Runs `count` rollouts of `task` under `policy` in parallel on `pool`, rollout i from the
+/// stream `(seed, purpose, [prefix.., i])`.
+pub fn rollouts<T: Task>(
+    task: &T,
+    policy: &Policy,
+    pool: &rayon::ThreadPool,
+    seed: u64,
+    purpose: Purpose,
+    prefix: &[u64],
+    count: usize,
+    noise: bool,
+) -> Result<Vec<Rollout<T::Outcome>>> {
+    pool.install(|| {
+        (0..count)
+            .into_par_iter()
+            .map(|i| {
+                let mut indices = prefix.to_vec();
+                indices.push(i as u64);
+                let mut rng = stream(seed, purpose, &indices);
+                run_episode(task, policy, &mut rng, noise)
+            })
+            .collect()
+    })
+}
+
+impl Run {
+    /// A fresh run.
+    pub fn new(policy: Policy, learner: Box<dyn Learner>) -> Self {
+        Self {
+            policy,
+            learner,
+            update: 0,
+            episodes: 0,
+            steps: 0,
+            curve: Vec::new(),
+        }
+    }
+
+    fn evaluate<T: Task>(
+        &mut self,
+        task: &T,
+        config: &TrainConfig,
+        pool: &rayon::ThreadPool,
+    ) -> Result<Vec<Rollout<T::Outcome>>> {
+        let evaluation = rollouts(
+            task,
+            &self.policy,
+            pool,
+            config.seed,
+            Purpose::Evaluation,
+            &[],
+            config.evaluation_rollouts,
+            false,
+        )?;
+        self.steps += evaluation.iter().map(|r| r.trajectory.len()).sum::<usize>();
+        Ok(evaluation)
+    }
+
+    /// Runs updates until `config.updates` are done or an observer asks to stop; then evaluates
+    /// the final policy (when all updates are done). Returns whether the run is complete.
+    pub fn train<T: Task>(
+        &mut self,
+        task: &T,
+        config: &TrainConfig,
+        pool: &rayon::ThreadPool,
+        observers: &mut [&mut dyn Observer<T>],
+    ) -> Result<bool> {
+        config.validate(self.learner.as_ref(), self.policy.dim())?;
+        let gamma = task.discount();
+        while self.update < config.updates {
+            let evaluation = self.evaluate(task, config, pool)?;
+            let batch = rollouts(
+                task,
+                &self.policy,
+                pool,
+                config.seed,
+                Purpose::Rollout,
+                &[self.update as u64],
+                config.rollouts,
+                true,
+            )?;
+            self.episodes += batch.len();
+            self.steps += batch.iter().map(|r| r.trajectory.len()).sum::<usize>();
+            let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
+            let update = self.learner.update(&trajectories, gamma)?;
+            let evaluated = self.policy.clone();
+            if let Some(step) = &update.step {
+                self.policy.apply(step)?;
+            }
+            let point = CurvePoint {
+                update: self.update,
+                episodes: self.episodes - batch.len(),
+                steps: self.steps,
+                evaluation_return: mean_return(&evaluation, gamma),
+                batch_return: mean_return(&batch, gamma),
+                diagnostics: update.diagnostics,
+                applied: update.step.is_some(),
+            };
+            self.curve.push(point);
+            self.update += 1;
+            let context = UpdateContext {
+                task,
+                update: self.update - 1,
+                point: self.curve.last().unwrap_or_else(|| unreachable!()),
+                evaluated: &evaluated,
+                evaluation: &evaluation,
+                batch: &batch,
+                policy: &self.policy,
+            };
+            for o in observers.iter_mut() {
+                o.on_update(&context)?;
+            }
+            if observers.iter().any(|o| o.stop_requested()) && self.update < config.updates {
+                return Ok(false);
+            }
+        }
+        if self.curve.last().is_none_or(|p| p.update < self.update) {
+            let evaluation = self.evaluate(task, config, pool)?;
+            self.curve.push(CurvePoint {
+                update: self.update,
+                episodes: self.episodes,
+                steps: self.steps,
+                evaluation_return: mean_return(&evaluation, gamma),
+                batch_return: f64::NAN,
+                diagnostics: Diagnostics::default(),
+                applied: false,
+            });
+            let context = UpdateContext {
+                task,
+                update: self.update,
+                point: self.curve.last().unwrap_or_else(|| unreachable!()),
+                evaluated: &self.policy,
+                evaluation: &evaluation,
+                batch: &[],
+                policy: &self.policy,
+            };
+            for o in observers.iter_mut() {
+                o.on_update(&context)?;
+            }
+        }
+        Ok(true)
+    }
+}
+
+/// A thread pool of `threads` workers (0: one per core).
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::invalid("threads", e.to_string()))
+}
