@@ -1,36 +1,23 @@
-use nac_sim::swing::*;
+use nac_sim::learn::*;
+use nac_sim::policy::*;
+use nac_sim::tasks::motor_toy::*;
+use nac_sim::train::*;
 fn main() {
-    for (spe, dt) in [
-        (20.0, 0.03),
-        (20.0, 0.01),
-        (40.0, 0.01),
-        (40.0, 0.02),
-        (80.0, 0.01),
-    ] {
-        for rate in [1000.0, 250.0] {
-            let mut config = SwingConfig::default();
-            config.control.rate_hz = rate;
-            config.control.stiffness_per_effort = spe;
-            config.control.damping_time = dt;
-            let setup = SwingSetup::load(config).unwrap();
-            let r = run_swing(&setup, &setup.dmp.weights, true).unwrap();
-            let tr = r.trace.unwrap();
-            let mut s = String::new();
-            for j in 0..7 {
-                let e: Vec<f64> =
-                    tr.q.iter()
-                        .zip(&tr.q_des)
-                        .filter(|(_, d)| d[j].is_finite())
-                        .map(|(q, d)| (q[j] - d[j]).abs())
-                        .collect();
-                let max = e.iter().copied().fold(0.0, f64::max);
-                let rms = (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt();
-                s += &format!(" {:.3}/{:.3}", max, rms);
-            }
-            println!(
-                "spe {spe} dt {dt} rate {rate}: {s}  dist {:.2} exit {:.2}",
-                r.outcome.flight_distance_m, r.outcome.exit_speed_mps
-            );
-        }
-    }
+    let pool = thread_pool(2).unwrap();
+    let task = MotorToy::new(MotorToyConfig::default()).unwrap();
+    let (_w, jstar) = task.optimum();
+    let j0 = task.cost(&vec![0.0; 10]);
+    let thr = jstar + 0.05 * (j0 - jstar);
+    for sigma in [1.0, 5.0] {
+    for alpha in [1.0, 10.0, 100.0, 1e3, 1e4, 1e5] {
+        let policy = Policy::new(1, 10, vec![0.0; 10], Exploration::Action { sigma: Sigma::Fixed { sigma } }, 0.0).unwrap();
+        let lc = LearnerConfig { algorithm: Algorithm::Gpomdp, step: StepRule::Fixed { alpha }, ..Default::default() };
+        let mut run = Run::new(policy, lc.build().unwrap());
+        let cfg = TrainConfig { updates: 3000, rollouts: 10, seed: 1, evaluation_rollouts: 1 };
+        let t = std::time::Instant::now();
+        if let Err(e) = run.train(&task, &cfg, &pool, &mut []) { println!("alpha {alpha} err {e}"); continue; }
+        let hit = run.curve.iter().find(|p| -p.evaluation_return <= thr).map(|p| p.episodes);
+        let c: Vec<f64> = run.curve.iter().step_by(500).map(|p| (-p.evaluation_return).round()).collect();
+        println!("gpomdp sigma {sigma} alpha {alpha}: hit {hit:?} curve {c:?} wall {:?}", t.elapsed());
+    }}
 }

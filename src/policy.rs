@@ -14,6 +14,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::rng::{Rng, standard_normal};
 
+/// Bound on the logistic σ's parameter η (see [`Policy::apply`]).
+pub const ETA_LIMIT: f64 = 15.0;
+
 /// How the action noise's standard deviation σ is set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -259,12 +262,17 @@ impl Policy {
         for (t, d) in self.theta.iter_mut().zip(delta.iter()) {
             *t += d;
         }
-        if let Exploration::Action {
-            sigma: Sigma::Direct { floor },
-        } = &self.exploration
-        {
-            let i = self.gain_dim();
-            self.theta[i] = self.theta[i].max(*floor);
+        let i = self.gain_dim();
+        match &self.exploration {
+            Exploration::Action {
+                sigma: Sigma::Direct { floor },
+            } => self.theta[i] = self.theta[i].max(*floor),
+            // Beyond |η| = 15 the logistic is flat to 3e-7: η's score vanishes and the
+            // regressions lose rank, so η stays within ±15.
+            Exploration::Action {
+                sigma: Sigma::Logistic { .. },
+            } => self.theta[i] = self.theta[i].clamp(-ETA_LIMIT, ETA_LIMIT),
+            _ => {}
         }
         Ok(())
     }

@@ -73,7 +73,7 @@ pub struct CurvePoint {
     pub update: usize,
     /// Exploring episodes so far.
     pub episodes: usize,
-    /// Simulated steps so far (exploring and evaluation rollouts).
+    /// Simulated steps of exploring rollouts so far (the experience learned from).
     pub steps: usize,
     /// Mean discounted return of the mean policy's evaluation rollouts (NaN without evaluation).
     #[serde(rename = "return")]
@@ -84,6 +84,20 @@ pub struct CurvePoint {
     pub diagnostics: Diagnostics,
     /// Whether the actor moved at this update.
     pub applied: bool,
+    /// θ of the evaluated policy, kept for policies of at most 20 parameters.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub parameters: Vec<f64>,
+}
+
+/// Largest dim θ whose parameters are kept in the curve.
+const CURVE_PARAMETERS: usize = 20;
+
+fn kept(policy: &Policy) -> Vec<f64> {
+    if policy.dim() <= CURVE_PARAMETERS {
+        policy.theta.clone()
+    } else {
+        Vec::new()
+    }
 }
 
 /// What observers see after each update.
@@ -126,7 +140,7 @@ pub struct Run {
     pub update: usize,
     /// Exploring episodes so far.
     pub episodes: usize,
-    /// Simulated steps so far.
+    /// Simulated steps of exploring rollouts so far.
     pub steps: usize,
     /// The curve so far.
     pub curve: Vec<CurvePoint>,
@@ -198,7 +212,6 @@ impl Run {
             config.evaluation_rollouts,
             false,
         )?;
-        self.steps += evaluation.iter().map(|r| r.trajectory.len()).sum::<usize>();
         Ok(evaluation)
     }
 
@@ -236,11 +249,12 @@ impl Run {
             let point = CurvePoint {
                 update: self.update,
                 episodes: self.episodes - batch.len(),
-                steps: self.steps,
+                steps: self.steps - batch.iter().map(|r| r.trajectory.len()).sum::<usize>(),
                 evaluation_return: mean_return(&evaluation, gamma),
                 batch_return: mean_return(&batch, gamma),
                 diagnostics: update.diagnostics,
                 applied: update.step.is_some(),
+                parameters: kept(&evaluated),
             };
             self.curve.push(point);
             self.update += 1;
@@ -270,6 +284,7 @@ impl Run {
                 batch_return: f64::NAN,
                 diagnostics: Diagnostics::default(),
                 applied: false,
+                parameters: kept(&self.policy),
             });
             let context = UpdateContext {
                 task,

@@ -136,6 +136,54 @@ impl ScalarLqr {
     }
 }
 
+/// One point of the gradient fields of Fig. 1.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FieldPoint {
+    /// Gain k.
+    pub k: f64,
+    /// Exploration σ.
+    pub sigma: f64,
+    /// Expected return J.
+    pub j: f64,
+    /// Vanilla gradient ∇J = (∂J/∂k, ∂J/∂σ).
+    pub vanilla: [f64; 2],
+    /// Natural gradient F⁻¹∇J.
+    pub natural: [f64; 2],
+}
+
+impl ScalarLqr {
+    /// The vanilla and natural gradient fields on an `nk` × `ns` grid over k ∈ `k_range`,
+    /// σ ∈ `sigma_range`; points where the return diverges are left out.
+    pub fn gradient_field(
+        &self,
+        k_range: [f64; 2],
+        sigma_range: [f64; 2],
+        nk: usize,
+        ns: usize,
+    ) -> Vec<FieldPoint> {
+        let at = |r: [f64; 2], i: usize, n: usize| {
+            if n <= 1 { r[0] } else { r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64 }
+        };
+        let mut out = Vec::with_capacity(nk * ns);
+        for i in 0..nk {
+            for j in 0..ns {
+                let (k, sigma) = (at(k_range, i, nk), at(sigma_range, j, ns));
+                if let Ok(a) = self.analyse(k, sigma) {
+                    let n = a.natural_gradient();
+                    out.push(FieldPoint {
+                        k,
+                        sigma,
+                        j: a.j,
+                        vanilla: [a.gradient[0], a.gradient[1]],
+                        natural: [n[0], n[1]],
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
 /// The optimal gain K (u = K x) and value matrix P (V = −xᵀPx) of the discounted LQR
 /// `x' = A x + B u`, cost `xᵀQx + uᵀRu`, by iterating the discrete Riccati equation.
 pub fn discrete_riccati(

@@ -6,10 +6,12 @@
 //! timeline; all swings of a recording share it, so an early and a late swing can be compared
 //! side by side.
 
+mod learning;
 mod recorder;
 mod summary;
 mod swing_log;
 
+pub use learning::CurveLogger;
 pub use recorder::{DEFAULT_VIEWER, Recorder, RecordingTarget};
 pub use summary::write_json_atomically;
 pub use swing_log::{log_field, log_swing};
