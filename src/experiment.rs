@@ -120,7 +120,10 @@ impl LqrExperiment {
     /// The task and the initial policy.
     pub fn build(&self) -> Result<(Lqr, Policy)> {
         if self.lqr.states != 1 || self.lqr.actions != 1 {
-            return Err(Error::invalid("lqr.states", "the lqr experiment is scalar (states = actions = 1)"));
+            return Err(Error::invalid(
+                "lqr.states",
+                "the lqr experiment is scalar (states = actions = 1)",
+            ));
         }
         check_range("initial_gain", self.initial_gain, -100.0, 100.0)?;
         let task = Lqr::new(self.lqr.clone())?;
@@ -139,7 +142,11 @@ impl LqrExperiment {
     }
 
     /// Runs it.
-    pub fn run(&self, pool: &rayon::ThreadPool, observers: &mut [&mut dyn Observer<Lqr>]) -> Result<ExperimentResult> {
+    pub fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        observers: &mut [&mut dyn Observer<Lqr>],
+    ) -> Result<ExperimentResult> {
         let (task, policy) = self.build()?;
         let initial = policy.theta.clone();
         let mut run = Run::new(policy, self.learner.build()?);
@@ -155,7 +162,15 @@ impl LqrExperiment {
         .map(|(k, _)| k[(0, 0)])
         .ok();
         let extra = serde_json::json!({ "infinite_horizon_optimal_gain": riccati });
-        Ok(finish(&run, "lqr", self.learner.algorithm, &self.train, 1.0, initial, extra))
+        Ok(finish(
+            &run,
+            "lqr",
+            self.learner.algorithm,
+            &self.train,
+            1.0,
+            initial,
+            extra,
+        ))
     }
 }
 
@@ -255,7 +270,11 @@ impl CartPoleExperiment {
 
     /// Runs it; the result's extras hold K*, the final gain error and the simulated time (s) at
     /// which the gain first came within [`Self::tolerance`] (null if never).
-    pub fn run(&self, pool: &rayon::ThreadPool, observers: &mut [&mut dyn Observer<CartPole>]) -> Result<ExperimentResult> {
+    pub fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        observers: &mut [&mut dyn Observer<CartPole>],
+    ) -> Result<ExperimentResult> {
         let (task, policy, optimum) = self.build()?;
         let initial = policy.theta.clone();
         let mut tracker = ConvergenceTracker {
@@ -279,7 +298,15 @@ impl CartPoleExperiment {
             "converged_at_simulated_s": tracker.converged_at_s,
             "final_sigma": run.policy.sigma().map(|s| s.0),
         });
-        Ok(finish(&run, "cartpole", self.learner.algorithm, &self.train, tracker.dt, initial, extra))
+        Ok(finish(
+            &run,
+            "cartpole",
+            self.learner.algorithm,
+            &self.train,
+            tracker.dt,
+            initial,
+            extra,
+        ))
     }
 }
 
@@ -370,7 +397,11 @@ impl ToyExperiment {
 
     /// Runs it; extras hold J₀, J*, the threshold and the episodes at which the mean policy's
     /// cost first fell to it (null if never).
-    pub fn run(&self, pool: &rayon::ThreadPool, observers: &mut [&mut dyn Observer<MotorToy>]) -> Result<ExperimentResult> {
+    pub fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        observers: &mut [&mut dyn Observer<MotorToy>],
+    ) -> Result<ExperimentResult> {
         let (task, policy) = self.build()?;
         let initial = policy.theta.clone();
         let j0 = task.cost(&initial);
@@ -390,6 +421,14 @@ impl ToyExperiment {
             "episodes_to_threshold": reached,
             "final_cost": run.curve.last().map(|p| -p.evaluation_return),
         });
-        Ok(finish(&run, "toy", self.learner.algorithm, &self.train, self.toy.dt, initial, extra))
+        Ok(finish(
+            &run,
+            "toy",
+            self.learner.algorithm,
+            &self.train,
+            self.toy.dt,
+            initial,
+            extra,
+        ))
     }
 }

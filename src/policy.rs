@@ -314,13 +314,13 @@ mod tests {
                 .map(|j| -0.5 * ((u[j] - mu[j]) / s).powi(2) - s.ln())
                 .sum::<f64>()
         };
-        for i in 0..5 {
+        for (i, s) in score.iter().enumerate() {
             let h = 1e-6;
             let (mut plus, mut minus) = (policy.clone(), policy.clone());
             plus.theta[i] += h;
             minus.theta[i] -= h;
             let fd = (log_density(&plus) - log_density(&minus)) / (2.0 * h);
-            assert!((fd - score[i]).abs() < 1e-6, "θ{i}: {fd} vs {}", score[i]);
+            assert!((fd - s).abs() < 1e-6, "θ{i}: {fd} vs {s}");
         }
     }
 

@@ -158,15 +158,24 @@ pub fn mean_return<O>(rollouts: &[Rollout<O>], gamma: f64) -> f64 {
         / rollouts.len() as f64
 }
 
-/// Runs `count` rollouts of `task` under `policy` in parallel on `pool`, rollout i from the
-/// stream `(seed, purpose, [prefix.., i])`.
+/// Names a family of random streams: `(seed, purpose, [prefix.., i])` for rollout i.
+#[derive(Clone, Copy, Debug)]
+pub struct Streams<'a> {
+    /// Master seed.
+    pub seed: u64,
+    /// What the streams are for.
+    pub purpose: Purpose,
+    /// Indices before the rollout's own (e.g. the update).
+    pub prefix: &'a [u64],
+}
+
+/// Runs `count` rollouts of `task` under `policy` in parallel on `pool`, rollout i drawing from
+/// its stream in `streams`; `noise` false acts with the mean policy.
 pub fn rollouts<T: Task>(
     task: &T,
     policy: &Policy,
     pool: &rayon::ThreadPool,
-    seed: u64,
-    purpose: Purpose,
-    prefix: &[u64],
+    streams: Streams<'_>,
     count: usize,
     noise: bool,
 ) -> Result<Vec<Rollout<T::Outcome>>> {
@@ -174,9 +183,9 @@ pub fn rollouts<T: Task>(
         (0..count)
             .into_par_iter()
             .map(|i| {
-                let mut indices = prefix.to_vec();
+                let mut indices = streams.prefix.to_vec();
                 indices.push(i as u64);
-                let mut rng = stream(seed, purpose, &indices);
+                let mut rng = stream(streams.seed, streams.purpose, &indices);
                 run_episode(task, policy, &mut rng, noise)
             })
             .collect()
@@ -206,9 +215,11 @@ impl Run {
             task,
             &self.policy,
             pool,
-            config.seed,
-            Purpose::Evaluation,
-            &[],
+            Streams {
+                seed: config.seed,
+                purpose: Purpose::Evaluation,
+                prefix: &[],
+            },
             config.evaluation_rollouts,
             false,
         )?;
@@ -232,9 +243,11 @@ impl Run {
                 task,
                 &self.policy,
                 pool,
-                config.seed,
-                Purpose::Rollout,
-                &[self.update as u64],
+                Streams {
+                    seed: config.seed,
+                    purpose: Purpose::Rollout,
+                    prefix: &[self.update as u64],
+                },
                 config.rollouts,
                 true,
             )?;

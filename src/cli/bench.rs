@@ -32,14 +32,26 @@ pub fn run(args: BenchArgs) -> Result<()> {
         BenchTarget::Swing => {
             let setup = SwingSetup::load(SwingConfig::default())?;
             let b = nac_sim::bench::swing(&setup, args.repeats)?;
-            println!("swing benchmark, medians of {} repetitions, one thread", b.repeats);
-            println!("  physics steps per second (full scene)  {:.0}", b.steps_per_second);
+            println!(
+                "swing benchmark, medians of {} repetitions, one thread",
+                b.repeats
+            );
+            println!(
+                "  physics steps per second (full scene)  {:.0}",
+                b.steps_per_second
+            );
             println!(
                 "  one swing rollout incl. flight         {:.2} ms ({} physics steps)",
                 b.rollout_ms, b.rollout_physics_steps
             );
-            println!("  free flight to the ground (40 m/s)     {:.3} ms", b.flight_ms);
-            println!("  swing recorded and logged              {:.2} ms", b.recorded_rollout_ms);
+            println!(
+                "  free flight to the ground (40 m/s)     {:.3} ms",
+                b.flight_ms
+            );
+            println!(
+                "  swing recorded and logged              {:.2} ms",
+                b.recorded_rollout_ms
+            );
             println!(
                 "  one-swing recording                    {:.0} KB",
                 b.recording_bytes as f64 / 1024.0

@@ -38,8 +38,10 @@ pub fn merge(base: &mut Value, over: Value) {
 /// `defaults` with the file at `path` (if any) merged over them.
 pub fn layered<T: Serialize + DeserializeOwned>(defaults: &T, path: Option<&Path>) -> Result<T> {
     let Some(path) = path else {
-        return serde_json::from_value(serde_json::to_value(defaults).map_err(|e| json_error(None, e))?)
-            .map_err(|e| json_error(None, e));
+        return serde_json::from_value(
+            serde_json::to_value(defaults).map_err(|e| json_error(None, e))?,
+        )
+        .map_err(|e| json_error(None, e));
     };
     let mut base = serde_json::to_value(defaults).map_err(|e| json_error(None, e))?;
     merge(&mut base, read_json(path)?);

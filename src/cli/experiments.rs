@@ -43,17 +43,24 @@ fn algorithm(args: &ExperimentArgs, default: Algorithm) -> LibResult<Algorithm> 
     }
     match config::peek(args.common.config.as_deref(), "/learner/algorithm")? {
         None => Ok(default),
-        Some(name) => serde_json::from_value(serde_json::Value::String(name.clone())).map_err(|_| {
-            Error::invalid(
-                "learner.algorithm",
-                format!("unknown algorithm '{name}' (enac, lstdq, gpomdp, reinforce)"),
-            )
-        }),
+        Some(name) => {
+            serde_json::from_value(serde_json::Value::String(name.clone())).map_err(|_| {
+                Error::invalid(
+                    "learner.algorithm",
+                    format!("unknown algorithm '{name}' (enac, lstdq, gpomdp, reinforce)"),
+                )
+            })
+        }
     }
 }
 
 /// Applies the learning flags to the run and the learner.
-fn apply_flags(args: &LearnArgs, algorithm: Algorithm, learner: &mut LearnerConfig, train: &mut TrainConfig) -> LibResult<()> {
+fn apply_flags(
+    args: &LearnArgs,
+    algorithm: Algorithm,
+    learner: &mut LearnerConfig,
+    train: &mut TrainConfig,
+) -> LibResult<()> {
     learner.algorithm = algorithm;
     if let Some(seed) = args.seed {
         train.seed = seed;
@@ -74,7 +81,10 @@ fn apply_flags(args: &LearnArgs, algorithm: Algorithm, learner: &mut LearnerConf
 }
 
 fn report(result: &ExperimentResult) {
-    println!("{} with {} (seed {})", result.task, result.algorithm, result.seed);
+    println!(
+        "{} with {} (seed {})",
+        result.task, result.algorithm, result.seed
+    );
     println!("  episodes            {}", result.episodes);
     println!(
         "  experience          {} steps, {:.1} s simulated ({:.2} min)",
@@ -82,10 +92,25 @@ fn report(result: &ExperimentResult) {
         result.simulated_s,
         result.simulated_s / 60.0
     );
-    let first = result.curve.first().map_or(f64::NAN, |p| p.evaluation_return);
-    println!("  mean-policy return  {:.4} → {:.4}", first, result.final_return);
-    let fmt = |v: &[f64]| v.iter().map(|x| format!("{x:.4}")).collect::<Vec<_>>().join(", ");
-    println!("  parameters          [{}] → [{}]", fmt(&result.initial_parameters), fmt(&result.final_parameters));
+    let first = result
+        .curve
+        .first()
+        .map_or(f64::NAN, |p| p.evaluation_return);
+    println!(
+        "  mean-policy return  {:.4} → {:.4}",
+        first, result.final_return
+    );
+    let fmt = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "  parameters          [{}] → [{}]",
+        fmt(&result.initial_parameters),
+        fmt(&result.final_parameters)
+    );
     if let serde_json::Value::Object(extra) = &result.extra {
         for (k, v) in extra {
             println!("  {:<26}{v}", k.replace('_', " "));
@@ -110,7 +135,10 @@ fn open_recorder(args: &ExperimentArgs) -> LibResult<Option<Recorder>> {
 pub fn lqr(args: LqrArgs) -> Result<()> {
     let a = &args.experiment;
     let algo = algorithm(a, Algorithm::Enac)?;
-    let mut cfg: LqrExperiment = config::layered(&LqrExperiment::defaults_for(algo), a.common.config.as_deref())?;
+    let mut cfg: LqrExperiment = config::layered(
+        &LqrExperiment::defaults_for(algo),
+        a.common.config.as_deref(),
+    )?;
     apply_flags(&a.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&a.common, &cfg)? {
@@ -138,7 +166,11 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
         };
         let field = lqr.gradient_field([-1.8, 0.0], [0.05, 1.0], 19, 20);
         write_field(path, &field)?;
-        println!("  gradient fields     {} ({} points)", path.display(), field.len());
+        println!(
+            "  gradient fields     {} ({} points)",
+            path.display(),
+            field.len()
+        );
         if let Some(r) = &recorder {
             log_field(r, &field, &result)?;
         }
@@ -150,7 +182,10 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
 }
 
 fn write_field(path: &Path, field: &[nac_sim::learn::analytic_lqr::FieldPoint]) -> LibResult<()> {
-    let mut name = path.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
     name.push(".tmp");
     let tmp = path.with_file_name(name);
     let write = || -> std::io::Result<()> {
@@ -171,14 +206,22 @@ fn write_field(path: &Path, field: &[nac_sim::learn::analytic_lqr::FieldPoint]) 
 }
 
 /// Logs the fields as unit arrows (as in Fig. 1) and the learning path in (k, σ).
-fn log_field(r: &Recorder, field: &[nac_sim::learn::analytic_lqr::FieldPoint], result: &ExperimentResult) -> LibResult<()> {
+fn log_field(
+    r: &Recorder,
+    field: &[nac_sim::learn::analytic_lqr::FieldPoint],
+    result: &ExperimentResult,
+) -> LibResult<()> {
     let err = |e: rerun::RecordingStreamError| Error::Recording {
         path: "lqr_field".into(),
         message: e.to_string(),
     };
     let unit = |v: [f64; 2]| {
         let n = v[0].hypot(v[1]);
-        if n > 0.0 { [(0.04 * v[0] / n) as f32, (0.04 * v[1] / n) as f32] } else { [0.0, 0.0] }
+        if n > 0.0 {
+            [(0.04 * v[0] / n) as f32, (0.04 * v[1] / n) as f32]
+        } else {
+            [0.0, 0.0]
+        }
     };
     let origins: Vec<[f32; 2]> = field.iter().map(|p| [p.k as f32, p.sigma as f32]).collect();
     for (name, color, pick) in [
@@ -204,9 +247,17 @@ fn log_field(r: &Recorder, field: &[nac_sim::learn::analytic_lqr::FieldPoint], r
         .filter(|p| p.parameters.len() >= 2)
         .map(|p| [p.parameters[0] as f32, p.parameters[1] as f32])
         .collect();
-    let ends: Vec<[f32; 2]> = path.first().into_iter().chain(path.last()).copied().collect();
+    let ends: Vec<[f32; 2]> = path
+        .first()
+        .into_iter()
+        .chain(path.last())
+        .copied()
+        .collect();
     r.stream
-        .log_static("lqr_field/start_and_end", &Points2D::new(ends).with_radii([0.02]))
+        .log_static(
+            "lqr_field/start_and_end",
+            &Points2D::new(ends).with_radii([0.02]),
+        )
         .map_err(err)?;
     r.stream
         .log_static("lqr_field/learned", &LineStrips2D::new([path]))
@@ -216,7 +267,10 @@ fn log_field(r: &Recorder, field: &[nac_sim::learn::analytic_lqr::FieldPoint], r
 
 pub fn cartpole(args: ExperimentArgs) -> Result<()> {
     let algo = algorithm(&args, Algorithm::Lstdq)?;
-    let mut cfg: CartPoleExperiment = config::layered(&CartPoleExperiment::defaults_for(algo), args.common.config.as_deref())?;
+    let mut cfg: CartPoleExperiment = config::layered(
+        &CartPoleExperiment::defaults_for(algo),
+        args.common.config.as_deref(),
+    )?;
     apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&args.common, &cfg)? {
@@ -240,7 +294,10 @@ pub fn cartpole(args: ExperimentArgs) -> Result<()> {
 
 pub fn toy(args: ExperimentArgs) -> Result<()> {
     let algo = algorithm(&args, Algorithm::Enac)?;
-    let mut cfg: ToyExperiment = config::layered(&ToyExperiment::defaults_for(algo), args.common.config.as_deref())?;
+    let mut cfg: ToyExperiment = config::layered(
+        &ToyExperiment::defaults_for(algo),
+        args.common.config.as_deref(),
+    )?;
     apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&args.common, &cfg)? {

@@ -32,7 +32,8 @@ pub struct SwingArgs {
 }
 
 pub fn run(args: SwingArgs) -> Result<()> {
-    let mut config: SwingConfig = config::layered(&SwingConfig::default(), args.common.config.as_deref())?;
+    let mut config: SwingConfig =
+        config::layered(&SwingConfig::default(), args.common.config.as_deref())?;
     if let Some(urdf) = &args.urdf {
         config.scene.urdf = urdf.clone();
     }
@@ -48,7 +49,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
     }
     let setup = SwingSetup::load(config)?;
     let target = recording_target(&args.common, (!args.no_rrd).then_some(args.rrd.as_path()));
-    let recorder = target.map(|t| Recorder::open("nac-sim swing", t)).transpose()?;
+    let recorder = target
+        .map(|t| Recorder::open("nac-sim swing", t))
+        .transpose()?;
     let result = run_swing(&setup, &setup.dmp.weights, recorder.is_some())?;
     let o = &result.outcome;
     println!(
@@ -56,7 +59,10 @@ pub fn run(args: SwingArgs) -> Result<()> {
         setup.urdf_path().display(),
         setup.dof()
     );
-    println!("  contact          {}", if o.contact { "yes" } else { "no (miss)" });
+    println!(
+        "  contact          {}",
+        if o.contact { "yes" } else { "no (miss)" }
+    );
     println!(
         "  flight distance  {:.2} m ({})",
         o.flight_distance_m,

@@ -162,7 +162,11 @@ impl ScalarLqr {
         ns: usize,
     ) -> Vec<FieldPoint> {
         let at = |r: [f64; 2], i: usize, n: usize| {
-            if n <= 1 { r[0] } else { r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64 }
+            if n <= 1 {
+                r[0]
+            } else {
+                r[0] + (r[1] - r[0]) * i as f64 / (n - 1) as f64
+            }
         };
         let mut out = Vec::with_capacity(nk * ns);
         for i in 0..nk {

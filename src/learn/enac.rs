@@ -80,7 +80,7 @@ impl Enac {
             .iter()
             .filter(|s| **s > tolerance)
             .count();
-        if !(largest > 0.0) || rank < d + 1 {
+        if largest.is_nan() || largest <= 0.0 || rank < d + 1 {
             return Err(Error::Learner {
                 learner: "enac",
                 message: format!(
