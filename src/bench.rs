@@ -117,3 +117,268 @@ pub fn swing(setup: &Arc<SwingSetup>, repeats: usize) -> Result<SwingBench> {
         recording_bytes,
     })
 }
+
+/// How one learning run of a convergence benchmark ended.
+#[derive(Clone, Debug, Serialize)]
+pub struct ConvergenceRun {
+    /// Seed (initial policy and noise).
+    pub seed: u64,
+    /// When the target was first met: simulated minutes (cart-pole) or episodes (toy); `None`
+    /// when it was not met within the budget (or the run diverged).
+    pub reached: Option<f64>,
+    /// Whether the run ended in a diverged simulation.
+    pub diverged: bool,
+}
+
+/// One algorithm's results at its best learning rate.
+#[derive(Clone, Debug, Serialize)]
+pub struct AlgorithmConvergence {
+    /// Algorithm name.
+    pub algorithm: &'static str,
+    /// The learning rate (fixed α) chosen from the grid: the one with the most runs reaching the
+    /// target, ties broken by the median.
+    pub alpha: f64,
+    /// Runs at that α.
+    pub runs: Vec<ConvergenceRun>,
+    /// Runs that reached the target.
+    pub reached: usize,
+    /// Median over runs, counting runs that did not reach it as +∞ (so `None` if half failed).
+    pub median: Option<f64>,
+    /// Largest value among runs that reached the target.
+    pub max_reached: Option<f64>,
+    /// The budget per run (same unit).
+    pub budget: f64,
+}
+
+fn summarise(
+    algorithm: &'static str,
+    alpha: f64,
+    runs: Vec<ConvergenceRun>,
+    budget: f64,
+) -> AlgorithmConvergence {
+    let mut values: Vec<f64> = runs
+        .iter()
+        .map(|r| r.reached.unwrap_or(f64::INFINITY))
+        .collect();
+    let m = median(&mut values);
+    AlgorithmConvergence {
+        algorithm,
+        alpha,
+        reached: runs.iter().filter(|r| r.reached.is_some()).count(),
+        median: m.is_finite().then_some(m),
+        max_reached: runs.iter().filter_map(|r| r.reached).reduce(f64::max),
+        runs,
+        budget,
+    }
+}
+
+fn best(candidates: Vec<AlgorithmConvergence>) -> Option<AlgorithmConvergence> {
+    candidates.into_iter().min_by(|a, b| {
+        b.reached.cmp(&a.reached).then(
+            a.median
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&b.median.unwrap_or(f64::INFINITY)),
+        )
+    })
+}
+
+/// Cart-pole (Fig. 3): simulated minutes until ‖K − K*‖/‖K*‖ ≤ 5 % from `seeds` random initial
+/// policies, for LSTD-Q NAC and GPOMDP, each at its best α of a grid, within `budget_min`
+/// simulated minutes per run.
+pub fn cartpole_convergence(
+    seeds: u64,
+    budget_min: f64,
+    pool: &rayon::ThreadPool,
+) -> Result<Vec<AlgorithmConvergence>> {
+    use crate::experiment::CartPoleExperiment;
+    use crate::learn::{Algorithm, StepRule};
+    let mut out = Vec::new();
+    for (algorithm, alphas) in [
+        (Algorithm::Lstdq, vec![10.0, 30.0]),
+        (Algorithm::Gpomdp, vec![1e-3, 3e-3, 1e-2, 3e-2]),
+    ] {
+        let mut candidates = Vec::new();
+        for alpha in alphas {
+            let mut runs = Vec::new();
+            for seed in 1..=seeds {
+                let mut e = CartPoleExperiment::defaults_for(algorithm);
+                e.learner.step = StepRule::Fixed { alpha };
+                e.train.seed = seed;
+                e.train.evaluation_rollouts = 0;
+                let episode_min = e.cartpole.horizon as f64 / e.cartpole.rate_hz / 60.0;
+                e.train.updates = ((budget_min / episode_min) as usize / e.train.rollouts).max(1);
+                match e.run(pool, &mut []) {
+                    Ok(r) => runs.push(ConvergenceRun {
+                        seed,
+                        reached: r.extra["converged_at_simulated_s"]
+                            .as_f64()
+                            .map(|s| s / 60.0),
+                        diverged: false,
+                    }),
+                    Err(crate::Error::Divergence(_)) => runs.push(ConvergenceRun {
+                        seed,
+                        reached: None,
+                        diverged: true,
+                    }),
+                    Err(e) => return Err(e),
+                }
+            }
+            candidates.push(summarise(algorithm.name(), alpha, runs, budget_min));
+        }
+        out.extend(best(candidates));
+    }
+    Ok(out)
+}
+
+/// Motor-primitive toy (Fig. 4): episodes until the mean policy's cost falls to
+/// J* + `threshold`·(J₀ − J*), for eNAC and GPOMDP at their best α of a grid, over `seeds` seeds,
+/// within `budget` episodes per run.
+pub fn toy_episodes(
+    seeds: u64,
+    threshold: f64,
+    budget: usize,
+    pool: &rayon::ThreadPool,
+) -> Result<Vec<AlgorithmConvergence>> {
+    use crate::experiment::ToyExperiment;
+    use crate::learn::{Algorithm, StepRule};
+    let mut out = Vec::new();
+    for (algorithm, alphas, rollouts) in [
+        (Algorithm::Enac, vec![10.0, 30.0, 100.0], 30),
+        (Algorithm::Gpomdp, vec![10.0, 30.0, 100.0, 300.0], 10),
+    ] {
+        let mut candidates = Vec::new();
+        for alpha in alphas {
+            let mut runs = Vec::new();
+            for seed in 1..=seeds {
+                let mut e = ToyExperiment::defaults_for(algorithm);
+                e.learner.step = StepRule::Fixed { alpha };
+                e.train.seed = seed;
+                e.train.rollouts = rollouts;
+                e.train.updates = (budget / rollouts).max(1);
+                e.threshold = threshold;
+                match e.run(pool, &mut []) {
+                    Ok(r) => runs.push(ConvergenceRun {
+                        seed,
+                        reached: r.extra["episodes_to_threshold"].as_f64(),
+                        diverged: false,
+                    }),
+                    Err(crate::Error::Divergence(_)) => runs.push(ConvergenceRun {
+                        seed,
+                        reached: None,
+                        diverged: true,
+                    }),
+                    Err(e) => return Err(e),
+                }
+            }
+            candidates.push(summarise(algorithm.name(), alpha, runs, budget as f64));
+        }
+        out.extend(best(candidates));
+    }
+    Ok(out)
+}
+
+/// Figures of baseball learning.
+#[derive(Clone, Debug, Serialize)]
+pub struct BaseballBench {
+    /// Exploring rollouts per second with one worker thread.
+    pub rollouts_per_second_1: f64,
+    /// Exploring rollouts per second with two worker threads.
+    pub rollouts_per_second_2: f64,
+    /// rollouts_per_second_2 / (2 · rollouts_per_second_1).
+    pub parallel_efficiency: f64,
+    /// Wall time of one update of the default run (s), recording off, two threads.
+    pub update_s: f64,
+    /// Wall time of one update with the mean swing recorded and logged (s).
+    pub recorded_update_s: f64,
+    /// Learning runs with the default budget: (label, summary).
+    pub runs: Vec<(String, crate::baseball::BaseballSummary)>,
+}
+
+/// Measures baseball learning: throughput at one and two threads over `repeats` batches of the
+/// default size, update times with recording on and off, and full default-length runs of eNAC
+/// with parameter and with action exploration, and of GPOMDP and REINFORCE.
+pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
+    use crate::baseball::{BaseballConfig, ExplorationKind, learn};
+    use crate::learn::Algorithm;
+    use crate::rng::Purpose;
+    use crate::tasks::baseball::Baseball;
+    use crate::train::{Streams, rollouts, thread_pool};
+
+    let config = BaseballConfig::default();
+    let setup = SwingSetup::load(config.swing.clone())?;
+    let task = Baseball::new(setup.clone(), false);
+    let policy = config.initial_policy(&setup.dmp)?;
+    let mut rates = Vec::new();
+    for threads in [1, 2] {
+        let pool = thread_pool(threads)?;
+        let mut samples = Vec::new();
+        for r in 0..repeats.max(1) {
+            let t = Instant::now();
+            let batch = rollouts(
+                &task,
+                &policy,
+                &pool,
+                Streams {
+                    seed: 1,
+                    purpose: Purpose::Fixture,
+                    prefix: &[r as u64],
+                },
+                config.train.rollouts,
+                true,
+            )?;
+            samples.push(batch.len() as f64 / t.elapsed().as_secs_f64());
+        }
+        rates.push(median(&mut samples));
+    }
+    let pool = thread_pool(2)?;
+    let mut short = config.clone();
+    short.train.updates = 3;
+    let t = Instant::now();
+    learn(&short, &setup, &pool, 2, &mut [])?;
+    let update_s = t.elapsed().as_secs_f64() / 3.0;
+    let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
+    let mut observer =
+        crate::record::BaseballRecorder::new(recorder.stream.clone(), setup.clone(), 1)?;
+    let t = Instant::now();
+    learn(&short, &setup, &pool, 2, &mut [&mut observer])?;
+    let recorded_update_s = t.elapsed().as_secs_f64() / 3.0;
+    recorder.finish()?;
+
+    let mut summaries = Vec::new();
+    if runs {
+        for (label, algorithm, exploration) in [
+            (
+                "enac, parameter exploration",
+                Algorithm::Enac,
+                ExplorationKind::Parameter,
+            ),
+            (
+                "enac, action exploration",
+                Algorithm::Enac,
+                ExplorationKind::Action,
+            ),
+            (
+                "gpomdp, parameter exploration",
+                Algorithm::Gpomdp,
+                ExplorationKind::Parameter,
+            ),
+            (
+                "reinforce, parameter exploration",
+                Algorithm::Reinforce,
+                ExplorationKind::Parameter,
+            ),
+        ] {
+            let c = BaseballConfig::defaults_for(algorithm, exploration);
+            let learned = learn(&c, &setup, &pool, 2, &mut [])?;
+            summaries.push((label.to_string(), learned.summary));
+        }
+    }
+    Ok(BaseballBench {
+        rollouts_per_second_1: rates[0],
+        rollouts_per_second_2: rates[1],
+        parallel_efficiency: rates[1] / (2.0 * rates[0]),
+        update_s,
+        recorded_update_s,
+        runs: summaries,
+    })
+}

@@ -7,6 +7,7 @@
 //! Units are SI throughout (m, kg, s, rad unless a name says `_deg`); the world is Z-up with gravity
 //! (0, 0, −9.81) m/s². Physics runs in f32 (Rapier's), learning in f64.
 
+pub mod baseball;
 pub mod bench;
 pub mod dmp;
 pub mod error;

@@ -4,6 +4,7 @@
 //! (JSON, unknown keys rejected), then command-line flags; `--print-config` prints it as JSON
 //! and exits.
 
+mod baseball;
 mod bench;
 mod config;
 mod experiments;
@@ -31,6 +32,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Learn the swing with episodic NAC (the main job): prints progress and a report, writes
+    /// baseball.rrd and baseball_policy.json.
+    Baseball(baseball::BaseballArgs),
     /// Simulate one swing of the imitation-initialised primitive (or a saved policy) and report
     /// the ball's flight.
     Swing(swing::SwingArgs),
@@ -86,6 +90,7 @@ pub struct LearnArgs {
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
     match cli.command {
+        Command::Baseball(args) => baseball::run(args),
         Command::Swing(args) => swing::run(args),
         Command::Lqr(args) => experiments::lqr(args),
         Command::Cartpole(args) => experiments::cartpole(args),

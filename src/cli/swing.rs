@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 
+use nac_sim::Error;
+use nac_sim::baseball::{PolicyFile, replay};
 use nac_sim::record::{Recorder, log_field, log_swing, write_json_atomically};
 use nac_sim::swing::{SwingConfig, SwingSetup, run_swing};
 
@@ -29,11 +31,18 @@ pub struct SwingArgs {
     /// Turn air drag off.
     #[arg(long)]
     no_drag: bool,
+    /// Replay a policy saved by `baseball` (its swing configuration and primitive) instead of the
+    /// imitation-initialised primitive.
+    #[arg(long, value_name = "PATH")]
+    policy: Option<PathBuf>,
 }
 
 pub fn run(args: SwingArgs) -> Result<()> {
-    let mut config: SwingConfig =
-        config::layered(&SwingConfig::default(), args.common.config.as_deref())?;
+    let policy = args.policy.as_deref().map(PolicyFile::load).transpose()?;
+    let base = policy
+        .as_ref()
+        .map_or_else(SwingConfig::default, |p| p.swing.clone());
+    let mut config: SwingConfig = config::layered(&base, args.common.config.as_deref())?;
     if let Some(urdf) = &args.urdf {
         config.scene.urdf = urdf.clone();
     }
@@ -47,15 +56,27 @@ pub fn run(args: SwingArgs) -> Result<()> {
     if print_config(&args.common, &config)? {
         return Ok(());
     }
-    let setup = SwingSetup::load(config)?;
+    let (setup, source) = match (&policy, &args.policy) {
+        (Some(file), Some(path)) => (
+            policy_setup(config, file, path)?,
+            format!("policy {}", path.display()),
+        ),
+        _ => (
+            SwingSetup::load(config)?,
+            "imitation-initialised primitive".to_string(),
+        ),
+    };
     let target = recording_target(&args.common, (!args.no_rrd).then_some(args.rrd.as_path()));
     let recorder = target
         .map(|t| Recorder::open("nac-sim swing", t))
         .transpose()?;
-    let result = run_swing(&setup, &setup.dmp.weights, recorder.is_some())?;
+    let result = match &policy {
+        Some(file) => replay(&setup, &file.policy)?,
+        None => run_swing(&setup, &setup.dmp.weights, recorder.is_some())?,
+    };
     let o = &result.outcome;
     println!(
-        "swing of {} ({} joints), imitation-initialised primitive",
+        "swing of {} ({} joints), {source}",
         setup.urdf_path().display(),
         setup.dof()
     );
@@ -104,4 +125,32 @@ pub fn run(args: SwingArgs) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// The setup for replaying `file`: its primitive on the configured robot, whose joints must be
+/// the ones the policy was learned for.
+fn policy_setup(
+    config: SwingConfig,
+    file: &PolicyFile,
+    path: &std::path::Path,
+) -> nac_sim::Result<std::sync::Arc<SwingSetup>> {
+    let robot = config.scene.load_robot()?;
+    let names: Vec<String> = robot
+        .model
+        .actuated_joints()
+        .iter()
+        .map(|&j| robot.model.joints[j].name.clone())
+        .collect();
+    if names != file.joint_names {
+        return Err(Error::Json {
+            path: path.to_path_buf(),
+            message: format!(
+                "was learned for joints [{}] but the robot {} has [{}]",
+                file.joint_names.join(", "),
+                robot.model.source.display(),
+                names.join(", ")
+            ),
+        });
+    }
+    SwingSetup::with_dmp(config, robot, names, file.primitive()?)
 }

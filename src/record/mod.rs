@@ -6,11 +6,13 @@
 //! timeline; all swings of a recording share it, so an early and a late swing can be compared
 //! side by side.
 
+mod baseball_log;
 mod learning;
 mod recorder;
 mod summary;
 mod swing_log;
 
+pub use baseball_log::BaseballRecorder;
 pub use learning::CurveLogger;
 pub use recorder::{DEFAULT_VIEWER, Recorder, RecordingTarget};
 pub use summary::write_json_atomically;

@@ -2,6 +2,7 @@
 //! nothing of the learner. Its policy features φ(x) feed a [`crate::policy::Policy`]; its critic
 //! features (optional) feed value-function learners such as LSTD-Q.
 
+pub mod baseball;
 pub mod cartpole;
 pub mod lqr;
 pub mod motor_toy;

@@ -1,0 +1,221 @@
+//! Learning the swing: a short fixed-seed run improves the flight distance and matches its
+//! golden value; thread count does not change the result; the saved policy replays exactly;
+//! bad options and bad policy files get clear errors.
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+
+/// A short run: 4 updates of the default 100 rollouts, seed 1.
+const SHORT_RUN: [&str; 6] = ["--updates", "4", "--rollouts", "100", "--seed", "1"];
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
+}
+
+fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::Value {
+    let mut args = vec![
+        "baseball",
+        "--no-rrd",
+        "--threads",
+        threads,
+        "--summary",
+        summary,
+        "--policy-out",
+        policy,
+    ];
+    args.extend_from_slice(&SHORT_RUN);
+    let out = common::nac_sim(dir, &args);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    // Not a terminal: plain progress lines, one per update and the final evaluation.
+    assert_eq!(
+        common::stderr(&out)
+            .lines()
+            .filter(|l| l.starts_with("update "))
+            .count(),
+        5
+    );
+    json(&dir.join(summary))
+}
+
+/// Final distance of the short run (m), measured when the test was written (default
+/// configuration, 4 updates × 100 rollouts, seed 1). Change it only deliberately, saying why.
+const GOLDEN_FINAL_DISTANCE_M: f64 = 15.2627;
+/// Tolerance (m). A learning run chains contact physics, regressions and steps, so last-bit
+/// differences grow: perturbing the initial weights by 1e-12 (relative) moved this result by up to
+/// 2.1 cm. 0.2 m is ten times that, while a change of the learner, the noise or the physics moves
+/// it by metres.
+const TOLERANCE_M: f64 = 0.2;
+/// The short run must reach at least this far (m), and beat the imitation swing by this margin (m).
+const FLOOR_M: f64 = 12.0;
+const MARGIN_M: f64 = 5.0;
+
+#[test]
+fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = learn(dir.path(), "1", "one.json", "one_policy.json");
+    let two = learn(dir.path(), "2", "two.json", "two_policy.json");
+
+    // Thread count changes nothing but the wall time.
+    let strip = |mut v: serde_json::Value| {
+        let o = v.as_object_mut().unwrap();
+        o.remove("wall_s");
+        o.remove("threads");
+        v
+    };
+    assert_eq!(strip(one.clone()), strip(two.clone()));
+    assert_eq!(
+        fs::read(dir.path().join("one_policy.json")).unwrap(),
+        fs::read(dir.path().join("two_policy.json")).unwrap()
+    );
+
+    for key in [
+        "task",
+        "algorithm",
+        "seed",
+        "threads",
+        "episodes",
+        "initial_distance_m",
+        "final_distance_m",
+        "best_distance_m",
+        "wall_s",
+        "curve",
+    ] {
+        assert!(one.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(one["episodes"], 4 * 100);
+    let curve = one["curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 5);
+    for key in ["update", "episodes", "distance_m", "return"] {
+        assert!(curve[0].get(key).is_some(), "curve point lacks {key}");
+    }
+    let initial = one["initial_distance_m"].as_f64().unwrap();
+    let last = one["final_distance_m"].as_f64().unwrap();
+    assert!(
+        (initial - 6.7025).abs() < 1e-3,
+        "starts from the imitation swing: {initial}"
+    );
+    assert!(
+        last > FLOOR_M && last > initial + MARGIN_M,
+        "4 updates improve the distance: {initial} → {last} m"
+    );
+    assert!(
+        (last - GOLDEN_FINAL_DISTANCE_M).abs() < TOLERANCE_M,
+        "final {last} m, golden {GOLDEN_FINAL_DISTANCE_M} m"
+    );
+
+    // The saved policy replays the final distance exactly.
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "swing",
+            "--policy",
+            "one_policy.json",
+            "--no-rrd",
+            "--summary",
+            "replay.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let replay = json(&dir.path().join("replay.json"));
+    assert_eq!(
+        replay["flight_distance_m"].as_f64().unwrap().to_bits(),
+        last.to_bits()
+    );
+}
+
+#[test]
+fn bad_options_get_clear_errors_and_leave_outputs_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    fs::write(p.join("baseball.rrd"), b"old recording").unwrap();
+    fs::write(p.join("baseball_policy.json"), b"old policy").unwrap();
+    fs::write(p.join("neg.json"), r#"{"sigma": -3}"#).unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["baseball", "--rollouts", "0"], "--rollouts"),
+        (vec!["baseball", "--rollouts", "20"], "at least 57"),
+        (vec!["baseball", "--updates", "0"], "--updates"),
+        (vec!["baseball", "--algo", "ppo"], "--algo"),
+        (vec!["baseball", "--algo", "lstdq"], "lstdq"),
+        (vec!["baseball", "--seed", "NaN"], "--seed"),
+        (vec!["baseball", "--config", "neg.json"], "sigma"),
+    ];
+    for (args, culprit) in cases {
+        let out = common::nac_sim(p, &args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            common::stderr(&out)
+        );
+        let err = common::stderr(&out);
+        assert!(
+            err.contains(culprit),
+            "{args:?} should name {culprit}: {err}"
+        );
+    }
+    assert_eq!(fs::read(p.join("baseball.rrd")).unwrap(), b"old recording");
+    assert_eq!(
+        fs::read(p.join("baseball_policy.json")).unwrap(),
+        b"old policy"
+    );
+}
+
+#[test]
+fn policy_files_of_the_wrong_size_or_another_arm_are_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let mut args = vec![
+        "baseball",
+        "--no-rrd",
+        "--policy-out",
+        "policy.json",
+        "--updates",
+        "1",
+        "--rollouts",
+        "60",
+    ];
+    args.push("--threads");
+    args.push("2");
+    let out = common::nac_sim(p, &args);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let policy = json(&p.join("policy.json"));
+
+    let mut short = policy.clone();
+    short["policy"]["theta"].as_array_mut().unwrap().pop();
+    fs::write(p.join("short.json"), serde_json::to_vec(&short).unwrap()).unwrap();
+    let out = common::nac_sim(p, &["swing", "--policy", "short.json", "--no-rrd"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        common::stderr(&out).contains("short.json") && common::stderr(&out).contains("parameters"),
+        "{}",
+        common::stderr(&out)
+    );
+
+    let good = fs::read_to_string(common::arm_urdf()).unwrap();
+    fs::write(
+        p.join("other.urdf"),
+        good.replace(r#"name="elbow""#, r#"name="knee""#),
+    )
+    .unwrap();
+    let out = common::nac_sim(
+        p,
+        &[
+            "swing",
+            "--policy",
+            "policy.json",
+            "--urdf",
+            "other.urdf",
+            "--no-rrd",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = common::stderr(&out);
+    assert!(err.contains("policy.json") && err.contains("knee"), "{err}");
+
+    fs::write(p.join("garbage.json"), b"{\"format\": 3}").unwrap();
+    let out = common::nac_sim(p, &["swing", "--policy", "garbage.json", "--no-rrd"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(common::stderr(&out).contains("garbage.json"));
+}
