@@ -36,10 +36,13 @@ pub enum ExplorationKind {
 pub struct BaseballConfig {
     /// The swing: scene, controller, primitive, demonstration, effort cost.
     pub swing: SwingConfig,
-    /// Where exploration enters. Default parameter (see the README's benchmark).
+    /// Where exploration enters. Default action: with isotropic parameter noise the Fisher matrix
+    /// is I/σ², so the natural gradient is the vanilla one, while per-step action noise gives eNAC
+    /// the primitive's phase-dependent Fisher matrix (32.6 m against 21.0 m after 3000 episodes,
+    /// README).
     pub exploration: ExplorationKind,
     /// Exploration σ: on each weight (parameter) or on each forcing value (action), in the
-    /// forcing term's units (rad). Default 15 for parameter, 150 for action exploration.
+    /// forcing term's units (rad). Default 100 for action, 15 for parameter exploration.
     pub sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
@@ -52,22 +55,27 @@ pub struct BaseballConfig {
 
 impl Default for BaseballConfig {
     fn default() -> Self {
-        Self::defaults_for(Algorithm::Enac, ExplorationKind::Parameter)
+        Self::defaults_for(Algorithm::Enac, ExplorationKind::Action)
     }
 }
 
 impl BaseballConfig {
     /// Defaults tuned for `algorithm` and `exploration`.
     pub fn defaults_for(algorithm: Algorithm, exploration: ExplorationKind) -> Self {
-        // A fixed step of length 2 in the Fisher metric (KL ≈ 2 between successive swing
-        // distributions) for every algorithm, so that they differ only in direction.
-        let step = StepRule::Normalized { epsilon: 2.0 };
+        // A fixed step length in the Fisher metric for every algorithm, so that they differ only
+        // in direction: ε = 1 with action noise, 2 with parameter noise (best of 0.5, 1, 2).
+        let step = StepRule::Normalized {
+            epsilon: match exploration {
+                ExplorationKind::Action => 1.0,
+                ExplorationKind::Parameter => 2.0,
+            },
+        };
         Self {
             swing: SwingConfig::default(),
             exploration,
             sigma: match exploration {
                 ExplorationKind::Parameter => 15.0,
-                ExplorationKind::Action => 150.0,
+                ExplorationKind::Action => 100.0,
             },
             learner: LearnerConfig {
                 algorithm,
@@ -238,10 +246,14 @@ pub struct BaseballPoint {
     pub exit_speed_mps: f64,
     /// Launch angle (deg).
     pub launch_angle_deg: f64,
-    /// Mean flight distance of the update's exploring swings (m).
+    /// Mean flight distance of the update's exploring swings (m); null for the final point.
+    #[serde(with = "crate::json::nan_as_null")]
     pub batch_distance_m: f64,
     /// Exploring swings of the update that missed the ball.
     pub batch_misses: usize,
+    /// Exploring swings of the update whose simulation diverged (scored as misses).
+    #[serde(default)]
+    pub batch_diverged: usize,
     /// ‖Δθ‖ of the update.
     pub step_norm: f64,
     /// ‖w‖ (or ‖g‖) of the update.
@@ -272,15 +284,22 @@ pub struct BaseballSummary {
     /// Exploring episodes in all.
     pub episodes: usize,
     /// Flight distance of the imitation swing (m).
+    #[serde(with = "crate::json::nan_as_null")]
     pub initial_distance_m: f64,
     /// Flight distance of the final mean policy (m).
+    #[serde(with = "crate::json::nan_as_null")]
     pub final_distance_m: f64,
     /// Best mean-policy flight distance of the run (m), and at which update.
+    #[serde(with = "crate::json::nan_as_null")]
     pub best_distance_m: f64,
     /// Update of the best distance.
     pub best_update: usize,
-    /// Wall time of the learning (s).
+    /// Wall time of the learning (s), summed over resumed parts.
     pub wall_s: f64,
+    /// Whether all updates ran (false for the summary of an interrupted run).
+    pub complete: bool,
+    /// Exploring swings whose simulation diverged, in all.
+    pub diverged_rollouts: usize,
     /// The learning curve.
     pub curve: Vec<BaseballPoint>,
 }
@@ -297,20 +316,90 @@ impl BaseballSummary {
     }
 }
 
-/// Collects the baseball curve from the loop.
-#[derive(Default)]
-struct CurveCollector {
-    points: Vec<BaseballPoint>,
+/// A run's state after an update, as saved in its run folder: enough to continue it exactly.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    /// Always `nac-sim checkpoint`.
+    pub format: String,
+    /// Format version (1).
+    pub version: u32,
+    /// The effective configuration of the run.
+    pub config: BaseballConfig,
+    /// Rerun recording id shared by all parts of the run.
+    pub recording_id: String,
+    /// The policy after `update` updates.
+    pub policy: Policy,
+    /// The learner's statistics.
+    pub learner: serde_json::Value,
+    /// Updates applied; also the random-stream position: update u's rollouts draw from the
+    /// streams (seed, rollout, [u, i]).
+    pub update: usize,
+    /// Exploring episodes so far.
+    pub episodes: usize,
+    /// Exploring steps so far.
+    pub steps: usize,
+    /// The learning loop's curve so far.
+    pub curve: Vec<crate::train::CurvePoint>,
+    /// The baseball curve so far.
+    pub baseball_curve: Vec<BaseballPoint>,
+    /// Wall time spent so far (s).
+    pub wall_s: f64,
 }
 
-impl Observer<Baseball> for CurveCollector {
+const CHECKPOINT_FORMAT: &str = "nac-sim checkpoint";
+
+/// The checkpoint file of a run folder.
+pub fn checkpoint_path(run_dir: &Path) -> std::path::PathBuf {
+    run_dir.join("checkpoint.json")
+}
+
+impl Checkpoint {
+    /// Reads the checkpoint of the run folder `run_dir`.
+    pub fn load(run_dir: &Path) -> Result<Self> {
+        let path = checkpoint_path(run_dir);
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let bad = |message: String| Error::Json {
+            path: path.clone(),
+            message,
+        };
+        let c: Checkpoint = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        if c.format != CHECKPOINT_FORMAT || c.version != 1 {
+            return Err(bad("is not a nac-sim checkpoint of version 1".into()));
+        }
+        if c.curve.len() != c.update || c.baseball_curve.len() != c.update {
+            return Err(bad(format!(
+                "holds {} curve points for {} updates",
+                c.curve.len(),
+                c.update
+            )));
+        }
+        c.config.validate()?;
+        Ok(c)
+    }
+}
+
+/// Collects the baseball curve and, with a run folder, checkpoints after every update.
+struct Bookkeeper<'a> {
+    points: Vec<BaseballPoint>,
+    config: &'a BaseballConfig,
+    run_dir: Option<&'a Path>,
+    recording_id: &'a str,
+    wall_before: f64,
+    start: Instant,
+    diverged: usize,
+}
+
+impl Observer<Baseball> for Bookkeeper<'_> {
     fn on_update(&mut self, c: &UpdateContext<'_, Baseball>) -> Result<()> {
         let Some(eval) = c.evaluation.first() else {
             return Ok(());
         };
         let o = &eval.outcome.outcome;
         let batch = c.batch;
-        let n = batch.len().max(1) as f64;
+        let n = batch.len() as f64;
+        let diverged = batch.iter().filter(|r| r.outcome.outcome.diverged).count();
+        self.diverged += diverged;
         self.points.push(BaseballPoint {
             update: c.point.update,
             episodes: c.point.episodes,
@@ -326,46 +415,103 @@ impl Observer<Baseball> for CurveCollector {
                 .sum::<f64>()
                 / n,
             batch_misses: batch.iter().filter(|r| !r.outcome.outcome.contact).count(),
+            batch_diverged: diverged,
             step_norm: c.point.diagnostics.step_norm,
             gradient_norm: c.point.diagnostics.gradient_norm,
             angle_deg: c.point.diagnostics.angle_deg,
         });
+        if let Some(dir) = self.run_dir.filter(|_| !batch.is_empty()) {
+            let checkpoint = Checkpoint {
+                format: CHECKPOINT_FORMAT.into(),
+                version: 1,
+                config: self.config.clone(),
+                recording_id: self.recording_id.to_string(),
+                policy: c.policy.clone(),
+                learner: c.learner.state(),
+                update: c.update + 1,
+                episodes: c.episodes,
+                steps: c.steps,
+                curve: c.curve.to_vec(),
+                baseball_curve: self.points.clone(),
+                wall_s: self.wall_before + self.start.elapsed().as_secs_f64(),
+            };
+            write_json_atomically(&checkpoint_path(dir), &checkpoint)?;
+        }
         Ok(())
     }
 }
 
+/// How a learning run starts and where it keeps its checkpoints.
+#[derive(Default)]
+pub struct RunOptions {
+    /// Run folder for checkpoints (none: no checkpoints).
+    pub run_dir: Option<std::path::PathBuf>,
+    /// Continue from this checkpoint instead of starting afresh.
+    pub resume: Option<Checkpoint>,
+    /// Rerun recording id of the run (kept across resumed parts).
+    pub recording_id: String,
+}
+
 /// The outcome of a learning run.
 pub struct Learned {
-    /// The summary.
+    /// The summary (complete, or the run so far when interrupted).
     pub summary: BaseballSummary,
-    /// The policy file of the final policy.
+    /// The policy file of the last policy.
     pub policy_file: PolicyFile,
 }
 
 /// Learns the swing configured by `config`, with `threads` workers on `pool`; `observers` see
-/// every update (recording, progress).
+/// every update (recording, progress, interrupts). An observer's stop request ends the run after
+/// the current update, with `summary.complete` false.
 pub fn learn(
     config: &BaseballConfig,
     setup: &Arc<SwingSetup>,
     pool: &rayon::ThreadPool,
     threads: usize,
+    options: RunOptions,
     observers: &mut [&mut dyn Observer<Baseball>],
 ) -> Result<Learned> {
     config.validate()?;
     let task = Baseball::new(setup.clone(), false);
-    let policy = config.initial_policy(&setup.dmp)?;
-    let mut run = Run::new(policy, config.learner.build()?);
-    let mut curve = CurveCollector::default();
-    let start = Instant::now();
-    {
-        let mut all: Vec<&mut dyn Observer<Baseball>> = vec![&mut curve];
+    let mut learner = config.learner.build()?;
+    let (mut run, points, wall_before) = match options.resume {
+        Some(c) => {
+            learner.restore(c.learner)?;
+            let mut run = Run::new(c.policy, learner);
+            run.update = c.update;
+            run.episodes = c.episodes;
+            run.steps = c.steps;
+            run.curve = c.curve;
+            (run, c.baseball_curve, c.wall_s)
+        }
+        None => (
+            Run::new(config.initial_policy(&setup.dmp)?, learner),
+            Vec::new(),
+            0.0,
+        ),
+    };
+    if let Some(dir) = &options.run_dir {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    let diverged = points.iter().map(|p| p.batch_diverged).sum();
+    let mut books = Bookkeeper {
+        points,
+        config,
+        run_dir: options.run_dir.as_deref(),
+        recording_id: &options.recording_id,
+        wall_before,
+        start: Instant::now(),
+        diverged,
+    };
+    let complete = {
+        let mut all: Vec<&mut dyn Observer<Baseball>> = vec![&mut books];
         for o in observers.iter_mut() {
             all.push(&mut **o);
         }
-        run.train(&task, &config.train, pool, &mut all)?;
-    }
-    let wall_s = start.elapsed().as_secs_f64();
-    let points = curve.points;
+        run.train(&task, &config.train, pool, &mut all)?
+    };
+    let wall_s = books.wall_before + books.start.elapsed().as_secs_f64();
+    let points = books.points;
     let first = points.first().map_or(f64::NAN, |p| p.distance_m);
     let last = points.last().map_or(f64::NAN, |p| p.distance_m);
     let (best_update, best) = points
@@ -387,6 +533,8 @@ pub fn learn(
         best_distance_m: best,
         best_update,
         wall_s,
+        complete,
+        diverged_rollouts: books.diverged,
         curve: points,
     };
     let policy_file = PolicyFile {

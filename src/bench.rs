@@ -334,13 +334,20 @@ pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
     let mut short = config.clone();
     short.train.updates = 3;
     let t = Instant::now();
-    learn(&short, &setup, &pool, 2, &mut [])?;
+    learn(&short, &setup, &pool, 2, Default::default(), &mut [])?;
     let update_s = t.elapsed().as_secs_f64() / 3.0;
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
     let mut observer =
         crate::record::BaseballRecorder::new(recorder.stream.clone(), setup.clone(), 1)?;
     let t = Instant::now();
-    learn(&short, &setup, &pool, 2, &mut [&mut observer])?;
+    learn(
+        &short,
+        &setup,
+        &pool,
+        2,
+        Default::default(),
+        &mut [&mut observer],
+    )?;
     let recorded_update_s = t.elapsed().as_secs_f64() / 3.0;
     recorder.finish()?;
 
@@ -369,7 +376,7 @@ pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
             ),
         ] {
             let c = BaseballConfig::defaults_for(algorithm, exploration);
-            let learned = learn(&c, &setup, &pool, 2, &mut [])?;
+            let learned = learn(&c, &setup, &pool, 2, Default::default(), &mut [])?;
             summaries.push((label.to_string(), learned.summary));
         }
     }

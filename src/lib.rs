@@ -12,6 +12,7 @@ pub mod bench;
 pub mod dmp;
 pub mod error;
 pub mod experiment;
+pub mod json;
 pub mod learn;
 pub mod policy;
 pub mod record;

@@ -35,8 +35,12 @@ pub struct SwingConfig {
     /// or leave (s). Default 1.0.
     pub settle_time: f64,
     /// Effort cost per unit of Σⱼ ∫ q̈_des,j² dt ((rad/s²)²·s), in metres of flight distance.
-    /// Default 1e-6.
+    /// Default 2e-5 (0.04 m for the imitation swing).
     pub effort_cost: f64,
+    /// Reward of a miss per metre of the closest gap between bat and ball (m/m): a miss by g
+    /// metres returns −miss_cost·g, so the return is continuous across the contact boundary.
+    /// Default 10.
+    pub miss_cost: f64,
 }
 
 impl Default for SwingConfig {
@@ -48,7 +52,8 @@ impl Default for SwingConfig {
             demonstration: PathBuf::from("assets/demo_swing.json"),
             episode_length: 1.25,
             settle_time: 1.0,
-            effort_cost: 1e-6,
+            effort_cost: 2e-5,
+            miss_cost: 10.0,
         }
     }
 }
@@ -61,7 +66,8 @@ impl SwingConfig {
         self.dmp.validate()?;
         check_range("episode_length", self.episode_length, 0.1, 10.0)?;
         check_range("settle_time", self.settle_time, 0.0, 10.0)?;
-        check_range("effort_cost", self.effort_cost, 0.0, 1.0)
+        check_range("effort_cost", self.effort_cost, 0.0, 1.0)?;
+        check_range("miss_cost", self.miss_cost, 0.0, 1e6)
     }
 }
 

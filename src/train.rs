@@ -76,9 +76,10 @@ pub struct CurvePoint {
     /// Simulated steps of exploring rollouts so far (the experience learned from).
     pub steps: usize,
     /// Mean discounted return of the mean policy's evaluation rollouts (NaN without evaluation).
-    #[serde(rename = "return")]
+    #[serde(rename = "return", with = "crate::json::nan_as_null")]
     pub evaluation_return: f64,
     /// Mean discounted return of the update's exploring batch (NaN for the final point).
+    #[serde(with = "crate::json::nan_as_null")]
     pub batch_return: f64,
     /// The learner's diagnostics of the update that follows this point (default for the final point).
     pub diagnostics: Diagnostics,
@@ -116,6 +117,14 @@ pub struct UpdateContext<'a, T: Task> {
     pub batch: &'a [Rollout<T::Outcome>],
     /// The policy after the update.
     pub policy: &'a Policy,
+    /// The learner after the update (for checkpoints of its statistics).
+    pub learner: &'a dyn Learner,
+    /// The curve so far, this point included.
+    pub curve: &'a [CurvePoint],
+    /// Exploring episodes so far, this update's included.
+    pub episodes: usize,
+    /// Exploring steps so far, this update's included.
+    pub steps: usize,
 }
 
 /// An observer of the learning loop (no-op defaults).
@@ -279,6 +288,10 @@ impl Run {
                 evaluation: &evaluation,
                 batch: &batch,
                 policy: &self.policy,
+                learner: self.learner.as_ref(),
+                curve: &self.curve,
+                episodes: self.episodes,
+                steps: self.steps,
             };
             for o in observers.iter_mut() {
                 o.on_update(&context)?;
@@ -307,6 +320,10 @@ impl Run {
                 evaluation: &evaluation,
                 batch: &[],
                 policy: &self.policy,
+                learner: self.learner.as_ref(),
+                curve: &self.curve,
+                episodes: self.episodes,
+                steps: self.steps,
             };
             for o in observers.iter_mut() {
                 o.on_update(&context)?;

@@ -41,12 +41,12 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 
 /// Final distance of the short run (m), measured when the test was written (default
 /// configuration, 4 updates × 100 rollouts, seed 1). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 15.2627;
+const GOLDEN_FINAL_DISTANCE_M: f64 = 18.3280;
 /// Tolerance (m). A learning run chains contact physics, regressions and steps, so last-bit
-/// differences grow: perturbing the initial weights by 1e-12 (relative) moved this result by up to
-/// 2.1 cm. 0.2 m is ten times that, while a change of the learner, the noise or the physics moves
-/// it by metres.
-const TOLERANCE_M: f64 = 0.2;
+/// differences (another libm, another compiler) may grow: perturbing the initial weights by 1e-12
+/// (relative) moved this result by up to 0.3 mm. 1 cm is thirty times that, while a change of
+/// the learner, the noise or the physics moves it by metres.
+const TOLERANCE_M: f64 = 0.01;
 /// The short run must reach at least this far (m), and beat the imitation swing by this margin (m).
 const FLOOR_M: f64 = 12.0;
 const MARGIN_M: f64 = 5.0;

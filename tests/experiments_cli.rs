@@ -105,7 +105,7 @@ fn bad_options_get_clear_errors() {
 #[test]
 fn printed_configurations_load_back_unchanged() {
     let dir = tempfile::tempdir().unwrap();
-    for command in ["lqr", "cartpole", "toy", "swing"] {
+    for command in ["lqr", "cartpole", "toy", "swing", "baseball"] {
         let out = common::nac_sim(
             dir.path(),
             &[command, "--print-config", "--seed", "7"]

@@ -107,10 +107,10 @@ pub fn run(args: BenchArgs) -> Result<()> {
                     args.seeds
                 );
                 print_convergence(&results, "episodes");
-                if let [a, b] = results.as_slice() {
-                    if let (Some(x), Some(y)) = (a.median, b.median) {
-                        println!("  ratio {} / {}: {:.1}", b.algorithm, a.algorithm, y / x);
-                    }
+                if let [a, b] = results.as_slice()
+                    && let (Some(x), Some(y)) = (a.median, b.median)
+                {
+                    println!("  ratio {} / {}: {:.1}", b.algorithm, a.algorithm, y / x);
                 }
                 all.push(serde_json::json!({ "threshold": threshold, "budget": budget, "results": results }));
             }

@@ -1,7 +1,8 @@
 //! Effective configurations: defaults, then a JSON file deep-merged over them (unknown keys
-//! rejected by the structs' `deny_unknown_fields`), then command-line flags.
+//! rejected by the structs' `deny_unknown_fields`), then command-line flags. The file is read
+//! once (it may be a pipe).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -9,13 +10,24 @@ use serde_json::Value;
 
 use nac_sim::{Error, Result};
 
-/// Reads a JSON file into a value.
-pub fn read_json(path: &Path) -> Result<Value> {
+/// A configuration file, read.
+pub struct ConfigFile {
+    path: PathBuf,
+    value: Value,
+}
+
+/// Reads the configuration file at `path`, if any.
+pub fn load(path: Option<&Path>) -> Result<Option<ConfigFile>> {
+    let Some(path) = path else { return Ok(None) };
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    serde_json::from_str(&text).map_err(|e| Error::Json {
+    let value = serde_json::from_str(&text).map_err(|e| Error::Json {
         path: path.to_path_buf(),
         message: e.to_string(),
-    })
+    })?;
+    Ok(Some(ConfigFile {
+        path: path.to_path_buf(),
+        value,
+    }))
 }
 
 /// Merges `over` into `base`: objects key by key, anything else replaced.
@@ -35,30 +47,26 @@ pub fn merge(base: &mut Value, over: Value) {
     }
 }
 
-/// `defaults` with the file at `path` (if any) merged over them.
-pub fn layered<T: Serialize + DeserializeOwned>(defaults: &T, path: Option<&Path>) -> Result<T> {
-    let Some(path) = path else {
-        return serde_json::from_value(
-            serde_json::to_value(defaults).map_err(|e| json_error(None, e))?,
-        )
-        .map_err(|e| json_error(None, e));
-    };
-    let mut base = serde_json::to_value(defaults).map_err(|e| json_error(None, e))?;
-    merge(&mut base, read_json(path)?);
-    serde_json::from_value(base).map_err(|e| json_error(Some(path), e))
-}
-
-fn json_error(path: Option<&Path>, e: serde_json::Error) -> Error {
-    Error::Json {
+/// `defaults` with `file` (if any) merged over them.
+pub fn layered<T: Serialize + DeserializeOwned>(
+    defaults: &T,
+    file: Option<&ConfigFile>,
+) -> Result<T> {
+    let fail = |path: Option<&Path>, e: serde_json::Error| Error::Json {
         path: path.map_or_else(|| "<defaults>".into(), Path::to_path_buf),
         message: e.to_string(),
+    };
+    let mut base = serde_json::to_value(defaults).map_err(|e| fail(None, e))?;
+    if let Some(f) = file {
+        merge(&mut base, f.value.clone());
     }
+    serde_json::from_value(base).map_err(|e| fail(file.map(|f| f.path.as_path()), e))
 }
 
-/// The string at `pointer` (e.g. `/learner/algorithm`) of the file at `path`, if any.
-pub fn peek(path: Option<&Path>, pointer: &str) -> Result<Option<String>> {
-    let Some(path) = path else { return Ok(None) };
-    Ok(read_json(path)?
+/// The string at `pointer` (e.g. `/learner/algorithm`) of the file, if any.
+pub fn peek(file: Option<&ConfigFile>, pointer: &str) -> Option<String> {
+    file?
+        .value
         .pointer(pointer)
-        .and_then(|v| v.as_str().map(str::to_string)))
+        .and_then(|v| v.as_str().map(str::to_string))
 }

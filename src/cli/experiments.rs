@@ -9,7 +9,7 @@ use rerun::{Arrows2D, Color, LineStrips2D, Points2D};
 
 use nac_sim::experiment::{CartPoleExperiment, ExperimentResult, LqrExperiment, ToyExperiment};
 use nac_sim::learn::analytic_lqr::ScalarLqr;
-use nac_sim::learn::{Algorithm, LearnerConfig};
+use nac_sim::learn::{Algorithm, LearnerConfig, StepRule};
 use nac_sim::record::{CurveLogger, Recorder, write_json_atomically};
 use nac_sim::train::{TrainConfig, thread_pool};
 use nac_sim::{Error, Result as LibResult};
@@ -37,11 +37,15 @@ pub struct LqrArgs {
 }
 
 /// The algorithm to use: the flag, else the configuration file's, else the task's default.
-fn algorithm(args: &ExperimentArgs, default: Algorithm) -> LibResult<Algorithm> {
+fn algorithm(
+    args: &ExperimentArgs,
+    file: Option<&config::ConfigFile>,
+    default: Algorithm,
+) -> LibResult<Algorithm> {
     if let Some(a) = args.learn.algo {
         return Ok(a);
     }
-    match config::peek(args.common.config.as_deref(), "/learner/algorithm")? {
+    match config::peek(file, "/learner/algorithm") {
         None => Ok(default),
         Some(name) => {
             serde_json::from_value(serde_json::Value::String(name.clone())).map_err(|_| {
@@ -70,6 +74,18 @@ fn apply_flags(
             return Err(Error::invalid("--rollouts", "must be at least 1"));
         }
         train.rollouts = rollouts;
+    }
+    if let Some(x) = args.step_size {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(Error::invalid(
+                "--step-size",
+                format!("must be a finite number > 0, got {x}"),
+            ));
+        }
+        learner.step = match learner.step {
+            StepRule::Fixed { .. } => StepRule::Fixed { alpha: x },
+            StepRule::Normalized { .. } => StepRule::Normalized { epsilon: x },
+        };
     }
     if let Some(episodes) = args.episodes {
         if episodes == 0 {
@@ -134,11 +150,10 @@ fn open_recorder(args: &ExperimentArgs) -> LibResult<Option<Recorder>> {
 
 pub fn lqr(args: LqrArgs) -> Result<()> {
     let a = &args.experiment;
-    let algo = algorithm(a, Algorithm::Enac)?;
-    let mut cfg: LqrExperiment = config::layered(
-        &LqrExperiment::defaults_for(algo),
-        a.common.config.as_deref(),
-    )?;
+    let file = config::load(a.common.config.as_deref())?;
+    let algo = algorithm(a, file.as_ref(), Algorithm::Enac)?;
+    let mut cfg: LqrExperiment =
+        config::layered(&LqrExperiment::defaults_for(algo), file.as_ref())?;
     apply_flags(&a.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&a.common, &cfg)? {
@@ -266,11 +281,10 @@ fn log_field(
 }
 
 pub fn cartpole(args: ExperimentArgs) -> Result<()> {
-    let algo = algorithm(&args, Algorithm::Lstdq)?;
-    let mut cfg: CartPoleExperiment = config::layered(
-        &CartPoleExperiment::defaults_for(algo),
-        args.common.config.as_deref(),
-    )?;
+    let file = config::load(args.common.config.as_deref())?;
+    let algo = algorithm(&args, file.as_ref(), Algorithm::Lstdq)?;
+    let mut cfg: CartPoleExperiment =
+        config::layered(&CartPoleExperiment::defaults_for(algo), file.as_ref())?;
     apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&args.common, &cfg)? {
@@ -293,11 +307,10 @@ pub fn cartpole(args: ExperimentArgs) -> Result<()> {
 }
 
 pub fn toy(args: ExperimentArgs) -> Result<()> {
-    let algo = algorithm(&args, Algorithm::Enac)?;
-    let mut cfg: ToyExperiment = config::layered(
-        &ToyExperiment::defaults_for(algo),
-        args.common.config.as_deref(),
-    )?;
+    let file = config::load(args.common.config.as_deref())?;
+    let algo = algorithm(&args, file.as_ref(), Algorithm::Enac)?;
+    let mut cfg: ToyExperiment =
+        config::layered(&ToyExperiment::defaults_for(algo), file.as_ref())?;
     apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
     cfg.build()?;
     if print_config(&args.common, &cfg)? {

@@ -81,6 +81,9 @@ pub struct LearnArgs {
     /// Exploring rollouts per update.
     #[arg(long)]
     pub rollouts: Option<usize>,
+    /// Step length: α of a fixed step or ε of a normalised one (the learner's rule stays).
+    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    pub step_size: Option<f64>,
     /// Worker threads for rollouts (0: one per core); results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub threads: usize,

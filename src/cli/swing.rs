@@ -42,7 +42,8 @@ pub fn run(args: SwingArgs) -> Result<()> {
     let base = policy
         .as_ref()
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
-    let mut config: SwingConfig = config::layered(&base, args.common.config.as_deref())?;
+    let file = config::load(args.common.config.as_deref())?;
+    let mut config: SwingConfig = config::layered(&base, file.as_ref())?;
     if let Some(urdf) = &args.urdf {
         config.scene.urdf = urdf.clone();
     }

@@ -27,6 +27,13 @@ pub struct Enac {
     history: VecDeque<DVector<f64>>,
 }
 
+/// eNAC's statistics between batches.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct EnacState {
+    rows: Vec<(DVector<f64>, f64, f64)>,
+    history: Vec<DVector<f64>>,
+}
+
 /// The least-squares solution of eNAC's regression.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnacSolution {
@@ -117,6 +124,21 @@ impl Learner for Enac {
         } else {
             dim + 1
         }
+    }
+
+    fn state(&self) -> serde_json::Value {
+        serde_json::to_value(EnacState {
+            rows: self.rows.clone(),
+            history: self.history.iter().cloned().collect(),
+        })
+        .unwrap_or_default()
+    }
+
+    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
+        let s: EnacState = crate::learn::decode_state("enac", state)?;
+        self.rows = s.rows;
+        self.history = s.history.into();
+        Ok(())
     }
 
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {

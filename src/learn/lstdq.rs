@@ -80,9 +80,34 @@ impl LstdQ {
     }
 }
 
+/// LSTD-Q's statistics between batches.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct LstdState {
+    a: Option<DMatrix<f64>>,
+    b: Option<DVector<f64>>,
+    previous: Option<DVector<f64>>,
+}
+
 impl Learner for LstdQ {
     fn name(&self) -> &'static str {
         "lstdq"
+    }
+
+    fn state(&self) -> serde_json::Value {
+        serde_json::to_value(LstdState {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            previous: self.previous.clone(),
+        })
+        .unwrap_or_default()
+    }
+
+    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
+        let s: LstdState = crate::learn::decode_state("lstdq", state)?;
+        self.a = s.a;
+        self.b = s.b;
+        self.previous = s.previous;
+        Ok(())
     }
 
     fn min_batch(&self, _dim: usize) -> usize {

@@ -198,6 +198,25 @@ pub trait Learner: Send {
     fn min_batch(&self, dim: usize) -> usize;
     /// Digests a batch; `gamma` is the task's discount.
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update>;
+    /// The statistics it carries between batches, for a checkpoint (null when none).
+    fn state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+    /// Restores statistics saved by [`Learner::state`].
+    fn restore(&mut self, _state: serde_json::Value) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Decodes a learner's saved statistics.
+pub fn decode_state<T: serde::de::DeserializeOwned>(
+    learner: &'static str,
+    state: serde_json::Value,
+) -> Result<T> {
+    serde_json::from_value(state).map_err(|e| Error::Learner {
+        learner,
+        message: format!("cannot restore its statistics: {e}"),
+    })
 }
 
 /// Angle between two vectors (deg); 90° when either is zero.

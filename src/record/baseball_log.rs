@@ -99,7 +99,7 @@ impl Observer<Baseball> for BaseballRecorder {
         }
         let final_point = c.batch.is_empty();
         let update = c.point.update;
-        if update == 0 || final_point || update % self.record_every == 0 {
+        if update == 0 || final_point || update.is_multiple_of(self.record_every) {
             let result = replay(&self.setup, c.evaluated)?;
             log_swing(
                 &self.stream,

@@ -1,4 +1,6 @@
-//! Opening and closing a Rerun recording without ever clobbering an existing file on failure.
+//! Opening and closing a Rerun recording without ever clobbering an existing file: a file
+//! recording is written as `<path>.partial` and renamed onto `<path>` only by
+//! [`Recorder::finish`]; dropped unfinished (an error), its partial file is removed.
 
 use std::path::{Path, PathBuf};
 
@@ -9,7 +11,7 @@ use crate::error::{Error, Result};
 /// Where a recording goes.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RecordingTarget {
-    /// An `.rrd` file, written as `<path>.partial` and renamed into place by [`Recorder::finish`].
+    /// An `.rrd` file.
     File(PathBuf),
     /// A running Rerun viewer at this gRPC proxy address, e.g. `rerun+http://127.0.0.1:9876/proxy`.
     Viewer(String),
@@ -26,6 +28,7 @@ pub struct Recorder {
     pub stream: RecordingStream,
     target: RecordingTarget,
     memory: Option<rerun::sink::MemorySinkStorage>,
+    finished: bool,
 }
 
 fn partial_path(path: &Path) -> PathBuf {
@@ -38,9 +41,22 @@ fn partial_path(path: &Path) -> PathBuf {
 }
 
 impl Recorder {
-    /// Opens a recording named `application`.
+    /// Opens a recording of `application`.
     pub fn open(application: &'static str, target: RecordingTarget) -> Result<Self> {
-        let builder = RecordingStreamBuilder::new(application);
+        Self::open_with_id(application, target, None)
+    }
+
+    /// Opens a recording of `application` with a given recording id (parts of one run that share
+    /// it merge when opened together in the viewer).
+    pub fn open_with_id(
+        application: &'static str,
+        target: RecordingTarget,
+        recording_id: Option<String>,
+    ) -> Result<Self> {
+        let mut builder = RecordingStreamBuilder::new(application);
+        if let Some(id) = recording_id {
+            builder = builder.recording_id(id);
+        }
         let fail = |what: &str, e: &dyn std::fmt::Display| Error::Recording {
             path: what.to_string(),
             message: e.to_string(),
@@ -56,9 +72,8 @@ impl Recorder {
                         message: format!("folder {} does not exist", dir.display()),
                     });
                 }
-                let partial = partial_path(path);
                 let stream = builder
-                    .save(&partial)
+                    .save(partial_path(path))
                     .map_err(|e| fail(&path.display().to_string(), &e))?;
                 (stream, None)
             }
@@ -77,6 +92,7 @@ impl Recorder {
             stream,
             target,
             memory,
+            finished: false,
         })
     }
 
@@ -86,18 +102,27 @@ impl Recorder {
     }
 
     /// Flushes everything and, for a file, moves `<path>.partial` onto `<path>`.
-    pub fn finish(self) -> Result<()> {
+    pub fn finish(mut self) -> Result<()> {
         self.stream.flush_blocking().map_err(|e| Error::Recording {
             path: format!("{:?}", self.target),
             message: e.to_string(),
         })?;
+        self.finished = true;
         if let RecordingTarget::File(path) = &self.target {
-            // Dropping the stream closes the file sink before the rename.
-            drop(self.stream);
-            let partial = partial_path(path);
-            std::fs::rename(&partial, path).map_err(|e| Error::io(path, e))?;
+            // Replacing the stream closes the file sink before the rename.
+            self.stream = RecordingStream::disabled();
+            std::fs::rename(partial_path(path), path).map_err(|e| Error::io(path, e))?;
         }
         Ok(())
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        if let (false, RecordingTarget::File(path)) = (self.finished, &self.target) {
+            self.stream = RecordingStream::disabled();
+            let _ = std::fs::remove_file(partial_path(path));
+        }
     }
 }
 

@@ -95,8 +95,36 @@ pub struct SwingOutcome {
     pub contact_time_s: Option<f64>,
     /// Speed of the bat at the ball's centre at first contact (m/s).
     pub bat_speed_mps: f64,
+    /// Smallest gap between the bat's and the ball's surfaces before contact (m); 0 after a hit.
+    #[serde(default)]
+    pub closest_gap_m: f64,
     /// Physics steps simulated by Rapier.
     pub physics_steps: usize,
+    /// Whether the simulation went non-finite or exploded (the swing then scores as a miss).
+    #[serde(default)]
+    pub diverged: bool,
+}
+
+impl SwingOutcome {
+    /// The outcome of a swing whose simulation diverged after `physics_steps` steps: scored as
+    /// a miss.
+    pub fn diverged(physics_steps: usize) -> Self {
+        Self {
+            contact: false,
+            fair: false,
+            flight_distance_m: 0.0,
+            exit_speed_mps: 0.0,
+            launch_angle_deg: 0.0,
+            spray_angle_deg: 0.0,
+            landing_point_m: [0.0, 0.0],
+            landing_time_s: 0.0,
+            contact_time_s: None,
+            bat_speed_mps: 0.0,
+            closest_gap_m: 0.0,
+            physics_steps,
+            diverged: true,
+        }
+    }
 }
 
 /// Snapshots of the swing for recording: one row per physics step.
@@ -143,6 +171,7 @@ pub struct SwingSim {
     exit_velocity: Vector3<f64>,
     bat_speed: f64,
     landing: Option<(Vector3<f64>, f64)>,
+    closest_gap: f64,
     trace: Option<SwingTrace>,
 }
 
@@ -183,6 +212,7 @@ impl SwingSim {
             exit_velocity: Vector3::zeros(),
             bat_speed: 0.0,
             landing: None,
+            closest_gap: f64::INFINITY,
             trace: record.then(SwingTrace::default),
             scene,
         };
@@ -196,6 +226,11 @@ impl SwingSim {
     /// The control period (s).
     pub fn control_period(&self) -> f64 {
         self.dt * self.substeps as f64
+    }
+
+    /// Physics steps so far.
+    pub fn physics_steps(&self) -> usize {
+        self.steps
     }
 
     /// Simulated time so far (s).
@@ -301,6 +336,9 @@ impl SwingSim {
             let bat_v = body.velocity_at_point(to_vec(&p));
             self.bat_speed = (bat_v.x as f64).hypot(bat_v.y as f64).hypot(bat_v.z as f64);
         }
+        if self.contact_time.is_none() {
+            self.closest_gap = self.closest_gap.min(self.bat_gap());
+        }
         if self.in_contact && !touching {
             self.exit_velocity = v;
         }
@@ -323,6 +361,22 @@ impl SwingSim {
             }
             self.ball = Ball::Resolved;
         }
+    }
+
+    /// Distance between the ball's surface and the nearest bat collider (m).
+    fn bat_gap(&self) -> f64 {
+        let world = &self.scene.world;
+        let ball = &world.colliders[self.scene.ball_collider];
+        self.scene
+            .robot
+            .end_colliders
+            .iter()
+            .filter_map(|&c| {
+                let bat = &world.colliders[c];
+                parry3d::query::distance(ball.position(), ball.shape(), bat.position(), bat.shape())
+                    .ok()
+            })
+            .fold(f64::INFINITY, |m, d| m.min(d.distance as f64))
     }
 
     fn snapshot(&mut self, q_des: &[f64]) {
@@ -383,7 +437,9 @@ impl SwingSim {
             landing_time_s: landing_time,
             contact_time_s: self.contact_time,
             bat_speed_mps: self.bat_speed,
+            closest_gap_m: if contact { 0.0 } else { self.closest_gap },
             physics_steps: self.steps,
+            diverged: false,
         };
         Ok((outcome, self.trace))
     }

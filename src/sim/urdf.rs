@@ -219,6 +219,17 @@ impl RobotModel {
     }
 }
 
+/// Largest distance from a frame's origin that a pose may have (m).
+const MAX_OFFSET: f64 = 1e3;
+/// Range of shape sizes (m).
+const SIZE_RANGE: [f64; 2] = [1e-6, 1e3];
+/// Range of link masses (kg).
+const MASS_RANGE: [f64; 2] = [1e-6, 1e6];
+/// Range of principal moments of inertia (kg·m²).
+const INERTIA_RANGE: [f64; 2] = [1e-12, 1e6];
+/// Largest joint limit, effort, velocity, damping or friction magnitude accepted.
+const MAX_JOINT_VALUE: f64 = 1e7;
+
 fn first_line(s: &str) -> &str {
     s.lines().next().unwrap_or(s)
 }
@@ -229,6 +240,16 @@ fn pose_of(p: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>,
     if ![x, y, z, roll, pitch, yaw].iter().all(|v| v.is_finite()) {
         return Err(format!("{what}: <origin> has a non-finite number"));
     }
+    if let Some(v) = [x, y, z].iter().find(|v| v.abs() > MAX_OFFSET) {
+        return Err(format!(
+            "{what}: <origin> offset {v} m is outside ±{MAX_OFFSET} m"
+        ));
+    }
+    if let Some(v) = [roll, pitch, yaw].iter().find(|v| v.abs() > MAX_OFFSET) {
+        return Err(format!(
+            "{what}: <origin> angle {v} rad is outside ±{MAX_OFFSET} rad"
+        ));
+    }
     Ok(Isometry3::from_parts(
         Translation3::new(x, y, z),
         UnitQuaternion::from_euler_angles(roll, pitch, yaw),
@@ -237,10 +258,13 @@ fn pose_of(p: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>,
 
 fn geometry_of(g: &urdf_rs::Geometry, what: &str) -> std::result::Result<Option<Geometry>, String> {
     let positive = |name: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
+        if v.is_finite() && (SIZE_RANGE[0]..=SIZE_RANGE[1]).contains(&v) {
             Ok(v)
         } else {
-            Err(format!("{what}: {name} must be > 0, got {v}"))
+            Err(format!(
+                "{what}: {name} must be in [{}, {}] m, got {v}",
+                SIZE_RANGE[0], SIZE_RANGE[1]
+            ))
         }
     };
     Ok(Some(match g {
@@ -258,8 +282,11 @@ fn geometry_of(g: &urdf_rs::Geometry, what: &str) -> std::result::Result<Option<
         urdf_rs::Geometry::Capsule { radius, length } => Geometry::Capsule {
             radius: positive("capsule radius", *radius)?,
             length: {
-                if !(length.is_finite() && *length >= 0.0) {
-                    return Err(format!("{what}: capsule length must be >= 0, got {length}"));
+                if !(length.is_finite() && *length >= 0.0 && *length <= SIZE_RANGE[1]) {
+                    return Err(format!(
+                        "{what}: capsule length must be in [0, {}] m, got {length}",
+                        SIZE_RANGE[1]
+                    ));
                 }
                 *length
             },
@@ -283,17 +310,34 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, St
     if !m.is_finite() || m <= 0.0 {
         return Err(format!("link '{name}' has mass {m} (must be > 0 kg)"));
     }
+    if !(MASS_RANGE[0]..=MASS_RANGE[1]).contains(&m) {
+        return Err(format!(
+            "link '{name}' has mass {m} kg, outside [{}, {}] kg",
+            MASS_RANGE[0], MASS_RANGE[1]
+        ));
+    }
     if !values.iter().all(|v| v.is_finite()) {
         return Err(format!("link '{name}' has a non-finite inertia entry"));
     }
     let inertia = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
     );
-    let eig = SymmetricEigen::new(inertia).eigenvalues;
+    let mut eig: Vec<f64> = SymmetricEigen::new(inertia)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    eig.sort_by(f64::total_cmp);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     if a <= 0.0 || b <= 0.0 || c <= 0.0 {
         return Err(format!(
             "link '{name}' has an inertia tensor that is not positive definite (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²)"
+        ));
+    }
+    if a < INERTIA_RANGE[0] || c > INERTIA_RANGE[1] {
+        return Err(format!(
+            "link '{name}' has principal moments {a:.3e} … {c:.3e} kg·m², outside [{:e}, {:e}] kg·m²",
+            INERTIA_RANGE[0], INERTIA_RANGE[1]
         ));
     }
     // A rigid body's principal moments obey the triangle inequality; allow rounding in the file.
@@ -496,10 +540,27 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
             }
             (limit.effort, limit.velocity)
         };
+        for (what, v) in [
+            ("limit lower", lower),
+            ("limit upper", upper),
+            ("effort limit", effort),
+            ("velocity limit", velocity),
+        ] {
+            if v.is_finite() && v.abs() > MAX_JOINT_VALUE {
+                return Err(format!(
+                    "joint '{name}' has {what} {v}, beyond ±{MAX_JOINT_VALUE:e}"
+                ));
+            }
+        }
         let (damping, friction) = joint
             .dynamics
             .as_ref()
             .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+        if damping > MAX_JOINT_VALUE || friction > MAX_JOINT_VALUE {
+            return Err(format!(
+                "joint '{name}' has damping {damping} or friction {friction} beyond {MAX_JOINT_VALUE:e}"
+            ));
+        }
         if !(damping.is_finite() && damping >= 0.0) {
             return Err(format!(
                 "joint '{name}' has damping {damping} (must be >= 0 N·m·s/rad)"

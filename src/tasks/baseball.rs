@@ -4,13 +4,18 @@
 //! exploration it adds Gaussian noise to the forcing term every control period (the paper's).
 //!
 //! Reward: the flight distance along the field (m), given at the last step, minus
-//! `effort_cost · Σⱼ q̈_des,j² Δt` every step. Only the weights are learned; start, goal and
-//! duration stay those of the imitation. Discount 1.
+//! `effort_cost · Σⱼ q̈_des,j² Δt` every step; a miss instead returns `−miss_cost · gap` with gap
+//! the closest the bat came to the ball (m), so that the return has no cliff at the contact
+//! boundary. Only the weights are learned; start, goal and
+//! duration stay those of the imitation. Discount 1. A swing whose simulation diverges (non-finite
+//! state, or a joint or the ball faster than 1000 rad/s or m/s) ends at once with return 0 and is
+//! flagged in its outcome, so that it never feeds NaN to the learner.
 
 use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::rng::Rng;
+use crate::sim::swing::SwingOutcome;
 use crate::swing::{SwingEpisode, SwingResult, SwingSetup};
 use crate::tasks::{Step, Task};
 
@@ -75,14 +80,47 @@ impl Task for Baseball {
         let Some(episode) = state.episode.as_mut() else {
             return Err(Error::invalid("baseball", "step after the swing ended"));
         };
-        let effort = episode.step(action)?;
-        let mut reward = -self.setup.config.effort_cost * effort;
-        if episode.done() {
-            if let Some(episode) = state.episode.take() {
-                let result = episode.finish()?;
-                reward += result.outcome.flight_distance_m;
-                state.result = Some(result);
+        let effort = match episode.step(action) {
+            Ok(effort) => effort,
+            Err(Error::Divergence(_)) => {
+                // A swing whose physics blew up scores as a miss; the learner sees a finite return.
+                let steps = episode.sim().physics_steps();
+                state.episode = None;
+                state.result = Some(SwingResult {
+                    outcome: SwingOutcome::diverged(steps),
+                    effort: 0.0,
+                    trace: None,
+                });
+                return Ok(Step {
+                    reward: 0.0,
+                    terminal: true,
+                });
             }
+            Err(e) => return Err(e),
+        };
+        let mut reward = -self.setup.config.effort_cost * effort;
+        if episode.done()
+            && let Some(episode) = state.episode.take()
+        {
+            let steps = episode.sim().physics_steps();
+            let result = match episode.finish() {
+                Ok(result) => result,
+                Err(Error::Divergence(_)) => SwingResult {
+                    outcome: SwingOutcome::diverged(steps),
+                    effort: 0.0,
+                    trace: None,
+                },
+                Err(e) => return Err(e),
+            };
+            let o = &result.outcome;
+            reward += if o.contact {
+                o.flight_distance_m
+            } else if o.closest_gap_m.is_finite() {
+                -self.setup.config.miss_cost * o.closest_gap_m
+            } else {
+                0.0
+            };
+            state.result = Some(result);
         }
         Ok(Step {
             reward,

@@ -1,0 +1,224 @@
+//! Fuzzing the loaders: thousands of mutated URDFs and configurations, each giving a clean error
+//! or a valid result, never a panic. Mutations are drawn from seeded streams, so every run tests
+//! the same cases and a failure names its case number.
+
+mod common;
+
+use nac_sim::baseball::BaseballConfig;
+use nac_sim::rng::{Purpose, Rng, stream, uniform};
+use nac_sim::sim::scene::{LoadedRobot, Scene, SceneConfig};
+use nac_sim::sim::swing::{ControlConfig, SwingSim};
+use nac_sim::sim::urdf::RobotModel;
+use rand::RngExt as _;
+use serde_json::Value;
+use std::path::Path;
+use std::sync::Arc;
+
+const NASTY_NUMBERS: [&str; 12] = [
+    "0", "-1", "1e308", "-1e308", "nan", "inf", "-inf", "1e-300", "abc", "", "3.5e", "  2 ",
+];
+
+fn pick<'a>(rng: &mut Rng, options: &[&'a str]) -> &'a str {
+    options[rng.random_range(0..options.len())]
+}
+
+/// One random mutation of URDF text.
+fn mutate_urdf(text: &str, rng: &mut Rng) -> String {
+    let mut s = text.to_string();
+    for _ in 0..rng.random_range(1..4) {
+        let len = s.len().max(1);
+        match rng.random_range(0..5) {
+            // Replace a number (a run of digits, '.', '-', 'e').
+            0 | 1 => {
+                let starts: Vec<usize> = s
+                    .char_indices()
+                    .filter(|(i, c)| {
+                        c.is_ascii_digit() && (*i == 0 || !s.as_bytes()[i - 1].is_ascii_digit())
+                    })
+                    .map(|(i, _)| i)
+                    .collect();
+                if starts.is_empty() {
+                    continue;
+                }
+                let a = starts[rng.random_range(0..starts.len())];
+                let b = a + s[a..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                    .unwrap_or(0);
+                let replacement = if rng.random_bool(0.5) {
+                    pick(rng, &NASTY_NUMBERS).to_string()
+                } else {
+                    format!("{}", uniform(rng, -10.0, 10.0))
+                };
+                s.replace_range(a..b, &replacement);
+            }
+            // Delete a span.
+            2 => {
+                let a = rng.random_range(0..len);
+                let b = (a + rng.random_range(1..200)).min(s.len());
+                if s.is_char_boundary(a) && s.is_char_boundary(b) {
+                    s.replace_range(a..b, "");
+                }
+            }
+            // Duplicate a span.
+            3 => {
+                let a = rng.random_range(0..len);
+                let b = (a + rng.random_range(1..400)).min(s.len());
+                if s.is_char_boundary(a) && s.is_char_boundary(b) {
+                    let span = s[a..b].to_string();
+                    s.insert_str(b, &span);
+                }
+            }
+            // Rename a tag or attribute value.
+            _ => {
+                let words = [
+                    "revolute",
+                    "fixed",
+                    "prismatic",
+                    "floating",
+                    "continuous",
+                    "link",
+                    "joint",
+                    "bat",
+                    "hand",
+                    "torso",
+                    "mesh",
+                    "capsule",
+                ];
+                let from = pick(rng, &words);
+                let to = pick(rng, &words);
+                if let Some(i) = s.find(from) {
+                    s.replace_range(i..i + from.len(), to);
+                }
+            }
+        }
+    }
+    s
+}
+
+#[test]
+fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
+    let text = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    let config = SceneConfig::default();
+    let control = ControlConfig::default();
+    let (mut valid, mut invalid) = (0, 0);
+    for case in 0..3000u64 {
+        let mut rng = stream(2026, Purpose::Fixture, &[case]);
+        let mutated = mutate_urdf(&text, &mut rng);
+        match RobotModel::from_urdf_str(&mutated, Path::new("fuzz.urdf")) {
+            Err(e) => {
+                let message = e.to_string();
+                assert!(
+                    message.starts_with("URDF fuzz.urdf: "),
+                    "case {case}: {message}"
+                );
+                assert_eq!(e.exit_code(), 2, "case {case}");
+                invalid += 1;
+            }
+            Ok(model) => {
+                valid += 1;
+                // A valid model must also build and simulate (a few steps) without panicking.
+                let Some(end_link) = model
+                    .link_index("bat")
+                    .or_else(|| model.links.len().checked_sub(1))
+                else {
+                    continue;
+                };
+                if model.dof() == 0 {
+                    continue;
+                }
+                let robot = LoadedRobot {
+                    model: Arc::new(model),
+                    end_link,
+                };
+                let q0 = vec![0.0; robot.model.dof()];
+                if let Ok(scene) = Scene::build(&config, &robot, &q0) {
+                    let mut sim = SwingSim::new(scene, &config, &control, false);
+                    for _ in 0..5 {
+                        if sim.control_step(&q0, &q0).is_err() {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // The mutations must exercise both paths.
+    assert!(
+        valid > 200 && invalid > 1000,
+        "{valid} valid, {invalid} invalid"
+    );
+}
+
+/// One random mutation of a JSON configuration.
+fn mutate_json(value: &mut Value, rng: &mut Rng) {
+    match value {
+        Value::Object(map) => {
+            let keys: Vec<String> = map.keys().cloned().collect();
+            if keys.is_empty() || rng.random_bool(0.05) {
+                map.insert(
+                    format!("unknown_{}", rng.random_range(0..100)),
+                    Value::from(1),
+                );
+                return;
+            }
+            let key = &keys[rng.random_range(0..keys.len())];
+            if rng.random_bool(0.05) {
+                map.remove(key);
+            } else if let Some(v) = map.get_mut(key) {
+                mutate_json(v, rng);
+            }
+        }
+        Value::Array(items) if !items.is_empty() => {
+            let i = rng.random_range(0..items.len());
+            mutate_json(&mut items[i], rng);
+        }
+        leaf => {
+            *leaf = match rng.random_range(0..7) {
+                0 => Value::from(-1),
+                1 => Value::from(0),
+                2 => Value::from(1e300),
+                3 => Value::from(uniform(rng, -1e3, 1e3)),
+                4 => Value::from("x"),
+                5 => Value::Null,
+                _ => Value::from(vec![1, 2]),
+            };
+        }
+    }
+}
+
+#[test]
+fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() {
+    let base = serde_json::to_value(BaseballConfig::default()).unwrap();
+    let (mut accepted, mut rejected) = (0, 0);
+    for case in 0..3000u64 {
+        let mut rng = stream(7, Purpose::Fixture, &[case]);
+        let mut v = base.clone();
+        for _ in 0..rng.random_range(1..3) {
+            mutate_json(&mut v, &mut rng);
+        }
+        let parsed: Result<BaseballConfig, _> = serde_json::from_value(v);
+        match parsed {
+            Err(_) => rejected += 1,
+            Ok(config) => match config.validate() {
+                Err(e) => {
+                    assert_eq!(e.exit_code(), 2, "case {case}: {e}");
+                    assert!(!e.to_string().is_empty());
+                    rejected += 1;
+                }
+                Ok(()) => {
+                    accepted += 1;
+                    // A valid configuration loads its swing setup or names what is wrong.
+                    if accepted % 25 == 0
+                        && let Err(e) = nac_sim::swing::SwingSetup::load(config.swing)
+                    {
+                        assert!(!e.to_string().is_empty(), "case {case}");
+                    }
+                }
+            },
+        }
+    }
+    assert!(
+        accepted > 200 && rejected > 1000,
+        "{accepted} accepted, {rejected} rejected"
+    );
+}

@@ -1,0 +1,358 @@
+//! Trustworthy runs: a run interrupted by a real signal resumes to exactly the summary of an
+//! uninterrupted one; every class of bad input gets exit code 2, one line naming the culprit,
+//! and leaves existing outputs untouched; a diverging simulation is counted, not fed to the
+//! learner.
+
+mod common;
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const RUN: [&str; 6] = ["--updates", "5", "--rollouts", "60", "--seed", "3"];
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
+}
+
+fn without_wall_time(mut v: serde_json::Value) -> serde_json::Value {
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_s");
+    o.remove("threads");
+    v
+}
+
+#[test]
+fn a_run_interrupted_by_sigint_resumes_to_the_uninterrupted_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let mut args = vec![
+        "baseball",
+        "--no-rrd",
+        "--summary",
+        "full.json",
+        "--run-dir",
+        "full_run",
+        "--policy-out",
+        "full_policy.json",
+    ];
+    args.extend_from_slice(&RUN);
+    let out = common::nac_sim(p, &args);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+
+    let mut args = vec![
+        "baseball",
+        "--rrd",
+        "part.rrd",
+        "--summary",
+        "part.json",
+        "--run-dir",
+        "run",
+        "--policy-out",
+        "part_policy.json",
+    ];
+    args.extend_from_slice(&RUN);
+    let child = Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args(&args)
+        .current_dir(p)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until two updates are checkpointed, then interrupt.
+    let checkpoint = p.join("run/checkpoint.json");
+    let start = Instant::now();
+    loop {
+        let update = fs::read(&checkpoint)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+            .and_then(|v| v["update"].as_u64())
+            .unwrap_or(0);
+        if update >= 2 {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no checkpoint appeared"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // SAFETY: sending a signal to our own child process.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", common::stderr(&out));
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("interrupted after update") && err.contains("--resume run"),
+        "{err}"
+    );
+    let part = json(&p.join("part.json"));
+    assert_eq!(part["complete"], false);
+    let done = part["updates"].as_u64().unwrap();
+    assert!((2..5).contains(&done), "stopped after update {done}");
+    assert!(
+        fs::metadata(p.join("part.rrd")).unwrap().len() > 1000,
+        "a flushed recording"
+    );
+    assert!(!p.join("part.rrd.partial").exists());
+    assert!(
+        !p.join("part_policy.json").exists(),
+        "no final policy for an unfinished run"
+    );
+
+    let out = common::nac_sim(
+        p,
+        &[
+            "baseball",
+            "--resume",
+            "run",
+            "--rrd",
+            "part.rrd",
+            "--summary",
+            "resumed.json",
+            "--policy-out",
+            "resumed_policy.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    assert!(p.join(format!("part.from-update-{done}.rrd")).exists());
+    let full = json(&p.join("full.json"));
+    let resumed = json(&p.join("resumed.json"));
+    assert_eq!(resumed["complete"], true);
+    assert_eq!(without_wall_time(resumed), without_wall_time(full));
+    assert_eq!(
+        fs::read(p.join("resumed_policy.json")).unwrap(),
+        fs::read(p.join("full_policy.json")).unwrap()
+    );
+}
+
+/// Writes a variant of the shipped arm with `from` replaced by `to`.
+fn arm_variant(dir: &Path, name: &str, from: &str, to: &str) -> String {
+    let text = fs::read_to_string(common::arm_urdf()).unwrap();
+    assert!(text.contains(from), "{from}");
+    fs::write(dir.join(name), text.replacen(from, to, 1)).unwrap();
+    name.to_string()
+}
+
+#[test]
+fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let outputs = [
+        "baseball.rrd",
+        "baseball_policy.json",
+        "summary.json",
+        "swing.rrd",
+    ];
+    for o in outputs {
+        fs::write(p.join(o), format!("precious {o}")).unwrap();
+    }
+    let urdfs = [
+        (
+            arm_variant(p, "malformed.urdf", "</robot>", ""),
+            "malformed URDF",
+        ),
+        (
+            arm_variant(
+                p,
+                "missing_link.urdf",
+                r#"<child link="hand"/>"#,
+                r#"<child link="palm"/>"#,
+            ),
+            "'palm'",
+        ),
+        (
+            arm_variant(
+                p,
+                "cycle.urdf",
+                "</robot>",
+                r#"<joint name="loop" type="fixed"><parent link="bat"/><child link="torso"/></joint></robot>"#,
+            ),
+            "cycle",
+        ),
+        (
+            arm_variant(
+                p,
+                "prismatic.urdf",
+                r#"<joint name="elbow" type="revolute">"#,
+                r#"<joint name="elbow" type="prismatic">"#,
+            ),
+            "prismatic",
+        ),
+        (
+            arm_variant(
+                p,
+                "massless.urdf",
+                r#"<mass value="2.0"/>"#,
+                r#"<mass value="0"/>"#,
+            ),
+            "'upper_arm'",
+        ),
+        (
+            arm_variant(
+                p,
+                "inertia.urdf",
+                r#"ixx="0.0019093""#,
+                r#"ixx="-0.0019093""#,
+            ),
+            "not positive definite",
+        ),
+        (
+            arm_variant(
+                p,
+                "no_bat.urdf",
+                r#"<link name="bat">"#,
+                r#"<link name="club">"#,
+            ),
+            "'bat'",
+        ),
+    ];
+    fs::write(
+        p.join("rate.json"),
+        r#"{"swing": {"control": {"rate_hz": 300}}}"#,
+    )
+    .unwrap();
+    fs::write(
+        p.join("unknown.json"),
+        r#"{"swing": {"scene": {"tee_hieght": 0.8}}}"#,
+    )
+    .unwrap();
+    fs::write(
+        p.join("range.json"),
+        r#"{"swing": {"scene": {"tee_height": 30}}}"#,
+    )
+    .unwrap();
+    let mut cases: Vec<(Vec<String>, String)> = Vec::new();
+    for (file, culprit) in &urdfs {
+        cases.push((
+            vec!["swing".into(), "--urdf".into(), file.clone()],
+            culprit.to_string(),
+        ));
+        let config = format!("{file}.json");
+        fs::write(
+            p.join(&config),
+            format!(r#"{{"swing": {{"scene": {{"urdf": "{file}"}}}}}}"#),
+        )
+        .unwrap();
+        cases.push((
+            vec!["baseball".into(), "--config".into(), config],
+            culprit.to_string(),
+        ));
+    }
+    for (args, culprit) in [
+        (vec!["baseball", "--rollouts", "0"], "--rollouts"),
+        (vec!["baseball", "--step-size", "-1"], "--step-size"),
+        (vec!["baseball", "--step-size", "NaN"], "--step-size"),
+        (vec!["cartpole", "--step-size", "nan"], "--step-size"),
+        (vec!["baseball", "--config", "rate.json"], "control.rate_hz"),
+        (vec!["baseball", "--config", "unknown.json"], "tee_hieght"),
+        (
+            vec!["baseball", "--config", "range.json"],
+            "scene.tee_height",
+        ),
+        (vec!["baseball", "--resume", "no_such_run"], "no_such_run"),
+        (
+            vec!["swing", "--policy", "no_such_policy.json"],
+            "no_such_policy.json",
+        ),
+    ] {
+        cases.push((
+            args.iter().map(|s| s.to_string()).collect(),
+            culprit.to_string(),
+        ));
+    }
+    for (args, culprit) in cases {
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = common::nac_sim(p, &refs);
+        let err = common::stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&culprit),
+            "{args:?} should name {culprit}: {err}"
+        );
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: one line, got {err}"
+        );
+        for o in outputs {
+            assert_eq!(
+                fs::read_to_string(p.join(o)).unwrap(),
+                format!("precious {o}"),
+                "{args:?} touched {o}"
+            );
+        }
+        assert!(!p.join("baseball.rrd.partial").exists());
+    }
+}
+
+#[test]
+fn diverging_swings_are_counted_and_never_poison_the_learner() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // An arm whose wrist, hand and bat weigh a gram: under exploration its 100 N·m wrist motors
+    // spin them past 1000 rad/s, which the simulator detects as divergence.
+    let text = fs::read_to_string(common::arm_urdf()).unwrap();
+    let feather = text
+        .replace(
+            r#"<mass value="0.45"/>
+      <inertia ixx="0.00028594" ixy="0" ixz="0" iyy="0.00042094" iyz="0" izz="0.000615"/>"#,
+            r#"<mass value="0.001"/>
+      <inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#,
+        )
+        .replace(
+            r#"<mass value="0.9"/>
+      <inertia ixx="0.00040075" ixy="0" ixz="0" iyy="0.036254" iyz="0" izz="0.036254"/>"#,
+            r#"<mass value="0.001"/>
+      <inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#,
+        )
+        .replace(
+            r#"<mass value="0.15"/>
+      <inertia ixx="0.000054" ixy="0" ixz="0" iyy="0.000054" iyz="0" izz="0.000054"/>"#,
+            r#"<mass value="0.001"/>
+      <inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#,
+        );
+    assert_ne!(feather, text);
+    fs::write(p.join("feather.urdf"), feather).unwrap();
+    fs::write(
+        p.join("feather.json"),
+        r#"{"swing": {"scene": {"urdf": "feather.urdf"}}}"#,
+    )
+    .unwrap();
+    let out = common::nac_sim(
+        p,
+        &[
+            "baseball",
+            "--config",
+            "feather.json",
+            "--updates",
+            "2",
+            "--rollouts",
+            "60",
+            "--no-rrd",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let s = json(&p.join("s.json"));
+    let diverged = s["diverged_rollouts"].as_u64().unwrap();
+    assert!(diverged > 0, "some swings diverge: {s}");
+    let per_update: u64 = s["curve"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["batch_diverged"].as_u64().unwrap())
+        .sum();
+    assert_eq!(per_update, diverged);
+    assert!(s["final_distance_m"].as_f64().unwrap().is_finite());
+    let policy = json(&p.join("baseball_policy.json"));
+    assert!(
+        policy["policy"]["theta"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v.as_f64().unwrap().is_finite())
+    );
+}
