@@ -295,8 +295,9 @@ pub struct BaseballBench {
 }
 
 /// Measures baseball learning: throughput at one and two threads over `repeats` batches of the
-/// default size, update times with recording on and off, and full default-length runs of eNAC
-/// with parameter and with action exploration, and of GPOMDP and REINFORCE.
+/// default size, update times with recording on and off, and full default-length runs of eNAC,
+/// GPOMDP and REINFORCE with action exploration, and of eNAC and GPOMDP with parameter
+/// exploration.
 pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
     use crate::baseball::{BaseballConfig, ExplorationKind, learn};
     use crate::learn::Algorithm;
@@ -353,28 +354,26 @@ pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
 
     let mut summaries = Vec::new();
     if runs {
-        for (label, algorithm, exploration) in [
+        let runs = [
+            ("enac, action", Algorithm::Enac, ExplorationKind::Action),
+            ("gpomdp, action", Algorithm::Gpomdp, ExplorationKind::Action),
             (
-                "enac, parameter exploration",
-                Algorithm::Enac,
-                ExplorationKind::Parameter,
-            ),
-            (
-                "enac, action exploration",
-                Algorithm::Enac,
+                "reinforce, action",
+                Algorithm::Reinforce,
                 ExplorationKind::Action,
             ),
             (
-                "gpomdp, parameter exploration",
-                Algorithm::Gpomdp,
+                "enac, parameter",
+                Algorithm::Enac,
                 ExplorationKind::Parameter,
             ),
             (
-                "reinforce, parameter exploration",
-                Algorithm::Reinforce,
+                "gpomdp, parameter",
+                Algorithm::Gpomdp,
                 ExplorationKind::Parameter,
             ),
-        ] {
+        ];
+        for (label, algorithm, exploration) in runs {
             let c = BaseballConfig::defaults_for(algorithm, exploration);
             let learned = learn(&c, &setup, &pool, 2, Default::default(), &mut [])?;
             summaries.push((label.to_string(), learned.summary));
@@ -387,5 +386,71 @@ pub fn baseball(repeats: usize, runs: bool) -> Result<BaseballBench> {
         update_s,
         recorded_update_s,
         runs: summaries,
+    })
+}
+
+/// A long learning run's footprint.
+#[derive(Clone, Debug, Serialize)]
+pub struct LongRun {
+    /// Updates run (10× the default).
+    pub updates: usize,
+    /// Exploring episodes.
+    pub episodes: usize,
+    /// Wall time (s).
+    pub wall_s: f64,
+    /// Peak resident memory of the process (MiB), from /proc/self/status (VmHWM).
+    pub peak_memory_mib: f64,
+    /// Size of its recording (bytes).
+    pub recording_bytes: u64,
+    /// Final and best mean-policy distance (m).
+    pub final_distance_m: f64,
+    /// Best mean-policy distance (m).
+    pub best_distance_m: f64,
+}
+
+/// Peak resident set size of this process (MiB), if the kernel reports it.
+pub fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// Runs the default baseball configuration `factor` times as long, recorded to a file.
+pub fn long_run(factor: usize) -> Result<LongRun> {
+    use crate::baseball::{BaseballConfig, learn};
+    let mut config = BaseballConfig::default();
+    config.train.updates *= factor.max(1);
+    let setup = SwingSetup::load(config.swing.clone())?;
+    let pool = crate::train::thread_pool(2)?;
+    let dir = std::env::temp_dir().join(format!("nac-sim-long-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let path = dir.join("long.rrd");
+    let recorder = Recorder::open("nac-sim bench", RecordingTarget::File(path.clone()))?;
+    let mut observer = crate::record::BaseballRecorder::new(
+        recorder.stream.clone(),
+        setup.clone(),
+        config.record_every,
+    )?;
+    let learned = learn(
+        &config,
+        &setup,
+        &pool,
+        2,
+        Default::default(),
+        &mut [&mut observer],
+    )?;
+    recorder.finish()?;
+    let recording_bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    let _ = std::fs::remove_dir_all(&dir);
+    let s = learned.summary;
+    Ok(LongRun {
+        updates: s.updates,
+        episodes: s.episodes,
+        wall_s: s.wall_s,
+        peak_memory_mib: peak_memory_mib().unwrap_or(f64::NAN),
+        recording_bytes,
+        final_distance_m: s.final_distance_m,
+        best_distance_m: s.best_distance_m,
     })
 }

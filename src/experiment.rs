@@ -10,10 +10,68 @@ use crate::error::{Error, Result, check_range};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
 use crate::rng::{Purpose, stream, uniform};
+use crate::tasks::Task;
 use crate::tasks::cartpole::{CartPole, CartPoleConfig};
 use crate::tasks::lqr::{Lqr, LqrConfig};
 use crate::tasks::motor_toy::{MotorToy, MotorToyConfig};
 use crate::train::{CurvePoint, Observer, Run, TrainConfig};
+
+/// What the command line needs of a small experiment.
+pub trait Experiment: Serialize + serde::de::DeserializeOwned {
+    /// Its task.
+    type Task: Task;
+    /// The command's name.
+    const NAME: &'static str;
+    /// The algorithm it uses unless told otherwise.
+    const DEFAULT_ALGORITHM: Algorithm;
+    /// Defaults with the learner tuned for `algorithm`.
+    fn defaults_for(algorithm: Algorithm) -> Self;
+    /// The learner's configuration.
+    fn learner_mut(&mut self) -> &mut LearnerConfig;
+    /// The run's configuration.
+    fn train_mut(&mut self) -> &mut TrainConfig;
+    /// Checks the configuration by building the task and the initial policy.
+    fn check(&self) -> Result<()>;
+    /// Runs it.
+    fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        observers: &mut [&mut dyn Observer<Self::Task>],
+    ) -> Result<ExperimentResult>;
+}
+
+macro_rules! experiment {
+    ($ty:ty, $task:ty, $name:literal, $default:expr) => {
+        impl Experiment for $ty {
+            type Task = $task;
+            const NAME: &'static str = $name;
+            const DEFAULT_ALGORITHM: Algorithm = $default;
+            fn defaults_for(algorithm: Algorithm) -> Self {
+                <$ty>::defaults_for(algorithm)
+            }
+            fn learner_mut(&mut self) -> &mut LearnerConfig {
+                &mut self.learner
+            }
+            fn train_mut(&mut self) -> &mut TrainConfig {
+                &mut self.train
+            }
+            fn check(&self) -> Result<()> {
+                self.build().map(|_| ())
+            }
+            fn run(
+                &self,
+                pool: &rayon::ThreadPool,
+                observers: &mut [&mut dyn Observer<$task>],
+            ) -> Result<ExperimentResult> {
+                <$ty>::run(self, pool, observers)
+            }
+        }
+    };
+}
+
+experiment!(LqrExperiment, Lqr, "lqr", Algorithm::Enac);
+experiment!(CartPoleExperiment, CartPole, "cartpole", Algorithm::Lstdq);
+experiment!(ToyExperiment, MotorToy, "toy", Algorithm::Enac);
 
 /// What a finished experiment reports.
 #[derive(Clone, Debug, Serialize)]

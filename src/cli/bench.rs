@@ -42,6 +42,8 @@ enum BenchTarget {
     /// off), distance against episodes for eNAC (parameter and action exploration), GPOMDP and
     /// REINFORCE.
     Baseball,
+    /// A baseball run ten times the default length, recorded: peak memory and recording size.
+    Long,
 }
 
 pub fn run(args: BenchArgs) -> Result<()> {
@@ -95,6 +97,26 @@ pub fn run(args: BenchArgs) -> Result<()> {
             print_baseball(&b);
             if let Some(path) = &args.summary {
                 write_json_atomically(path, &b)?;
+            }
+        }
+        BenchTarget::Long => {
+            let r = nac_sim::bench::long_run(10)?;
+            println!(
+                "long baseball run: {} updates, {} episodes, recorded",
+                r.updates, r.episodes
+            );
+            println!("  wall time          {:.1} s", r.wall_s);
+            println!("  peak memory        {:.1} MiB", r.peak_memory_mib);
+            println!(
+                "  recording          {:.1} MB",
+                r.recording_bytes as f64 / 1e6
+            );
+            println!(
+                "  distance           final {:.2} m, best {:.2} m",
+                r.final_distance_m, r.best_distance_m
+            );
+            if let Some(path) = &args.summary {
+                write_json_atomically(path, &r)?;
             }
         }
         BenchTarget::Toy => {

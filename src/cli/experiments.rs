@@ -1,17 +1,18 @@
 //! `lqr`, `cartpole`, `toy`: the paper's small experiments.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
 use rerun::{Arrows2D, Color, LineStrips2D, Points2D};
 
-use nac_sim::experiment::{CartPoleExperiment, ExperimentResult, LqrExperiment, ToyExperiment};
+use nac_sim::experiment::{
+    CartPoleExperiment, Experiment, ExperimentResult, LqrExperiment, ToyExperiment,
+};
 use nac_sim::learn::analytic_lqr::ScalarLqr;
-use nac_sim::learn::{Algorithm, LearnerConfig, StepRule};
-use nac_sim::record::{CurveLogger, Recorder, write_json_atomically};
-use nac_sim::train::{TrainConfig, thread_pool};
+use nac_sim::learn::{Algorithm, StepRule};
+use nac_sim::record::{CurveLogger, Recorder, write_atomically, write_json_atomically};
+use nac_sim::train::thread_pool;
 use nac_sim::{Error, Result as LibResult};
 
 use super::{Common, LearnArgs, config, print_config, recording_target};
@@ -58,23 +59,14 @@ fn algorithm(
     }
 }
 
-/// Applies the learning flags to the run and the learner.
-fn apply_flags(
+/// Applies the learning flags to the experiment's learner and run.
+fn apply_flags<E: Experiment>(
     args: &LearnArgs,
     algorithm: Algorithm,
-    learner: &mut LearnerConfig,
-    train: &mut TrainConfig,
+    cfg: &mut E,
 ) -> LibResult<()> {
+    let learner = cfg.learner_mut();
     learner.algorithm = algorithm;
-    if let Some(seed) = args.seed {
-        train.seed = seed;
-    }
-    if let Some(rollouts) = args.rollouts {
-        if rollouts == 0 {
-            return Err(Error::invalid("--rollouts", "must be at least 1"));
-        }
-        train.rollouts = rollouts;
-    }
     if let Some(x) = args.step_size {
         if !(x.is_finite() && x > 0.0) {
             return Err(Error::invalid(
@@ -87,13 +79,24 @@ fn apply_flags(
             StepRule::Normalized { .. } => StepRule::Normalized { epsilon: x },
         };
     }
+    learner.validate()?;
+    let train = cfg.train_mut();
+    if let Some(seed) = args.seed {
+        train.seed = seed;
+    }
+    if let Some(rollouts) = args.rollouts {
+        if rollouts == 0 {
+            return Err(Error::invalid("--rollouts", "must be at least 1"));
+        }
+        train.rollouts = rollouts;
+    }
     if let Some(episodes) = args.episodes {
         if episodes == 0 {
             return Err(Error::invalid("--episodes", "must be at least 1"));
         }
         train.updates = episodes.div_ceil(train.rollouts);
     }
-    learner.validate()
+    Ok(())
 }
 
 fn report(result: &ExperimentResult) {
@@ -148,27 +151,35 @@ fn open_recorder(args: &ExperimentArgs) -> LibResult<Option<Recorder>> {
         .transpose()
 }
 
-pub fn lqr(args: LqrArgs) -> Result<()> {
-    let a = &args.experiment;
-    let file = config::load(a.common.config.as_deref())?;
-    let algo = algorithm(a, file.as_ref(), Algorithm::Enac)?;
-    let mut cfg: LqrExperiment =
-        config::layered(&LqrExperiment::defaults_for(algo), file.as_ref())?;
-    apply_flags(&a.learn, algo, &mut cfg.learner, &mut cfg.train)?;
-    cfg.build()?;
-    if print_config(&a.common, &cfg)? {
-        return Ok(());
+/// Runs a small experiment: configuration (defaults, file, flags), recording, report, summary.
+fn experiment<E: Experiment>(
+    args: &ExperimentArgs,
+) -> Result<Option<(E, ExperimentResult, Option<Recorder>)>> {
+    let file = config::load(args.common.config.as_deref())?;
+    let algo = algorithm(args, file.as_ref(), E::DEFAULT_ALGORITHM)?;
+    let mut cfg: E = config::layered(&E::defaults_for(algo), file.as_ref())?;
+    apply_flags(&args.learn, algo, &mut cfg)?;
+    cfg.check()?;
+    if print_config(&args.common, &cfg)? {
+        return Ok(None);
     }
-    let pool = thread_pool(a.learn.threads)?;
-    let recorder = open_recorder(a)?;
+    let pool = thread_pool(args.learn.threads)?;
+    let recorder = open_recorder(args)?;
     let result = match &recorder {
         Some(r) => {
-            let mut logger = CurveLogger::new(r.stream.clone(), "lqr")?;
+            let mut logger = CurveLogger::new(r.stream.clone(), E::NAME)?;
             cfg.run(&pool, &mut [&mut logger])?
         }
         None => cfg.run(&pool, &mut [])?,
     };
-    outputs(a, &result)?;
+    outputs(args, &result)?;
+    Ok(Some((cfg, result, recorder)))
+}
+
+pub fn lqr(args: LqrArgs) -> Result<()> {
+    let Some((cfg, result, recorder)) = experiment::<LqrExperiment>(&args.experiment)? else {
+        return Ok(());
+    };
     if let Some(path) = &args.field {
         let lqr = ScalarLqr {
             a: cfg.lqr.a[0],
@@ -196,28 +207,30 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
     Ok(())
 }
 
+pub fn cartpole(args: ExperimentArgs) -> Result<()> {
+    finish_recording(experiment::<CartPoleExperiment>(&args)?)
+}
+
+pub fn toy(args: ExperimentArgs) -> Result<()> {
+    finish_recording(experiment::<ToyExperiment>(&args)?)
+}
+
+fn finish_recording<E>(run: Option<(E, ExperimentResult, Option<Recorder>)>) -> Result<()> {
+    if let Some((_, _, Some(r))) = run {
+        r.finish()?;
+    }
+    Ok(())
+}
+
 fn write_field(path: &Path, field: &[nac_sim::learn::analytic_lqr::FieldPoint]) -> LibResult<()> {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
-    name.push(".tmp");
-    let tmp = path.with_file_name(name);
-    let write = || -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        writeln!(f, "k,sigma,J,dJ_dk,dJ_dsigma,natural_k,natural_sigma")?;
-        for p in field {
-            writeln!(
-                f,
-                "{},{},{},{},{},{},{}",
-                p.k, p.sigma, p.j, p.vanilla[0], p.vanilla[1], p.natural[0], p.natural[1]
-            )?;
-        }
-        f.flush()?;
-        drop(f);
-        std::fs::rename(&tmp, path)
-    };
-    write().map_err(|e| Error::io(path, e))
+    let mut csv = String::from("k,sigma,J,dJ_dk,dJ_dsigma,natural_k,natural_sigma\n");
+    for p in field {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            p.k, p.sigma, p.j, p.vanilla[0], p.vanilla[1], p.natural[0], p.natural[1]
+        ));
+    }
+    write_atomically(path, csv.as_bytes())
 }
 
 /// Logs the fields as unit arrows (as in Fig. 1) and the learning path in (k, σ).
@@ -277,57 +290,5 @@ fn log_field(
     r.stream
         .log_static("lqr_field/learned", &LineStrips2D::new([path]))
         .map_err(err)?;
-    Ok(())
-}
-
-pub fn cartpole(args: ExperimentArgs) -> Result<()> {
-    let file = config::load(args.common.config.as_deref())?;
-    let algo = algorithm(&args, file.as_ref(), Algorithm::Lstdq)?;
-    let mut cfg: CartPoleExperiment =
-        config::layered(&CartPoleExperiment::defaults_for(algo), file.as_ref())?;
-    apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
-    cfg.build()?;
-    if print_config(&args.common, &cfg)? {
-        return Ok(());
-    }
-    let pool = thread_pool(args.learn.threads)?;
-    let recorder = open_recorder(&args)?;
-    let result = match &recorder {
-        Some(r) => {
-            let mut logger = CurveLogger::new(r.stream.clone(), "cartpole")?;
-            cfg.run(&pool, &mut [&mut logger])?
-        }
-        None => cfg.run(&pool, &mut [])?,
-    };
-    outputs(&args, &result)?;
-    if let Some(r) = recorder {
-        r.finish()?;
-    }
-    Ok(())
-}
-
-pub fn toy(args: ExperimentArgs) -> Result<()> {
-    let file = config::load(args.common.config.as_deref())?;
-    let algo = algorithm(&args, file.as_ref(), Algorithm::Enac)?;
-    let mut cfg: ToyExperiment =
-        config::layered(&ToyExperiment::defaults_for(algo), file.as_ref())?;
-    apply_flags(&args.learn, algo, &mut cfg.learner, &mut cfg.train)?;
-    cfg.build()?;
-    if print_config(&args.common, &cfg)? {
-        return Ok(());
-    }
-    let pool = thread_pool(args.learn.threads)?;
-    let recorder = open_recorder(&args)?;
-    let result = match &recorder {
-        Some(r) => {
-            let mut logger = CurveLogger::new(r.stream.clone(), "toy")?;
-            cfg.run(&pool, &mut [&mut logger])?
-        }
-        None => cfg.run(&pool, &mut [])?,
-    };
-    outputs(&args, &result)?;
-    if let Some(r) = recorder {
-        r.finish()?;
-    }
     Ok(())
 }

@@ -219,6 +219,27 @@ pub fn decode_state<T: serde::de::DeserializeOwned>(
     })
 }
 
+/// The update of a vanilla learner: step `rule` along the gradient estimate `g`.
+pub fn vanilla_update(
+    g: DVector<f64>,
+    rule: &StepRule,
+    batch: &[&Trajectory],
+    gamma: f64,
+) -> Update {
+    let step = rule.step(&g, &fisher_estimate(batch, gamma));
+    Update {
+        diagnostics: Diagnostics {
+            gradient_norm: g.norm(),
+            step_norm: step.norm(),
+            angle_deg: None,
+            value_estimate: None,
+            trajectories: batch.len(),
+        },
+        gradient: g,
+        step: Some(step),
+    }
+}
+
 /// Angle between two vectors (deg); 90° when either is zero.
 pub fn angle_deg(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
     let (na, nb) = (a.norm(), b.norm());

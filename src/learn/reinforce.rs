@@ -8,7 +8,7 @@
 use nalgebra::DVector;
 
 use crate::error::Result;
-use crate::learn::{Diagnostics, Learner, StepRule, Update, check_batch, fisher_estimate};
+use crate::learn::{Learner, StepRule, Update, check_batch, vanilla_update};
 use crate::rollout::Trajectory;
 
 /// The REINFORCE learner.
@@ -53,18 +53,11 @@ impl Learner for Reinforce {
 
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {
         check_batch("reinforce", batch, 2)?;
-        let g = Self::gradient(batch, gamma);
-        let step = self.step.step(&g, &fisher_estimate(batch, gamma));
-        Ok(Update {
-            diagnostics: Diagnostics {
-                gradient_norm: g.norm(),
-                step_norm: step.norm(),
-                angle_deg: None,
-                value_estimate: None,
-                trajectories: batch.len(),
-            },
-            gradient: g,
-            step: Some(step),
-        })
+        Ok(vanilla_update(
+            Self::gradient(batch, gamma),
+            &self.step,
+            batch,
+            gamma,
+        ))
     }
 }

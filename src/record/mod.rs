@@ -15,5 +15,5 @@ mod swing_log;
 pub use baseball_log::BaseballRecorder;
 pub use learning::CurveLogger;
 pub use recorder::{DEFAULT_VIEWER, Recorder, RecordingTarget};
-pub use summary::write_json_atomically;
+pub use summary::{write_atomically, write_json_atomically};
 pub use swing_log::{log_field, log_swing};
