@@ -197,35 +197,25 @@ pub fn cartpole_convergence(
         (Algorithm::Lstdq, vec![10.0, 30.0]),
         (Algorithm::Gpomdp, vec![1e-3, 3e-3, 1e-2, 3e-2]),
     ] {
-        let mut candidates = Vec::new();
-        for alpha in alphas {
-            let mut runs = Vec::new();
-            for seed in 1..=seeds {
+        let swept = sweep(
+            algorithm.name(),
+            &alphas,
+            seeds,
+            budget_min,
+            |alpha, seed| {
                 let mut e = CartPoleExperiment::defaults_for(algorithm);
                 e.learner.step = StepRule::Fixed { alpha };
                 e.train.seed = seed;
                 e.train.evaluation_rollouts = 0;
                 let episode_min = e.cartpole.horizon as f64 / e.cartpole.rate_hz / 60.0;
                 e.train.updates = ((budget_min / episode_min) as usize / e.train.rollouts).max(1);
-                match e.run(pool, &mut []) {
-                    Ok(r) => runs.push(ConvergenceRun {
-                        seed,
-                        reached: r.extra["converged_at_simulated_s"]
-                            .as_f64()
-                            .map(|s| s / 60.0),
-                        diverged: false,
-                    }),
-                    Err(crate::Error::Divergence(_)) => runs.push(ConvergenceRun {
-                        seed,
-                        reached: None,
-                        diverged: true,
-                    }),
-                    Err(e) => return Err(e),
-                }
-            }
-            candidates.push(summarise(algorithm.name(), alpha, runs, budget_min));
-        }
-        out.extend(best(candidates));
+                let r = e.run(pool, &mut [])?;
+                Ok(r.extra["converged_at_simulated_s"]
+                    .as_f64()
+                    .map(|s| s / 60.0))
+            },
+        )?;
+        out.extend(swept);
     }
     Ok(out)
 }
@@ -246,35 +236,54 @@ pub fn toy_episodes(
         (Algorithm::Enac, vec![10.0, 30.0, 100.0], 30),
         (Algorithm::Gpomdp, vec![10.0, 30.0, 100.0, 300.0], 10),
     ] {
-        let mut candidates = Vec::new();
-        for alpha in alphas {
-            let mut runs = Vec::new();
-            for seed in 1..=seeds {
+        let swept = sweep(
+            algorithm.name(),
+            &alphas,
+            seeds,
+            budget as f64,
+            |alpha, seed| {
                 let mut e = ToyExperiment::defaults_for(algorithm);
                 e.learner.step = StepRule::Fixed { alpha };
                 e.train.seed = seed;
                 e.train.rollouts = rollouts;
                 e.train.updates = (budget / rollouts).max(1);
                 e.threshold = threshold;
-                match e.run(pool, &mut []) {
-                    Ok(r) => runs.push(ConvergenceRun {
-                        seed,
-                        reached: r.extra["episodes_to_threshold"].as_f64(),
-                        diverged: false,
-                    }),
-                    Err(crate::Error::Divergence(_)) => runs.push(ConvergenceRun {
-                        seed,
-                        reached: None,
-                        diverged: true,
-                    }),
-                    Err(e) => return Err(e),
-                }
-            }
-            candidates.push(summarise(algorithm.name(), alpha, runs, budget as f64));
-        }
-        out.extend(best(candidates));
+                let r = e.run(pool, &mut [])?;
+                Ok(r.extra["episodes_to_threshold"].as_f64())
+            },
+        )?;
+        out.extend(swept);
     }
     Ok(out)
+}
+
+/// Runs `run(α, seed)` (when the target was reached, or `None`) for every α and seeds 1..=`seeds`,
+/// counting diverged runs as not reaching it, and keeps the best α.
+fn sweep(
+    algorithm: &'static str,
+    alphas: &[f64],
+    seeds: u64,
+    budget: f64,
+    run: impl Fn(f64, u64) -> Result<Option<f64>>,
+) -> Result<Option<AlgorithmConvergence>> {
+    let mut candidates = Vec::new();
+    for &alpha in alphas {
+        let mut runs = Vec::new();
+        for seed in 1..=seeds {
+            let (reached, diverged) = match run(alpha, seed) {
+                Ok(reached) => (reached, false),
+                Err(crate::Error::Divergence(_)) => (None, true),
+                Err(e) => return Err(e),
+            };
+            runs.push(ConvergenceRun {
+                seed,
+                reached,
+                diverged,
+            });
+        }
+        candidates.push(summarise(algorithm, alpha, runs, budget));
+    }
+    Ok(best(candidates))
 }
 
 /// Figures of baseball learning.

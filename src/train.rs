@@ -235,6 +235,37 @@ impl Run {
         Ok(evaluation)
     }
 
+    /// Tells the observers about the last curve point.
+    fn notify<T: Task>(
+        &self,
+        task: &T,
+        observers: &mut [&mut dyn Observer<T>],
+        evaluated: &Policy,
+        evaluation: &[Rollout<T::Outcome>],
+        batch: &[Rollout<T::Outcome>],
+    ) -> Result<()> {
+        let Some(point) = self.curve.last() else {
+            return Ok(());
+        };
+        let context = UpdateContext {
+            task,
+            update: point.update,
+            point,
+            evaluated,
+            evaluation,
+            batch,
+            policy: &self.policy,
+            learner: self.learner.as_ref(),
+            curve: &self.curve,
+            episodes: self.episodes,
+            steps: self.steps,
+        };
+        for o in observers.iter_mut() {
+            o.on_update(&context)?;
+        }
+        Ok(())
+    }
+
     /// Runs updates until `config.updates` are done or an observer asks to stop; then evaluates
     /// the final policy (when all updates are done). Returns whether the run is complete.
     pub fn train<T: Task>(
@@ -260,42 +291,27 @@ impl Run {
                 config.rollouts,
                 true,
             )?;
+            let batch_steps: usize = batch.iter().map(|r| r.trajectory.len()).sum();
             self.episodes += batch.len();
-            self.steps += batch.iter().map(|r| r.trajectory.len()).sum::<usize>();
+            self.steps += batch_steps;
             let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
             let update = self.learner.update(&trajectories, gamma)?;
             let evaluated = self.policy.clone();
             if let Some(step) = &update.step {
                 self.policy.apply(step)?;
             }
-            let point = CurvePoint {
+            self.curve.push(CurvePoint {
                 update: self.update,
                 episodes: self.episodes - batch.len(),
-                steps: self.steps - batch.iter().map(|r| r.trajectory.len()).sum::<usize>(),
+                steps: self.steps - batch_steps,
                 evaluation_return: mean_return(&evaluation, gamma),
                 batch_return: mean_return(&batch, gamma),
                 diagnostics: update.diagnostics,
                 applied: update.step.is_some(),
                 parameters: kept(&evaluated),
-            };
-            self.curve.push(point);
+            });
             self.update += 1;
-            let context = UpdateContext {
-                task,
-                update: self.update - 1,
-                point: self.curve.last().unwrap_or_else(|| unreachable!()),
-                evaluated: &evaluated,
-                evaluation: &evaluation,
-                batch: &batch,
-                policy: &self.policy,
-                learner: self.learner.as_ref(),
-                curve: &self.curve,
-                episodes: self.episodes,
-                steps: self.steps,
-            };
-            for o in observers.iter_mut() {
-                o.on_update(&context)?;
-            }
+            self.notify(task, observers, &evaluated, &evaluation, &batch)?;
             if observers.iter().any(|o| o.stop_requested()) && self.update < config.updates {
                 return Ok(false);
             }
@@ -312,22 +328,7 @@ impl Run {
                 applied: false,
                 parameters: kept(&self.policy),
             });
-            let context = UpdateContext {
-                task,
-                update: self.update,
-                point: self.curve.last().unwrap_or_else(|| unreachable!()),
-                evaluated: &self.policy,
-                evaluation: &evaluation,
-                batch: &[],
-                policy: &self.policy,
-                learner: self.learner.as_ref(),
-                curve: &self.curve,
-                episodes: self.episodes,
-                steps: self.steps,
-            };
-            for o in observers.iter_mut() {
-                o.on_update(&context)?;
-            }
+            self.notify(task, observers, &self.policy, &evaluation, &[])?;
         }
         Ok(true)
     }
