@@ -4,22 +4,102 @@ mod common;
 
 use std::collections::BTreeSet;
 
-use nac_sim::record::{Recorder, RecordingTarget, log_field, log_swing};
+use nac_sim::experiment::baseball::BaseballExperiment;
+use nac_sim::experiment::{self, RunOptions};
+use nac_sim::record::{
+    BaseballRecorder, Recorder, RecordingTarget, log_field, log_swing, send_swing_layout,
+};
 use nac_sim::tasks::baseball::run_swing;
+use nac_sim::train::{Observers, thread_pool};
+use rerun::StoreKind;
+use rerun::log::{Chunk, LogMsg};
+
+/// What a recording's messages hold: the data entity paths, and the blueprint's view origins and
+/// content queries (`+ /path/**` lines) and view classes.
+#[derive(Default)]
+struct Contents {
+    entities: BTreeSet<String>,
+    origins: Vec<String>,
+    queries: Vec<String>,
+    classes: Vec<String>,
+    activated: bool,
+}
+
+fn contents(messages: Vec<LogMsg>) -> Contents {
+    let mut c = Contents::default();
+    for msg in messages {
+        match msg {
+            LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+                if store.kind() == StoreKind::Recording {
+                    c.entities.insert(chunk.entity_path().to_string());
+                    continue;
+                }
+                let strings = |name: &'static str| -> Vec<String> {
+                    chunk
+                        .iter_slices::<String>(name.into())
+                        .flatten()
+                        .map(|s| s.to_string())
+                        .collect()
+                };
+                c.origins.extend(strings("ViewBlueprint:space_origin"));
+                c.classes.extend(strings("ViewBlueprint:class_identifier"));
+                c.queries.extend(strings("ViewContents:query"));
+            }
+            LogMsg::BlueprintActivationCommand(_) => c.activated = true,
+            _ => {}
+        }
+    }
+    c
+}
+
+impl Contents {
+    /// Whether `path` (a view origin or a query's path, `/**` stripped) names logged data: an
+    /// entity itself or an ancestor of one.
+    fn names_data(&self, path: &str) -> bool {
+        let path = path.trim_end_matches("/**");
+        self.entities
+            .iter()
+            .any(|e| e == path || e.starts_with(&format!("{path}/")))
+    }
+
+    /// Every view origin and every `+` query names logged data.
+    fn assert_views_name_data(&self) {
+        assert!(self.activated, "no blueprint activation");
+        assert!(!self.origins.is_empty(), "blueprint has no views");
+        for origin in &self.origins {
+            assert!(
+                self.names_data(origin),
+                "view origin {origin} names nothing; have {:?}",
+                self.entities
+            );
+        }
+        for query in self.queries.iter().flat_map(|q| q.lines()) {
+            let query = query.trim();
+            if let Some(path) = query.strip_prefix("+ ") {
+                assert!(
+                    self.names_data(path),
+                    "view query {query} names nothing; have {:?}",
+                    self.entities
+                );
+            }
+        }
+    }
+}
 
 #[test]
 fn recording_contains_scene_robot_ball_and_plots() {
     let setup = common::default_setup();
     let result = run_swing(&setup, &setup.dmp.param_vector(), true).unwrap();
     let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
-    log_field(&recorder.stream, &setup.config.scene).unwrap();
-    log_swing(&recorder.stream, "swing", &setup, &result).unwrap();
+    log_field(&recorder.stream, &setup.config.scene, 20.0).unwrap();
+    log_swing(&recorder.stream, "swing", &setup, &result, None).unwrap();
     recorder.stream.flush_blocking().unwrap();
     let mut entities = BTreeSet::new();
     let mut ball_rows = 0;
     for msg in recorder.memory().unwrap().take() {
-        if let rerun::log::LogMsg::ArrowMsg(_, arrow) = msg {
-            let chunk = rerun::log::Chunk::from_arrow_msg(&arrow).unwrap();
+        if let LogMsg::ArrowMsg(_, arrow) = msg {
+            let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
             let path = chunk.entity_path().to_string();
             if path == "/world/swing/ball" {
                 ball_rows += chunk.num_rows();
@@ -141,4 +221,83 @@ fn swing_writes_the_joint_angles_as_csv() {
     );
     assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
     assert!(common::stderr(&out).contains("missing/j.csv"));
+}
+
+#[test]
+fn swing_recording_carries_a_layout_whose_views_name_its_entities() {
+    let setup = common::default_setup();
+    let result = run_swing(&setup, &setup.dmp.param_vector(), true).unwrap();
+    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
+    send_swing_layout(&recorder.stream, "swing", &setup.joint_names).unwrap();
+    log_field(&recorder.stream, &setup.config.scene, 20.0).unwrap();
+    log_swing(&recorder.stream, "swing", &setup, &result, None).unwrap();
+    recorder.stream.flush_blocking().unwrap();
+    let c = contents(recorder.memory().unwrap().take());
+    c.assert_views_name_data();
+    // The swing in 3D, the landing from above, one plot per joint, the text.
+    let count = |class: &str| c.classes.iter().filter(|k| *k == class).count();
+    assert_eq!(count("3D"), 1, "{:?}", c.classes);
+    assert_eq!(count("2D"), 1, "{:?}", c.classes);
+    assert_eq!(
+        count("TimeSeries"),
+        setup.joint_names.len(),
+        "{:?}",
+        c.classes
+    );
+    assert_eq!(count("TextDocument"), 1, "{:?}", c.classes);
+    for joint in &setup.joint_names {
+        let origin = format!("/world/swing/joints/{joint}");
+        assert!(c.origins.contains(&origin), "no plot of {joint}");
+        for series in ["actual", "desired"] {
+            assert!(c.entities.contains(&format!("{origin}/{series}")));
+        }
+    }
+}
+
+#[test]
+fn baseball_recording_carries_a_layout_with_one_view_per_recorded_update() {
+    let mut config = BaseballExperiment::default();
+    config.train.rollouts = 60;
+    config.train.episodes = 120;
+    config.record_every = 1;
+    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
+    let mut observer =
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown()).unwrap();
+    let pool = thread_pool(1).unwrap();
+    experiment::run(
+        &config,
+        &pool,
+        RunOptions::default(),
+        Observers::new().with(&mut observer),
+    )
+    .unwrap();
+    assert_eq!(observer.recorded, [0, 1, 2]);
+    recorder.stream.flush_blocking().unwrap();
+    let c = contents(recorder.memory().unwrap().take());
+    c.assert_views_name_data();
+    // One batter view per recorded update, the field and the chart in 2D, the text panel.
+    let count = |class: &str| c.classes.iter().filter(|k| *k == class).count();
+    assert_eq!(count("3D"), 3, "{:?}", c.classes);
+    assert_eq!(count("2D"), 2, "{:?}", c.classes);
+    assert_eq!(count("TextDocument"), 1, "{:?}", c.classes);
+    for u in 0..3 {
+        let q = format!("+ /world/update_{u:04}/robot/**");
+        assert!(
+            c.queries.iter().any(|x| x.contains(&q)),
+            "no view of update {u}"
+        );
+    }
+    for entity in [
+        "/learning/baseball/distance_m",
+        "/learning/baseball/best_m",
+        "/learning/baseball/batch_median_m",
+        "/field/exploring/update_0001",
+        "/run/summary",
+    ] {
+        assert!(
+            c.entities.contains(entity),
+            "missing {entity}; have {:?}",
+            c.entities
+        );
+    }
 }

@@ -71,7 +71,7 @@ pub fn run(args: BaseballArgs) -> Result<()> {
     let recorder = prepared.open_recorder("nac-sim baseball")?;
     let mut recording = recorder
         .as_ref()
-        .map(|r| BaseballRecorder::new(r.stream.clone(), cfg.record_every))
+        .map(|r| BaseballRecorder::new(r.stream.clone(), cfg.record_every, cfg.settings_markdown()))
         .transpose()?;
     let finished = {
         let mut observers = Observers::new();

@@ -11,7 +11,7 @@ use nac_sim::experiment::lqr::{LqrExperiment, field_csv};
 use nac_sim::experiment::toy::ToyExperiment;
 use nac_sim::experiment::{Experiment, ExperimentResult, Finished};
 use nac_sim::files::write_atomically;
-use nac_sim::record::{CurveLogger, Recorder, log_gradient_field};
+use nac_sim::record::{CurveLogger, Recorder, log_gradient_field, send_learning_layout};
 use nac_sim::rollout::NoStats;
 use nac_sim::train::Observers;
 
@@ -78,10 +78,11 @@ fn report(result: &ExperimentResult) {
 }
 
 /// Runs a small experiment: configuration (or checkpoint), recording of its curves, report and
-/// summary; `before_close` may log more into the recording. Returns the run and its result, or
-/// `None` after `--print-config`.
+/// summary; `before_close` may log more into the recording (`with_field`: the LQR's gradient
+/// fields, which get a view). Returns the run and its result, or `None` after `--print-config`.
 fn experiment<E>(
     args: &ExperimentArgs,
+    with_field: bool,
     before_close: impl FnOnce(&E, &Finished<E>, Option<&Recorder>) -> LibResult<()>,
 ) -> Result<Option<(Prepared<E>, ExperimentResult)>>
 where
@@ -101,6 +102,9 @@ where
         return Ok(None);
     };
     let recorder = prepared.open_recorder("nac-sim")?;
+    if let Some(r) = &recorder {
+        send_learning_layout(&r.stream, E::NAME, with_field)?;
+    }
     let mut logger = recorder
         .as_ref()
         .map(|r| CurveLogger::new(r.stream.clone(), E::NAME))
@@ -135,7 +139,8 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
                 .collect();
             log_gradient_field(&r.stream, &lqr.gradient_field(), &path)
         };
-    let Some((prepared, _)) = experiment::<LqrExperiment>(&args.experiment, log_field)? else {
+    let Some((prepared, _)) = experiment::<LqrExperiment>(&args.experiment, with_field, log_field)?
+    else {
         return Ok(());
     };
     if let Some(path) = &args.field {
@@ -151,9 +156,9 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
 }
 
 pub fn cartpole(args: ExperimentArgs) -> Result<()> {
-    experiment::<CartPoleExperiment>(&args, |_, _, _| Ok(())).map(|_| ())
+    experiment::<CartPoleExperiment>(&args, false, |_, _, _| Ok(())).map(|_| ())
 }
 
 pub fn toy(args: ExperimentArgs) -> Result<()> {
-    experiment::<ToyExperiment>(&args, |_, _, _| Ok(())).map(|_| ())
+    experiment::<ToyExperiment>(&args, false, |_, _, _| Ok(())).map(|_| ())
 }

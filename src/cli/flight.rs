@@ -7,7 +7,9 @@ use clap::Args;
 use rerun::{Color, LineStrips3D, Points3D};
 
 use nac_sim::files::{self, Summary};
-use nac_sim::record::{Recorder, RecordingTarget, log_field};
+use nac_sim::record::{
+    Recorder, RecordingTarget, log_field, log_landings, log_track, reach_for, send_flight_layout,
+};
 use nac_sim::sim::flight::{FOOT, Launch, fly_to_ground};
 use nac_sim::sim::scene::SceneConfig;
 use nac_sim::sim::swing::{FLIGHT_DT, FLIGHT_SAMPLE_EVERY, MAX_FLIGHT_TIME};
@@ -136,11 +138,31 @@ pub fn run(args: FlightArgs) -> Result<()> {
     }
     if let Some(path) = &args.rrd {
         let recorder = Recorder::open("nac-sim flight", RecordingTarget::File(path.clone()))?;
-        log_field(&recorder.stream, &scene)?;
+        send_flight_layout(&recorder.stream)?;
+        log_field(&recorder.stream, &scene, reach_for(carry))?;
+        let track: Vec<[f64; 2]> = landing
+            .path
+            .iter()
+            .map(|s| [s.position.x, s.position.y])
+            .collect();
+        log_track(&recorder.stream, "flight/track", &track)?;
+        log_landings(
+            &recorder.stream,
+            "flight/landing",
+            &[[x, y]],
+            Some(vec![format!("{carry:.1} m ({:.0} ft)", carry / FOOT)]),
+            true,
+        )?;
         let strip: Vec<[f32; 3]> = landing
             .path
             .iter()
-            .map(|(_, p)| [p.x as f32, p.y as f32, p.z as f32])
+            .map(|s| {
+                [
+                    s.position.x as f32,
+                    s.position.y as f32,
+                    s.position.z as f32,
+                ]
+            })
             .collect();
         recorder
             .stream

@@ -104,6 +104,25 @@ impl BaseballExperiment {
         }
     }
 
+    /// The run's settings as a Markdown list, for the recording's text panel.
+    pub fn settings_markdown(&self) -> String {
+        let step = match self.learner.step {
+            StepRule::Fixed { alpha } => format!("fixed, α = {alpha}"),
+            StepRule::Normalized { epsilon } => format!("ε = {epsilon} in the Fisher metric"),
+        };
+        format!(
+            "- learner: {} ({step})\n- exploration: {}, σ = {}\n- {} updates × {} rollouts, seed {}\n- arm: {}\n- demonstration: {}",
+            self.learner.algorithm.name(),
+            self.exploration.name(),
+            self.sigma,
+            self.train.updates(),
+            self.train.rollouts,
+            self.train.seed,
+            self.swing.scene.urdf.display(),
+            self.swing.demonstration.display(),
+        )
+    }
+
     /// The initial policy for the primitive of `setup`: its imitation weights and the exploration.
     pub fn initial_policy(&self, setup: &SwingSetup) -> Result<Policy> {
         let dmp = &setup.dmp;

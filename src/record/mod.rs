@@ -7,13 +7,20 @@
 //! it, so an early and a late swing can be compared side by side.
 
 mod baseball_log;
+mod chart;
 mod curves;
+mod field_map;
+mod layouts;
 mod lqr_field;
 mod recorder;
 mod swing_log;
 
 pub use baseball_log::BaseballRecorder;
 pub use curves::CurveLogger;
+pub use field_map::{log_landings, log_track, reach_for};
+pub use layouts::{
+    send_baseball_layout, send_flight_layout, send_learning_layout, send_swing_layout, update_swing,
+};
 pub use lqr_field::log_gradient_field;
 pub use recorder::{DEFAULT_VIEWER, Recorder, RecordingTarget};
 pub use swing_log::{SIM_TIME, log_field, log_swing};

@@ -1,12 +1,14 @@
 //! Logging the field and whole swings to Rerun, in columns (one chunk per entity per swing).
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rerun::{
-    Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, LineStrips3D, Points3D, Quaternion,
-    RecordingStream, Scalars, SeriesLines, TextDocument, TimeColumn, Transform3D, ViewCoordinates,
+    Arrows3D, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, LineStrips3D, Points3D,
+    Quaternion, RecordingStream, Scalars, SeriesLines, TextDocument, TimeColumn, Transform3D,
+    ViewCoordinates, components::FillMode,
 };
 
 use crate::error::Result;
+use crate::record::field_map::{log_field_map, log_landings, log_track};
 use crate::record::recorder::recording_error;
 use crate::sim::convert::to_rerun;
 use crate::sim::robot::BodyGroups;
@@ -16,12 +18,23 @@ use crate::tasks::baseball::{SwingResult, SwingSetup};
 
 /// Timeline of simulated time within a swing.
 pub const SIM_TIME: &str = "sim_time";
+/// How far from the tee the ball is shown in views framed on the batter (m).
+const NEAR_M: f64 = 3.0;
 
-/// Logs the static scene: Z-up view coordinates, the ground, foul lines, distance arcs, the tee.
-pub fn log_field(rec: &RecordingStream, scene: &SceneConfig) -> Result<()> {
+/// Logs the static scene: Z-up view coordinates, the ground, foul lines, distance arcs, the tee,
+/// a patch of ground under the batter (`world/home`), and the field seen from above out to
+/// `reach_m` ([`crate::record::field_map`]).
+pub fn log_field(rec: &RecordingStream, scene: &SceneConfig, reach_m: f64) -> Result<()> {
     let err = |e| recording_error("world", e);
     rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP())
         .map_err(err)?;
+    log_field_map(rec, reach_m)?;
+    rec.log_static(
+        "world/home",
+        &Boxes3D::from_centers_and_half_sizes([[0.0, 0.5, -0.005]], [[1.2, 1.2, 0.005]])
+            .with_colors([Color::from_rgb(176, 140, 100)]),
+    )
+    .map_err(err)?;
     rec.log_static(
         "world/field/ground",
         &Boxes3D::from_centers_and_half_sizes([[60.0, 0.0, -0.005]], [[65.0, 65.0, 0.005]])
@@ -69,7 +82,8 @@ pub fn log_field(rec: &RecordingStream, scene: &SceneConfig) -> Result<()> {
         "world/tee",
         &Cylinders3D::from_lengths_and_radii([scene.tee_height as f32], [scene.tee_radius as f32])
             .with_centers([[0.0, 0.0, (scene.tee_height / 2.0) as f32]])
-            .with_colors([Color::from_rgb(30, 30, 30)]),
+            .with_colors([Color::from_rgb(30, 30, 30)])
+            .with_fill_mode(FillMode::Solid),
     )
     .map_err(err)?;
     Ok(())
@@ -103,35 +117,43 @@ fn log_shape(
                 half_extents.y as f32,
                 half_extents.z as f32,
             ]])
-            .with_colors([color]),
+            .with_colors([color])
+            .with_fill_mode(FillMode::Solid),
         ),
         Geometry::Sphere { radius } => rec.log_static(
             path,
-            &Ellipsoids3D::from_radii([*radius as f32]).with_colors([color]),
+            &Ellipsoids3D::from_radii([*radius as f32])
+                .with_colors([color])
+                .with_fill_mode(FillMode::Solid),
         ),
         Geometry::Capsule { radius, length } => rec.log_static(
             path,
             &Capsules3D::from_lengths_and_radii([*length as f32], [*radius as f32])
                 .with_translations([[0.0, 0.0, -(*length as f32) / 2.0]])
-                .with_colors([color]),
+                .with_colors([color])
+                .with_fill_mode(FillMode::Solid),
         ),
         Geometry::Cylinder { radius, length } => rec.log_static(
             path,
             &Cylinders3D::from_lengths_and_radii([*length as f32], [*radius as f32])
-                .with_colors([color]),
+                .with_colors([color])
+                .with_fill_mode(FillMode::Solid),
         ),
     }
     .map_err(err)
 }
 
-/// Logs a whole swing under `world/<name>`: the robot's shapes (static) and body poses, the ball,
-/// its path and landing point, measured and desired joint angles, and a text summary. The
-/// result must carry a trace.
+/// Logs a whole swing under `world/<name>`: the robot's shapes (static) and body poses, the ball
+/// (and `ball_near`, only while near the batter), its path and landing point, the bat's path, the
+/// ball's spin, measured and desired joint angles with the limits, and a text summary; on the
+/// field map its ground track, and its landing labelled `label` (none: unlabelled). The result
+/// must carry a trace.
 pub fn log_swing(
     rec: &RecordingStream,
     name: &str,
     setup: &SwingSetup,
     result: &SwingResult,
+    label: Option<String>,
 ) -> Result<()> {
     let Some(trace) = &result.trace else {
         return Ok(());
@@ -194,10 +216,14 @@ pub fn log_swing(
         .iter()
         .map(|p| [p.x as f32, p.y as f32, p.z as f32])
         .collect();
-    for (t, p) in &trace.flight {
-        if ball_times.last().is_none_or(|last| t > last) {
-            ball_times.push(*t);
-            ball_points.push([p.x as f32, p.y as f32, p.z as f32]);
+    for s in &trace.flight {
+        if ball_times.last().is_none_or(|last| s.time > *last) {
+            ball_times.push(s.time);
+            ball_points.push([
+                s.position.x as f32,
+                s.position.y as f32,
+                s.position.z as f32,
+            ]);
         }
     }
     let columns = Points3D::update_fields()
@@ -206,27 +232,81 @@ pub fn log_swing(
         .map_err(|e| recording_error(&ball_path, e))?;
     rec.send_columns(
         ball_path.as_str(),
-        [TimeColumn::new_duration_secs(SIM_TIME, ball_times)],
+        [TimeColumn::new_duration_secs(SIM_TIME, ball_times.clone())],
         columns,
     )
     .map_err(|e| recording_error(&ball_path, e))?;
 
+    // The ball near the batter (within 3 m of the tee), for views framed on the batter: the same
+    // positions, then nothing once it is farther.
+    let near_entity = format!("{root}/ball_near");
+    rec.log_static(
+        near_entity.as_str(),
+        &Points3D::update_fields()
+            .with_radii([r])
+            .with_colors([Color::from_rgb(250, 250, 245)]),
+    )
+    .map_err(|e| recording_error(&near_entity, e))?;
+    let rest = ball_points.first().copied().unwrap_or([0.0; 3]);
+    let (near_times, near_rows): (Vec<f64>, Vec<Vec<[f32; 3]>>) = ball_times
+        .iter()
+        .zip(&ball_points)
+        .map(|(t, p)| {
+            let d =
+                ((p[0] - rest[0]).powi(2) + (p[1] - rest[1]).powi(2) + (p[2] - rest[2]).powi(2))
+                    .sqrt();
+            (
+                *t,
+                if d < NEAR_M as f32 {
+                    vec![*p]
+                } else {
+                    Vec::new()
+                },
+            )
+        })
+        .unzip();
+    let lengths: Vec<usize> = near_rows.iter().map(Vec::len).collect();
+    let columns = Points3D::update_fields()
+        .with_positions(near_rows.into_iter().flatten())
+        .columns(lengths)
+        .map_err(|e| recording_error(&near_entity, e))?;
+    rec.send_columns(
+        near_entity.as_str(),
+        [TimeColumn::new_duration_secs(SIM_TIME, near_times)],
+        columns,
+    )
+    .map_err(|e| recording_error(&near_entity, e))?;
+
     let outcome = &result.outcome;
-    // The ball's path from the first contact on, as one strip.
+    // The ball's path from the first contact on, as one strip; near the batter a second strip
+    // (the first 3 m), for views framed on the batter.
     let first_moving = trace
         .ball
         .iter()
         .position(|p| (p - trace.ball[0]).norm() > 1e-3)
         .unwrap_or(trace.ball.len());
     let strip: Vec<[f32; 3]> = ball_points[first_moving.saturating_sub(1)..].to_vec();
-    let path_entity = format!("{root}/ball_path");
-    rec.log_static(
-        path_entity.as_str(),
-        &LineStrips3D::new([strip])
-            .with_radii([0.02])
-            .with_colors([Color::from_rgb(255, 200, 40)]),
-    )
-    .map_err(|e| recording_error(&path_entity, e))?;
+    let start = ball_points.first().copied().unwrap_or([0.0; 3]);
+    let near: Vec<[f32; 3]> = strip
+        .iter()
+        .copied()
+        .take_while(|p| {
+            let d = [p[0] - start[0], p[1] - start[1], p[2] - start[2]];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() < NEAR_M as f32
+        })
+        .collect();
+    for (entity, points, radius) in [
+        (format!("{root}/ball_path"), strip.clone(), 0.02),
+        (format!("{root}/ball_path_near"), near, 0.008),
+    ] {
+        rec.log_static(
+            entity.as_str(),
+            &LineStrips3D::new([points])
+                .with_radii([radius])
+                .with_colors([Color::from_rgb(255, 200, 40)]),
+        )
+        .map_err(|e| recording_error(&entity, e))?;
+    }
     let landing_entity = format!("{root}/landing");
     let [lx, ly] = outcome.landing_point_m;
     rec.log_static(
@@ -237,13 +317,44 @@ pub fn log_swing(
             .with_labels([format!("{:.1} m", outcome.flight_distance_m)]),
     )
     .map_err(|e| recording_error(&landing_entity, e))?;
+    if outcome.contact {
+        let track: Vec<[f64; 2]> = trace
+            .flight
+            .iter()
+            .map(|s| [s.position.x, s.position.y])
+            .collect();
+        log_track(rec, &format!("{name}/track"), &track)?;
+    }
+    if outcome.contact {
+        log_landings(
+            rec,
+            &format!("{name}/landing"),
+            &[outcome.landing_point_m],
+            label.map(|l| vec![l]),
+            true,
+        )?;
+    }
+    log_bat_path(rec, &root, setup, trace)?;
+    log_spin(rec, &root, setup.config.scene.ball_radius, trace)?;
 
+    let limits: Vec<(f64, f64)> = model
+        .actuated_joints()
+        .iter()
+        .map(|&j| (model.joints[j].lower, model.joints[j].upper))
+        .collect();
+    let span = [
+        trace.time.first().copied().unwrap_or(0.0),
+        trace.time.last().copied().unwrap_or(0.0),
+    ];
     for (j, joint) in setup.joint_names.iter().enumerate() {
-        for (series, rows) in [("actual", &trace.q), ("desired", &trace.q_des)] {
+        for (series, rows, color) in [
+            ("actual", &trace.q, Color::from_rgb(40, 90, 200)),
+            ("desired", &trace.q_des, Color::from_rgb(240, 140, 0)),
+        ] {
             let entity = format!("{root}/joints/{joint}/{series}");
             rec.log_static(
                 entity.as_str(),
-                &SeriesLines::new().with_names([format!("{joint} {series} (rad)")]),
+                &SeriesLines::new().with_names([series]).with_colors([color]),
             )
             .map_err(|e| recording_error(&entity, e))?;
             let (t, v): (Vec<f64>, Vec<f64>) = trace
@@ -253,19 +364,29 @@ pub fn log_swing(
                 .filter(|(_, row)| row[j].is_finite())
                 .map(|(t, row)| (*t, row[j]))
                 .unzip();
-            let columns = Scalars::new(v)
-                .columns_of_unit_batches()
-                .map_err(|e| recording_error(&entity, e))?;
-            rec.send_columns(
+            send_scalars(rec, &entity, t, v)?;
+        }
+        let Some(&(lower, upper)) = limits.get(j) else {
+            continue;
+        };
+        for (series, value) in [("lower_limit", lower), ("upper_limit", upper)] {
+            if !value.is_finite() {
+                continue;
+            }
+            let entity = format!("{root}/joints/{joint}/{series}");
+            rec.log_static(
                 entity.as_str(),
-                [TimeColumn::new_duration_secs(SIM_TIME, t)],
-                columns,
+                &SeriesLines::new()
+                    .with_names([format!("{} limit", &series[..5])])
+                    .with_colors([Color::from_rgb(90, 90, 90)])
+                    .with_widths([2.5]),
             )
             .map_err(|e| recording_error(&entity, e))?;
+            send_scalars(rec, &entity, span.to_vec(), vec![value; 2])?;
         }
     }
 
-    let summary = std::iter::once(format!("**{name}**\n"))
+    let summary = std::iter::once(format!("**{}**\n", swing_title(name)))
         .chain(
             outcome
                 .report()
@@ -278,4 +399,153 @@ pub fn log_swing(
     rec.log_static(entity.as_str(), &TextDocument::from_markdown(summary))
         .map_err(|e| recording_error(&entity, e))?;
     Ok(())
+}
+
+/// "update 5" for `update_0005`, the name itself otherwise.
+pub fn swing_title(name: &str) -> String {
+    match name
+        .strip_prefix("update_")
+        .and_then(|n| n.parse::<usize>().ok())
+    {
+        Some(u) => format!("update {u}"),
+        None => name.to_string(),
+    }
+}
+
+/// Sends one scalar series on the `sim_time` timeline.
+fn send_scalars(rec: &RecordingStream, entity: &str, t: Vec<f64>, v: Vec<f64>) -> Result<()> {
+    let columns = Scalars::new(v)
+        .columns_of_unit_batches()
+        .map_err(|e| recording_error(entity, e))?;
+    rec.send_columns(
+        entity,
+        [TimeColumn::new_duration_secs(SIM_TIME, t)],
+        columns,
+    )
+    .map_err(|e| recording_error(entity, e))
+}
+
+/// The paths of the bat's tip and of its sweet spot (0.15 m from the tip) over the swing, as
+/// static strips under `<root>/bat_path`.
+fn log_bat_path(
+    rec: &RecordingStream,
+    root: &str,
+    setup: &SwingSetup,
+    trace: &crate::sim::swing::SwingTrace,
+) -> Result<()> {
+    let robot = &setup.robot;
+    let groups = BodyGroups::of(&robot.model);
+    let (body, in_body) = groups.link_in_body[robot.end_link];
+    let tip = in_body * Point3::from(robot.bat.tip);
+    let knob = in_body * Point3::from(robot.bat.knob);
+    let axis = (tip - knob).normalize();
+    let sweet = tip - axis * 0.15;
+    let along = |p: &Point3<f64>| -> Vec<[f32; 3]> {
+        trace
+            .bodies
+            .iter()
+            .map(|row| {
+                let w = row[body] * p;
+                [w.x as f32, w.y as f32, w.z as f32]
+            })
+            .collect()
+    };
+    let entity = format!("{root}/bat_path");
+    rec.log_static(
+        entity.as_str(),
+        &LineStrips3D::new([along(&tip), along(&sweet)])
+            .with_radii([0.004, 0.006])
+            .with_colors([
+                Color::from_unmultiplied_rgba(120, 80, 40, 160),
+                Color::from_rgb(200, 90, 30),
+            ]),
+    )
+    .map_err(|e| recording_error(&entity, e))
+}
+
+/// The ball's spin in flight under `<root>/spin` on `sim_time`: a marker on the ball's surface
+/// turning with the integrated spin, and the spin axis as an arrow labelled in rpm.
+fn log_spin(
+    rec: &RecordingStream,
+    root: &str,
+    radius: f64,
+    trace: &crate::sim::swing::SwingTrace,
+) -> Result<()> {
+    let Some(first) = trace.flight.first() else {
+        return Ok(());
+    };
+    let launch_spin = first.spin;
+    let axis = launch_spin.try_normalize(1e-9).unwrap_or_else(Vector3::y);
+    // A surface direction perpendicular to the spin axis, turned by the spin.
+    let reference = if axis.z.abs() < 0.9 {
+        Vector3::z()
+    } else {
+        Vector3::x()
+    };
+    let u0 = axis.cross(&reference).normalize();
+    let mut angle = 0.0;
+    let (mut times, mut markers, mut origins, mut vectors) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let rest = first.position;
+    for (k, s) in trace.flight.iter().enumerate() {
+        if (s.position - rest).norm() > NEAR_M {
+            // Beyond the batter's views: the marker and the axis end here.
+            times.push(s.time);
+            markers.push(None);
+            origins.push(None);
+            vectors.push(None);
+            break;
+        }
+        if k > 0 {
+            let prev = &trace.flight[k - 1];
+            angle += 0.5 * (prev.spin.norm() + s.spin.norm()) * (s.time - prev.time);
+        }
+        let turn = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+        let m = s.position + turn * u0 * radius;
+        times.push(s.time);
+        markers.push(Some([m.x as f32, m.y as f32, m.z as f32]));
+        let c = s.position;
+        origins.push(Some([c.x as f32, c.y as f32, c.z as f32]));
+        let v = axis * 0.12;
+        vectors.push(Some([v.x as f32, v.y as f32, v.z as f32]));
+    }
+    let lengths: Vec<usize> = markers.iter().map(|m| usize::from(m.is_some())).collect();
+    let rpm = launch_spin.norm() * 60.0 / std::f64::consts::TAU;
+    let entity = format!("{root}/spin/marker");
+    rec.log_static(
+        entity.as_str(),
+        &Points3D::update_fields()
+            .with_radii([0.012])
+            .with_colors([Color::from_rgb(220, 30, 30)]),
+    )
+    .map_err(|e| recording_error(&entity, e))?;
+    let columns = Points3D::update_fields()
+        .with_positions(markers.into_iter().flatten())
+        .columns(lengths.clone())
+        .map_err(|e| recording_error(&entity, e))?;
+    rec.send_columns(
+        entity.as_str(),
+        [TimeColumn::new_duration_secs(SIM_TIME, times.clone())],
+        columns,
+    )
+    .map_err(|e| recording_error(&entity, e))?;
+    let entity = format!("{root}/spin/axis");
+    rec.log_static(
+        entity.as_str(),
+        &Arrows3D::update_fields()
+            .with_colors([Color::from_rgb(220, 30, 30)])
+            .with_labels([format!("spin {rpm:.0} rpm")]),
+    )
+    .map_err(|e| recording_error(&entity, e))?;
+    let columns = Arrows3D::update_fields()
+        .with_origins(origins.into_iter().flatten())
+        .with_vectors(vectors.into_iter().flatten())
+        .columns(lengths)
+        .map_err(|e| recording_error(&entity, e))?;
+    rec.send_columns(
+        entity.as_str(),
+        [TimeColumn::new_duration_secs(SIM_TIME, times)],
+        columns,
+    )
+    .map_err(|e| recording_error(&entity, e))
 }

@@ -269,9 +269,29 @@ pub struct Landing {
     pub time: f64,
     /// Highest centre height reached (m).
     pub apex: f64,
-    /// (time since the start of the integration (s), ball centre (m)) along the way, one every
-    /// `sample_every` steps, ending at the landing point.
-    pub path: Vec<(f64, Vector3<f64>)>,
+    /// The ball along the way, one sample every `sample_every` steps, ending at the landing.
+    pub path: Vec<FlightSample>,
+}
+
+/// One sample of a flight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlightSample {
+    /// Time (s): since the start of the integration in a [`Landing`], of the swing in a trace.
+    pub time: f64,
+    /// Ball centre (m).
+    pub position: Vector3<f64>,
+    /// Spin (rad/s, world axes).
+    pub spin: Vector3<f64>,
+}
+
+impl FlightSample {
+    fn of(time: f64, s: &FlightState) -> Self {
+        Self {
+            time,
+            position: s.position,
+            spin: s.spin,
+        }
+    }
 }
 
 /// Integrates a free flight from `start` with RK4 steps of `dt` seconds until the ball touches
@@ -286,7 +306,7 @@ pub fn fly_to_ground(
 ) -> Landing {
     let sample_every = sample_every.max(1);
     let mut s = start;
-    let mut path = vec![(0.0, s.position)];
+    let mut path = vec![FlightSample::of(0.0, &s)];
     let mut apex = s.position.z;
     let mut t = 0.0;
     let mut step = 0usize;
@@ -308,7 +328,11 @@ pub fn fly_to_ground(
             let f = (s.position.z - ball.radius) / (s.position.z - next.position.z);
             let point = s.position + (next.position - s.position) * f;
             let velocity = s.velocity + (next.velocity - s.velocity) * f;
-            path.push((t + f * dt, point));
+            path.push(FlightSample {
+                time: t + f * dt,
+                position: point,
+                spin: s.spin + (next.spin - s.spin) * f,
+            });
             return Landing {
                 point: Vector3::new(point.x, point.y, ball.radius),
                 velocity,
@@ -320,10 +344,10 @@ pub fn fly_to_ground(
         s = next;
         t += dt;
         if step.is_multiple_of(sample_every) {
-            path.push((t, s.position));
+            path.push(FlightSample::of(t, &s));
         }
     }
-    path.push((t, s.position));
+    path.push(FlightSample::of(t, &s));
     Landing {
         point: s.position,
         velocity: s.velocity,

@@ -31,7 +31,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result, check_range};
 use crate::sim::actuator::{Actuator, ActuatorConfig, JointUse, MotorCommand};
 use crate::sim::convert::{to_pose, to_vec};
-use crate::sim::flight::{Field, FlightState, Landing, Launch, Projectile, fly_to_ground};
+use crate::sim::flight::{
+    Field, FlightSample, FlightState, Landing, Launch, Projectile, fly_to_ground,
+};
 use crate::sim::impact::{self, BallState, BatState, ContactGeometry, ImpactConfig};
 use crate::sim::motion::{Interpolated, segment_distance};
 use crate::sim::scene::{Scene, SceneConfig};
@@ -256,7 +258,7 @@ impl SwingOutcome {
             ]);
         }
         lines.push((
-            "joints",
+            "joints to impact",
             format!(
                 "≤ {:.2} of their speed limits, {} limit hits",
                 self.max_joint_speed_ratio, self.joint_limit_hits
@@ -284,9 +286,8 @@ pub struct SwingTrace {
     pub q: Vec<Vec<f64>>,
     /// Desired joint angles per row (rad).
     pub q_des: Vec<Vec<f64>>,
-    /// The ball's flight from the impact: (time of the swing (s), ball centre (m)), ending at the
-    /// landing.
-    pub flight: Vec<(f64, Vector3<f64>)>,
+    /// The ball's flight from the impact (times those of the swing), ending at the landing.
+    pub flight: Vec<FlightSample>,
 }
 
 impl SwingTrace {
@@ -537,7 +538,10 @@ impl SwingSim {
                 .landing
                 .path
                 .iter()
-                .map(|(t, p)| (hit.time + t, *p))
+                .map(|p| FlightSample {
+                    time: hit.time + p.time,
+                    ..*p
+                })
                 .collect();
         }
         self.ball = Ball::Hit(Box::new(hit));
@@ -841,13 +845,13 @@ impl SwingSim {
 }
 
 /// The point at time `t` along a sampled path (linear between samples; the ends beyond).
-fn position_along(path: &[(f64, Vector3<f64>)], t: f64) -> Vector3<f64> {
-    match path.iter().position(|(s, _)| *s >= t) {
-        None => path.last().map_or_else(Vector3::zeros, |p| p.1),
-        Some(0) => path[0].1,
+fn position_along(path: &[FlightSample], t: f64) -> Vector3<f64> {
+    match path.iter().position(|s| s.time >= t) {
+        None => path.last().map_or_else(Vector3::zeros, |p| p.position),
+        Some(0) => path[0].position,
         Some(i) => {
-            let ((t0, p0), (t1, p1)) = (path[i - 1], path[i]);
-            p0 + (p1 - p0) * ((t - t0) / (t1 - t0))
+            let (a, b) = (&path[i - 1], &path[i]);
+            a.position + (b.position - a.position) * ((t - a.time) / (b.time - a.time))
         }
     }
 }

@@ -10,7 +10,9 @@ use nac_sim::experiment::cartpole::CartPoleExperiment;
 use nac_sim::experiment::toy::ToyExperiment;
 use nac_sim::experiment::{self, Experiment, RunOptions, run_and_summarize};
 use nac_sim::learn::{Algorithm, StepRule};
-use nac_sim::record::{BaseballRecorder, Recorder, RecordingTarget, log_field, log_swing};
+use nac_sim::record::{
+    BaseballRecorder, Recorder, RecordingTarget, log_field, log_swing, reach_for,
+};
 use nac_sim::rng::Purpose;
 use nac_sim::sim::flight::{FlightState, RPM, fly_to_ground};
 use nac_sim::sim::scene::Scene;
@@ -94,8 +96,18 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
         let (s, r) = timed(|| -> Result<()> {
             let result = run_swing(&setup, &params, true)?;
             let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
-            log_field(&recorder.stream, &config.scene)?;
-            log_swing(&recorder.stream, "swing", &setup, &result)?;
+            log_field(
+                &recorder.stream,
+                &config.scene,
+                reach_for(result.outcome.flight_distance_m),
+            )?;
+            log_swing(
+                &recorder.stream,
+                "swing",
+                &setup,
+                &result,
+                Some(format!("{:.1} m", result.outcome.flight_distance_m)),
+            )?;
             recorder.finish()
         });
         r?;
@@ -112,8 +124,18 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
     let path = dir.join("swing.rrd");
     let result = run_swing(&setup, &params, true)?;
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::File(path.clone()))?;
-    log_field(&recorder.stream, &config.scene)?;
-    log_swing(&recorder.stream, "swing", &setup, &result)?;
+    log_field(
+        &recorder.stream,
+        &config.scene,
+        reach_for(result.outcome.flight_distance_m),
+    )?;
+    log_swing(
+        &recorder.stream,
+        "swing",
+        &setup,
+        &result,
+        Some(format!("{:.1} m", result.outcome.flight_distance_m)),
+    )?;
     recorder.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_dir_all(&dir);
@@ -344,7 +366,8 @@ pub fn baseball(
         s / 3.0,
     );
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
-    let mut observer = BaseballRecorder::new(recorder.stream.clone(), 1)?;
+    let mut observer =
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown())?;
     let (s, r) = timed(|| {
         experiment::run(
             &short,
@@ -406,7 +429,11 @@ pub fn long_run(factor: usize, figures: &mut Figures) -> Result<()> {
     std::fs::create_dir_all(&dir).map_err(|e| nac_sim::Error::io(&dir, e))?;
     let path = dir.join("long.rrd");
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::File(path.clone()))?;
-    let mut observer = BaseballRecorder::new(recorder.stream.clone(), config.record_every)?;
+    let mut observer = BaseballRecorder::new(
+        recorder.stream.clone(),
+        config.record_every,
+        config.settings_markdown(),
+    )?;
     let finished = experiment::run(
         &config,
         &pool,
