@@ -19,3 +19,22 @@ pub mod nan_as_null {
         Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
     }
 }
+
+/// `#[serde(with = "crate::json::nan_as_null_vec")]` on a `Vec<f64>` field: each value as
+/// [`nan_as_null`] writes it.
+pub mod nan_as_null_vec {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes finite values as numbers, anything else as `null`.
+    pub fn serialize<S: Serializer>(values: &[f64], serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(values.iter().map(|v| v.is_finite().then_some(*v)))
+    }
+
+    /// Reads numbers, `null` as NaN.
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec<f64>, D::Error> {
+        Ok(Vec::<Option<f64>>::deserialize(deserializer)?
+            .into_iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect())
+    }
+}

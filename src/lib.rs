@@ -33,6 +33,7 @@
 
 #![warn(missing_docs)]
 
+pub mod compare;
 pub mod dmp;
 pub mod error;
 pub mod experiment;

@@ -186,6 +186,28 @@ impl Policy {
         self.dim() > self.gain_dim()
     }
 
+    /// Replaces the per-parameter σ of parameter exploration (one value or one per mean
+    /// parameter, each positive and finite).
+    pub fn set_parameter_sigma(&mut self, sigma: Vec<f64>) -> Result<()> {
+        let Exploration::Parameter { .. } = &self.exploration else {
+            return Err(Error::invalid(
+                "exploration",
+                "the learner adapts parameter exploration, but the policy explores in its actions",
+            ));
+        };
+        if sigma.len() != 1 && sigma.len() != self.gain_dim() {
+            return Err(Error::invalid(
+                "exploration.sigma",
+                format!("needs 1 or {} values, got {}", self.gain_dim(), sigma.len()),
+            ));
+        }
+        for s in &sigma {
+            positive("exploration.sigma", *s)?;
+        }
+        self.exploration = Exploration::Parameter { sigma };
+        Ok(())
+    }
+
     /// Parameter-noise standard deviation of mean parameter `i`.
     fn parameter_sigma(sigma: &[f64], i: usize) -> f64 {
         if sigma.len() == 1 { sigma[0] } else { sigma[i] }

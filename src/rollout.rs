@@ -102,6 +102,9 @@ pub struct Trajectory {
     pub step_scores: Vec<f64>,
     /// ∇θ log p of the episode's parameter draw (zero without parameter noise).
     pub episode_score: DVector<f64>,
+    /// The episode's parameter draw relative to the mean, Θ̃ − Θ (zero without parameter noise;
+    /// what search-distribution learners such as PoWER and CMA-ES learn from).
+    pub perturbation: DVector<f64>,
     /// Critic features of x_0 … x_T, one row of `critic_dim` per state; empty when the task has none.
     pub critic_features: Vec<f64>,
     /// Critic features per state.
@@ -216,6 +219,10 @@ pub fn run_episode<T: Task>(
         rewards: Vec::with_capacity(horizon),
         step_scores: Vec::with_capacity(if action_noise { horizon * d } else { 0 }),
         episode_score: draw.score.clone(),
+        perturbation: DVector::from_iterator(
+            d,
+            (0..d).map(|i| draw.gains.get(i).zip(policy.gains().get(i)).map_or(0.0, |(a, b)| a - b)),
+        ),
         critic_features: Vec::with_capacity((horizon + 1) * c),
         critic_dim: c,
         terminated: false,

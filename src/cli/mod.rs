@@ -7,6 +7,7 @@
 
 mod baseball;
 mod bench;
+mod compare;
 mod config;
 mod experiments;
 mod flight;
@@ -50,6 +51,9 @@ enum Command {
     Toy(experiments::ExperimentArgs),
     /// The flight of one batted ball from the tee: carry, hang time, apex, landing point.
     Flight(flight::FlightArgs),
+    /// Compare learners over many seeds (median and interquartile range), optionally as shards
+    /// merged later (Slurm job arrays: scripts/slurm/compare.sbatch).
+    Compare(compare::CompareArgs),
     /// Measure speed and size (see `bench --help`).
     Bench(bench::BenchArgs),
 }
@@ -176,6 +180,7 @@ pub fn run() -> Result<()> {
         Command::Cartpole(args) => experiments::cartpole(args),
         Command::Toy(args) => experiments::toy(args),
         Command::Flight(args) => flight::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Bench(args) => bench::run(args),
     }
 }

@@ -163,12 +163,18 @@ impl Experiment for BaseballExperiment {
     type Task = Baseball;
     type Summary = BaseballSummary;
     const NAME: &'static str = "baseball";
-    const ALGORITHMS: &'static [Algorithm] =
-        &[Algorithm::Enac, Algorithm::Gpomdp, Algorithm::Reinforce];
+    const ALGORITHMS: &'static [Algorithm] = &[
+        Algorithm::Enac,
+        Algorithm::Gpomdp,
+        Algorithm::Reinforce,
+        Algorithm::Power,
+        Algorithm::Cmaes,
+    ];
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     fn defaults_for(algorithm: Algorithm, preset: &serde_json::Value) -> Result<Self> {
         let exploration = match preset.pointer("/exploration") {
+            None if algorithm.needs_parameter_exploration() => ExplorationKind::Parameter,
             None => ExplorationKind::Action,
             Some(v) => v
                 .as_str()
@@ -196,6 +202,17 @@ impl Experiment for BaseballExperiment {
         self.swing.validate()?;
         self.learner.validate()?;
         check_range("sigma", self.sigma, 1e-9, 1e6)?;
+        if self.learner.algorithm.needs_parameter_exploration()
+            && self.exploration != ExplorationKind::Parameter
+        {
+            return Err(Error::invalid(
+                "exploration",
+                format!(
+                    "{} learns from parameter draws: use parameter exploration",
+                    self.learner.algorithm.name()
+                ),
+            ));
+        }
         if self.record_every == 0 {
             return Err(Error::invalid("record_every", "must be at least 1"));
         }

@@ -44,7 +44,7 @@ impl CartPoleExperiment {
         let (step, rollouts, angle) = match algorithm {
             Algorithm::Lstdq => (StepRule::Fixed { alpha: 30.0 }, 1, Some(10.0)),
             Algorithm::Enac => (StepRule::Fixed { alpha: 0.01 }, 10, None),
-            Algorithm::Gpomdp | Algorithm::Reinforce => (StepRule::Fixed { alpha: 0.01 }, 10, None),
+            _ => (StepRule::Fixed { alpha: 0.01 }, 10, None),
         };
         Self {
             cartpole: CartPoleConfig::default(),
@@ -79,7 +79,7 @@ impl Experiment for CartPoleExperiment {
     type Task = CartPole;
     type Summary = ExperimentResult;
     const NAME: &'static str = "cartpole";
-    const ALGORITHMS: &'static [Algorithm] = Algorithm::ALL;
+    const ALGORITHMS: &'static [Algorithm] = Algorithm::GRADIENTS;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Lstdq;
 
     fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {

@@ -40,7 +40,7 @@ impl LqrExperiment {
     pub fn preset(algorithm: Algorithm) -> Self {
         let step = match algorithm {
             Algorithm::Enac | Algorithm::Lstdq => StepRule::Normalized { epsilon: 0.5 },
-            Algorithm::Gpomdp | Algorithm::Reinforce => StepRule::Fixed { alpha: 0.02 },
+            _ => StepRule::Fixed { alpha: 0.02 },
         };
         Self {
             lqr: LqrConfig::default(),
@@ -98,7 +98,7 @@ impl Experiment for LqrExperiment {
     type Task = Lqr;
     type Summary = ExperimentResult;
     const NAME: &'static str = "lqr";
-    const ALGORITHMS: &'static [Algorithm] = Algorithm::ALL;
+    const ALGORITHMS: &'static [Algorithm] = Algorithm::GRADIENTS;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {

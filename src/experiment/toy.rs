@@ -15,7 +15,8 @@ use crate::train::TrainConfig;
 pub struct ToyExperiment {
     /// The task.
     pub toy: MotorToyConfig,
-    /// Action noise σ on the forcing term (rad). Default 1.
+    /// Action noise σ on the forcing term (rad). Default 1. PoWER and CMA-ES explore the weights
+    /// instead, with this σ on each.
     pub sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
@@ -37,7 +38,7 @@ impl ToyExperiment {
     pub fn preset(algorithm: Algorithm) -> Self {
         let alpha = match algorithm {
             Algorithm::Enac | Algorithm::Lstdq => 30.0,
-            Algorithm::Gpomdp | Algorithm::Reinforce => 100.0,
+            _ => 100.0,
         };
         Self {
             toy: MotorToyConfig::default(),
@@ -62,7 +63,13 @@ impl Experiment for ToyExperiment {
     type Task = MotorToy;
     type Summary = ExperimentResult;
     const NAME: &'static str = "toy";
-    const ALGORITHMS: &'static [Algorithm] = Algorithm::ALL;
+    const ALGORITHMS: &'static [Algorithm] = &[
+        Algorithm::Enac,
+        Algorithm::Gpomdp,
+        Algorithm::Reinforce,
+        Algorithm::Power,
+        Algorithm::Cmaes,
+    ];
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {
@@ -78,8 +85,14 @@ impl Experiment for ToyExperiment {
             1,
             n,
             vec![0.0; n],
-            Exploration::Action {
-                sigma: Sigma::Fixed { sigma: self.sigma },
+            if self.learner.algorithm.needs_parameter_exploration() {
+                Exploration::Parameter {
+                    sigma: vec![self.sigma],
+                }
+            } else {
+                Exploration::Action {
+                    sigma: Sigma::Fixed { sigma: self.sigma },
+                }
             },
             0.0,
         )?;

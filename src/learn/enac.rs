@@ -3,9 +3,12 @@
 //! Each trajectory gives one regression row `[ψᵢᵀ, 1] · [w; J] = Rᵢ` with
 //! `ψᵢ = Σₜ γᵗ ∇θ log π(uₜ|xₜ)` (plus the score of a per-episode parameter draw) and
 //! `Rᵢ = Σₜ γᵗ rₜ`. With the compatible approximation the natural gradient is w; J is the
-//! baseline. The least-squares solution (SVD, with a rank check) needs dim θ + 1 independent rows.
-//! Optionally the actor waits until the angle between w and the estimate τ batches earlier is
-//! at most ε, accumulating rows meanwhile; after an actor step old rows are down-weighted by β.
+//! baseline. The regression is carried as its sufficient statistics, Table 2's
+//! `Φ = Σᵢ cᵢ φ̂ᵢφ̂ᵢᵀ` and `b = Σᵢ cᵢ φ̂ᵢ Rᵢ` with `φ̂ᵢ = [ψᵢ; 1]`, so that rollouts accumulate across
+//! batches at a fixed cost of (dim θ + 1)² numbers; `[w; J] = Φ⁺b` (pseudo-inverse with a rank
+//! check) needs dim θ + 1 independent rows. Optionally the actor waits until the angle between w
+//! and the estimate τ batches earlier is at most ε; after an actor step the statistics are scaled
+//! by the forgetting factor β (0: start afresh).
 
 use std::collections::VecDeque;
 
@@ -15,6 +18,61 @@ use crate::error::{Error, Result};
 use crate::learn::{Diagnostics, Learner, StepRule, Update, angle_deg, check_batch};
 use crate::rollout::Trajectory;
 
+/// The regression's sufficient statistics.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EnacStatistics {
+    /// Φ = Σ cᵢ φ̂ᵢφ̂ᵢᵀ, (dim θ + 1)², empty before the first row.
+    pub phi: DMatrix<f64>,
+    /// b = Σ cᵢ φ̂ᵢ Rᵢ.
+    pub b: DVector<f64>,
+    /// Rows added since the statistics were last cleared (whatever their weights).
+    pub rows: usize,
+}
+
+impl EnacStatistics {
+    /// Adds the row (ψ, R) with weight 1.
+    pub fn add(&mut self, psi: &DVector<f64>, r: f64) {
+        self.add_weighted(psi, r, 1.0);
+    }
+
+    /// Adds the row (ψ, R) with weight `c`.
+    pub fn add_weighted(&mut self, psi: &DVector<f64>, r: f64, c: f64) {
+        let d = psi.len();
+        if self.phi.nrows() != d + 1 {
+            self.phi = DMatrix::zeros(d + 1, d + 1);
+            self.b = DVector::zeros(d + 1);
+            self.rows = 0;
+        }
+        let mut row = DVector::zeros(d + 1);
+        row.rows_mut(0, d).copy_from(psi);
+        row[d] = 1.0;
+        self.phi.ger(c, &row, &row, 1.0);
+        self.b.axpy(c * r, &row, 1.0);
+        self.rows += 1;
+    }
+
+    /// Scales every row's weight by `beta` (0 clears).
+    pub fn forget(&mut self, beta: f64) {
+        if beta == 0.0 {
+            *self = Self::default();
+        } else {
+            self.phi *= beta;
+            self.b *= beta;
+        }
+    }
+
+    /// The Fisher estimate Σ cᵢψᵢψᵢᵀ / Σ cᵢ (the top-left block of Φ over its corner).
+    pub fn fisher(&self) -> DMatrix<f64> {
+        let d = self.phi.nrows().saturating_sub(1);
+        let total = if d == 0 { 0.0 } else { self.phi[(d, d)] };
+        if total > 0.0 {
+            self.phi.view((0, 0), (d, d)) / total
+        } else {
+            DMatrix::zeros(d, d)
+        }
+    }
+}
+
 /// The eNAC learner.
 #[derive(Clone, Debug)]
 pub struct Enac {
@@ -22,15 +80,14 @@ pub struct Enac {
     convergence_deg: Option<f64>,
     lag: usize,
     forgetting: f64,
-    /// Rows kept so far: (ψ, R, weight).
-    rows: Vec<(DVector<f64>, f64, f64)>,
+    statistics: EnacStatistics,
     history: VecDeque<DVector<f64>>,
 }
 
 /// eNAC's statistics between batches.
 #[derive(serde::Serialize, serde::Deserialize)]
 struct EnacState {
-    rows: Vec<(DVector<f64>, f64, f64)>,
+    statistics: EnacStatistics,
     history: Vec<DVector<f64>>,
 }
 
@@ -51,42 +108,54 @@ impl Enac {
             convergence_deg,
             lag: lag.max(1),
             forgetting,
-            rows: Vec::new(),
+            statistics: EnacStatistics::default(),
             history: VecDeque::new(),
         }
     }
 
     /// Solves `min Σᵢ cᵢ ([ψᵢᵀ, 1][w; J] − Rᵢ)²` for rows (ψᵢ, Rᵢ, cᵢ).
     pub fn solve(rows: &[(DVector<f64>, f64, f64)]) -> Result<EnacSolution> {
-        let d = rows.first().map_or(0, |r| r.0.len());
-        if rows.len() < d + 1 {
+        let mut s = EnacStatistics::default();
+        for (psi, r, c) in rows {
+            s.add_weighted(psi, *r, *c);
+        }
+        Self::solve_statistics(&s)
+    }
+
+    /// Solves `Φ [w; J] = b` by the pseudo-inverse of Φ, refusing a rank below dim θ + 1.
+    pub fn solve_statistics(s: &EnacStatistics) -> Result<EnacSolution> {
+        let d = s.phi.nrows().saturating_sub(1);
+        if s.rows < d + 1 || d == 0 {
             return Err(Error::Learner {
                 learner: "enac",
                 message: format!(
                     "needs at least dim θ + 1 = {} rollouts for its regression, has {}",
                     d + 1,
-                    rows.len()
+                    s.rows
                 ),
             });
         }
-        let mut x = DMatrix::zeros(rows.len(), d + 1);
-        let mut y = DVector::zeros(rows.len());
-        for (i, (psi, r, c)) in rows.iter().enumerate() {
-            let s = c.sqrt();
-            for k in 0..d {
-                x[(i, k)] = s * psi[k];
+        // Equilibrate first (Φ's columns differ in scale as 1/σ² does), then the pseudo-inverse
+        // of D Φ D with D = diag(Φ)^(-1/2): [w; J] = D (DΦD)⁺ D b.
+        let scale = DVector::from_iterator(
+            d + 1,
+            (0..=d).map(|k| {
+                let v = s.phi[(k, k)];
+                if v > 0.0 { 1.0 / v.sqrt() } else { 0.0 }
+            }),
+        );
+        let mut equilibrated = s.phi.clone();
+        for i in 0..=d {
+            for k in 0..=d {
+                equilibrated[(i, k)] *= scale[i] * scale[k];
             }
-            x[(i, d)] = s;
-            y[i] = s * r;
         }
-        let svd = x.svd(true, true);
-        let largest = svd.singular_values.max();
-        let tolerance = largest * 1e-10 * (rows.len().max(d + 1) as f64);
-        let rank = svd
-            .singular_values
-            .iter()
-            .filter(|s| **s > tolerance)
-            .count();
+        let eigen = equilibrated.symmetric_eigen();
+        let largest = eigen.eigenvalues.max();
+        // Φ squares the rows' singular values: a relative 1e-10 on those is 1e-20 here, below
+        // f64's resolution, so the cut is at Φ's own round-off.
+        let tolerance = largest * 1e-13 * (d + 1) as f64;
+        let rank = eigen.eigenvalues.iter().filter(|e| **e > tolerance).count();
         if largest.is_nan() || largest <= 0.0 || rank < d + 1 {
             return Err(Error::Learner {
                 learner: "enac",
@@ -96,10 +165,14 @@ impl Enac {
                 ),
             });
         }
-        let solution = svd.solve(&y, tolerance).map_err(|m| Error::Learner {
-            learner: "enac",
-            message: m.to_string(),
-        })?;
+        let qtb = eigen.eigenvectors.transpose() * s.b.component_mul(&scale);
+        let inverted = DVector::from_iterator(
+            d + 1,
+            qtb.iter()
+                .zip(eigen.eigenvalues.iter())
+                .map(|(q, e)| q / e),
+        );
+        let solution = (&eigen.eigenvectors * inverted).component_mul(&scale);
         if !solution.iter().all(|v| v.is_finite()) {
             return Err(Error::Learner {
                 learner: "enac",
@@ -118,8 +191,10 @@ impl Learner for Enac {
         "enac"
     }
 
+    /// One rollout when statistics carry over between batches (an angle test or β > 0): the
+    /// actor waits until dim θ + 1 rows are in. Otherwise every batch must be solvable alone.
     fn min_batch(&self, dim: usize) -> usize {
-        if self.convergence_deg.is_some() {
+        if self.convergence_deg.is_some() || self.forgetting > 0.0 {
             1
         } else {
             dim + 1
@@ -130,7 +205,7 @@ impl Learner for Enac {
         crate::learn::encode_state(
             "enac",
             &EnacState {
-                rows: self.rows.clone(),
+                statistics: self.statistics.clone(),
                 history: self.history.iter().cloned().collect(),
             },
         )
@@ -138,7 +213,7 @@ impl Learner for Enac {
 
     fn restore(&mut self, state: serde_json::Value) -> Result<()> {
         let s: EnacState = crate::learn::decode_state("enac", state)?;
-        self.rows = s.rows;
+        self.statistics = s.statistics;
         self.history = s.history.into();
         Ok(())
     }
@@ -146,22 +221,23 @@ impl Learner for Enac {
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {
         check_batch("enac", batch, 1)?;
         for t in batch {
-            self.rows
-                .push((t.discounted_score(gamma), t.discounted_return(gamma), 1.0));
+            self.statistics
+                .add(&t.discounted_score(gamma), t.discounted_return(gamma));
         }
         let d = batch[0].dim;
-        if self.convergence_deg.is_some() && self.rows.len() < d + 1 {
+        if self.statistics.rows < d + 1 {
             // Still collecting rows for a first estimate.
             return Ok(Update {
                 step: None,
                 gradient: DVector::zeros(d),
+                exploration: None,
                 diagnostics: Diagnostics {
-                    trajectories: self.rows.len(),
+                    trajectories: self.statistics.rows,
                     ..Diagnostics::default()
                 },
             });
         }
-        let solution = Self::solve(&self.rows)?;
+        let solution = Self::solve_statistics(&self.statistics)?;
         let w = solution.w;
         let angle = (self.history.len() >= self.lag)
             .then(|| angle_deg(&w, &self.history[self.history.len() - self.lag]));
@@ -173,25 +249,11 @@ impl Learner for Enac {
             None => true,
             Some(eps) => angle.is_some_and(|a| a <= eps),
         };
-        let trajectories = self.rows.len();
+        let trajectories = self.statistics.rows;
         let step = if converged {
-            let mut fisher = DMatrix::zeros(d, d);
-            let mut total = 0.0;
-            for (psi, _, c) in &self.rows {
-                fisher.ger(*c, psi, psi, 1.0);
-                total += c;
-            }
-            fisher /= total;
-            let step = self.step.step(&w, &fisher);
+            let step = self.step.step(&w, &self.statistics.fisher());
             // Forget: β = 0 starts afresh, otherwise old rows count β times less.
-            if self.forgetting == 0.0 {
-                self.rows.clear();
-            } else {
-                for row in &mut self.rows {
-                    row.2 *= self.forgetting;
-                }
-                self.rows.retain(|r| r.2 > 1e-12);
-            }
+            self.statistics.forget(self.forgetting);
             self.history.clear();
             Some(step)
         } else {
@@ -207,6 +269,7 @@ impl Learner for Enac {
             },
             gradient: w,
             step,
+            exploration: None,
         })
     }
 }

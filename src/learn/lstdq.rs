@@ -133,6 +133,7 @@ impl Learner for LstdQ {
             return Ok(Update {
                 step: None,
                 gradient: DVector::zeros(d),
+                exploration: None,
                 diagnostics: Diagnostics::default(),
             });
         };
@@ -170,6 +171,7 @@ impl Learner for LstdQ {
             },
             gradient: w,
             step,
+            exploration: None,
         })
     }
 }

@@ -5,12 +5,16 @@
 //! - [`lstdq::LstdQ`]: LSTD-Q(λ) Natural Actor-Critic (Table 1).
 //! - [`gpomdp::Gpomdp`], [`reinforce::Reinforce`]: vanilla policy gradients with per-component
 //!   variance-optimal baselines.
+//! - [`power::Power`], [`cmaes::Cmaes`]: the search-distribution learners DMP users run (PoWER,
+//!   separable CMA-ES), from parameter draws and returns alone.
 //! - [`analytic_lqr`]: exact return, gradient, Fisher matrix and natural gradient of LQRs.
 
 pub mod analytic_lqr;
+pub mod cmaes;
 pub mod enac;
 pub mod gpomdp;
 pub mod lstdq;
+pub mod power;
 pub mod reinforce;
 
 use nalgebra::{DMatrix, DVector};
@@ -31,6 +35,10 @@ pub enum Algorithm {
     Gpomdp,
     /// Episodic REINFORCE with a component-wise optimal baseline.
     Reinforce,
+    /// PoWER (needs parameter exploration).
+    Power,
+    /// Separable CMA-ES (needs parameter exploration).
+    Cmaes,
 }
 
 impl Algorithm {
@@ -40,7 +48,22 @@ impl Algorithm {
         Algorithm::Lstdq,
         Algorithm::Gpomdp,
         Algorithm::Reinforce,
+        Algorithm::Power,
+        Algorithm::Cmaes,
     ];
+
+    /// The gradient learners (those that take a step rule).
+    pub const GRADIENTS: &'static [Algorithm] = &[
+        Algorithm::Enac,
+        Algorithm::Lstdq,
+        Algorithm::Gpomdp,
+        Algorithm::Reinforce,
+    ];
+
+    /// Whether it learns from parameter draws only (and so needs parameter exploration).
+    pub fn needs_parameter_exploration(self) -> bool {
+        matches!(self, Algorithm::Power | Algorithm::Cmaes)
+    }
 
     /// Parses a name as printed by [`Algorithm::name`], accepting only those in `allowed`; the
     /// error lists them.
@@ -68,6 +91,8 @@ impl Algorithm {
             Algorithm::Lstdq => "lstdq",
             Algorithm::Gpomdp => "gpomdp",
             Algorithm::Reinforce => "reinforce",
+            Algorithm::Power => "power",
+            Algorithm::Cmaes => "cmaes",
         }
     }
 
@@ -187,6 +212,8 @@ impl LearnerConfig {
             )),
             Algorithm::Gpomdp => Box::new(gpomdp::Gpomdp::new(self.step)),
             Algorithm::Reinforce => Box::new(reinforce::Reinforce::new(self.step)),
+            Algorithm::Power => Box::new(power::Power::new()),
+            Algorithm::Cmaes => Box::new(cmaes::Cmaes::new()),
         })
     }
 }
@@ -213,6 +240,9 @@ pub struct Update {
     pub step: Option<DVector<f64>>,
     /// The gradient estimate the step follows.
     pub gradient: DVector<f64>,
+    /// New per-parameter σ of parameter exploration, for learners that adapt the search
+    /// distribution (CMA-ES); `None` keeps it.
+    pub exploration: Option<Vec<f64>>,
     /// Diagnostics.
     pub diagnostics: Diagnostics,
 }
@@ -223,6 +253,11 @@ pub trait Learner: Send {
     fn name(&self) -> &'static str;
     /// The fewest trajectories per batch it can work with, for dim θ = `dim`.
     fn min_batch(&self, dim: usize) -> usize;
+    /// Prepares for a run that starts (or resumes) with `policy`; learners that shape the
+    /// exploration (CMA-ES) read it here. Default: nothing.
+    fn start(&mut self, _policy: &crate::policy::Policy) -> Result<()> {
+        Ok(())
+    }
     /// Digests a batch; `gamma` is the task's discount.
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update>;
     /// The statistics it carries between batches, for a checkpoint (null when none).
@@ -274,6 +309,7 @@ pub fn vanilla_update(
         },
         gradient: g,
         step: Some(step),
+        exploration: None,
     }
 }
 

@@ -134,18 +134,21 @@ impl BaseballRecorder {
                         .filter(|h| h.2.is_finite())
                         .map(|h| (h.0, h.2.max(0.0)))
                         .collect(),
+                    legend: true,
                 },
                 Series {
                     name: "best so far",
                     rgba: [120, 120, 220, 255],
                     width: 0.3,
                     points: best_line,
+                    legend: true,
                 },
                 Series {
                     name: "mean swing",
                     rgba: [230, 40, 40, 255],
                     width: 0.6,
                     points: self.history.iter().map(|h| (h.0, h.1.max(0.0))).collect(),
+                    legend: true,
                 },
             ],
         )

@@ -22,6 +22,8 @@ pub struct Series<'a> {
     pub width: f32,
     /// (x, y) points in data units.
     pub points: Vec<(f64, f64)>,
+    /// Whether the legend names it.
+    pub legend: bool,
 }
 
 /// A round axis maximum at or above `v` (1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten, so
@@ -100,7 +102,8 @@ pub fn log_chart(
             .with_colors([grey])
             .with_labels(labels),
     )?;
-    for (k, s) in series.iter().enumerate() {
+    let mut k = 0;
+    for s in series {
         let color = Color::from_unmultiplied_rgba(s.rgba[0], s.rgba[1], s.rgba[2], s.rgba[3]);
         let name = s.name.to_lowercase().replace([' ', ','], "_");
         log(
@@ -109,11 +112,15 @@ pub fn log_chart(
                 .with_radii([s.width])
                 .with_colors([color]),
         )?;
+        if !s.legend {
+            continue;
+        }
         // The legend: one labelled dot per series, in the plot's lower right corner (learning
         // curves rise, leaving it empty).
+        k += 1;
         log(
             &format!("legend/{name}"),
-            &Points2D::new([[(WIDTH * 0.62) as f32, (-4.0 - 6.0 * k as f64) as f32]])
+            &Points2D::new([[(WIDTH * 0.62) as f32, (2.0 - 6.0 * k as f64) as f32]])
                 .with_radii([1.2])
                 .with_colors([color])
                 .with_labels([s.name]),

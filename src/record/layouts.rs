@@ -299,3 +299,33 @@ pub fn send_flight_layout(rec: &RecordingStream) -> Result<()> {
     ]);
     send(rec, root.into(), TimePanel::new(), Properties::default())
 }
+
+/// `compare.rrd`: the learners' curves on the `episodes` timeline, the chart (for distances),
+/// and the table.
+pub fn send_compare_layout(rec: &RecordingStream, algorithms: &[&str], with_chart: bool) -> Result<()> {
+    let curves: ContainerLike = TimeSeriesView::new("Median and interquartile range over seeds (timeline: episodes)")
+        .with_origin("/compare")
+        .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
+        .into();
+    let mut top = vec![curves];
+    if with_chart {
+        top.push(
+            Spatial2DView::new("Learning curves")
+                .with_origin(format!("/{CHART}"))
+                .into(),
+        );
+    }
+    let root = Vertical::new([
+        Horizontal::new(top).into(),
+        text_view("Table", "/compare/table"),
+    ])
+    .with_row_shares([3.0, 2.0]);
+    send(
+        rec,
+        root.into(),
+        TimePanel::new()
+            .with_timeline("episodes")
+            .with_play_state(PlayState::Paused),
+        Properties::default(),
+    )
+}

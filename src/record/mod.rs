@@ -8,6 +8,7 @@
 
 mod baseball_log;
 mod chart;
+mod compare_log;
 mod curves;
 mod field_map;
 mod layouts;
@@ -16,6 +17,7 @@ mod recorder;
 mod swing_log;
 
 pub use baseball_log::BaseballRecorder;
+pub use compare_log::log_comparison;
 pub use curves::CurveLogger;
 pub use field_map::{log_landings, log_track, reach_for};
 pub use layouts::{

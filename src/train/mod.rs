@@ -303,6 +303,7 @@ impl<S: TaskStats> Run<S> {
         observers: &mut Observers<'_, T>,
     ) -> Result<bool> {
         config.validate(self.learner.as_ref(), self.policy.dim())?;
+        self.learner.start(&self.policy)?;
         let gamma = task.discount();
         let updates = config.updates();
         observers.start(&StartContext {
@@ -330,6 +331,9 @@ impl<S: TaskStats> Run<S> {
             let evaluated = self.policy.clone();
             if let Some(step) = &update.step {
                 self.policy.apply(step)?;
+            }
+            if let Some(sigma) = update.exploration.clone() {
+                self.policy.set_parameter_sigma(sigma)?;
             }
             self.curve.push(CurvePoint {
                 update: self.update,

@@ -1,0 +1,349 @@
+//! Comparing learners over many seeds: every (algorithm, seed) pair of a [`CompareSpec`] is one
+//! learning run with the algorithm's tuned defaults and the same exploring-episode budget; the
+//! runs are summarised per algorithm with medians and interquartile ranges ([`table`]).
+//!
+//! A comparison can be split into shards: shard K of N runs the pairs whose index is K − 1 modulo
+//! N and writes one [`PairFile`] per pair; [`merge`] reads the shards back and gives exactly the
+//! unsharded result, since every run is deterministic in its seed and the summary depends only
+//! on the pairs' results, taken in the spec's order.
+
+pub mod table;
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::experiment::baseball::BaseballExperiment;
+use crate::experiment::cartpole::CartPoleExperiment;
+use crate::experiment::toy::ToyExperiment;
+use crate::experiment::{self, Experiment, RunOptions};
+use crate::files::{self, VersionedFile};
+use crate::learn::Algorithm;
+use crate::train::{MAX_EPISODES, Observers, thread_pool};
+
+pub use table::{AlgorithmRow, Band, CompareTable, summarize};
+
+/// The tasks a comparison can run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CompareTask {
+    /// The T-ball swing: the mean swing's flight distance (m).
+    Baseball,
+    /// The paper's motor-primitive toy: the mean policy's return (−cost).
+    Toy,
+    /// The paper's cart-pole: the mean policy's return (−cost).
+    Cartpole,
+}
+
+impl CompareTask {
+    /// Every task.
+    pub const ALL: &'static [CompareTask] =
+        &[CompareTask::Baseball, CompareTask::Toy, CompareTask::Cartpole];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CompareTask::Baseball => "baseball",
+            CompareTask::Toy => "toy",
+            CompareTask::Cartpole => "cartpole",
+        }
+    }
+
+    /// Parses a name; the error lists the tasks.
+    pub fn parse(name: &str) -> std::result::Result<Self, String> {
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|t| t.name() == name)
+            .ok_or_else(|| format!("unknown task '{name}' (one of baseball, toy, cartpole)"))
+    }
+
+    /// The algorithms the task can run.
+    pub fn algorithms(self) -> &'static [Algorithm] {
+        match self {
+            CompareTask::Baseball => BaseballExperiment::ALGORITHMS,
+            CompareTask::Toy => ToyExperiment::ALGORITHMS,
+            CompareTask::Cartpole => CartPoleExperiment::ALGORITHMS,
+        }
+    }
+
+    /// What the score is, with its unit.
+    pub fn score_label(self) -> &'static str {
+        match self {
+            CompareTask::Baseball => "flight distance (m)",
+            CompareTask::Toy | CompareTask::Cartpole => "return",
+        }
+    }
+
+    /// The task's default length of a run (exploring episodes).
+    pub fn default_episodes(self) -> usize {
+        match self {
+            CompareTask::Baseball => 600,
+            CompareTask::Toy => ToyExperiment::default().train.episodes,
+            CompareTask::Cartpole => 1000,
+        }
+    }
+}
+
+/// What a comparison runs.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSpec {
+    /// The task.
+    pub task: CompareTask,
+    /// The algorithms, in the table's order.
+    pub algorithms: Vec<Algorithm>,
+    /// The seeds, each run with every algorithm.
+    pub seeds: Vec<u64>,
+    /// Exploring episodes per run (rounded up to whole updates of the algorithm's batch).
+    pub episodes: usize,
+}
+
+/// One (algorithm, seed) run of a comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Pair {
+    /// Its index in the spec's order (algorithm-major).
+    pub index: usize,
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl CompareSpec {
+    /// Checks the spec, naming the bad option.
+    pub fn validate(&self) -> Result<()> {
+        if self.algorithms.is_empty() {
+            return Err(Error::invalid("algos", "names no algorithm"));
+        }
+        for a in &self.algorithms {
+            if !self.task.algorithms().contains(a) {
+                return Err(Error::invalid(
+                    "algos",
+                    format!(
+                        "{} cannot run {} (one of {})",
+                        self.task.name(),
+                        a.name(),
+                        self.task
+                            .algorithms()
+                            .iter()
+                            .map(|a| a.name())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+        }
+        let mut seen = self.algorithms.clone();
+        seen.sort_by_key(|a| a.name());
+        seen.dedup();
+        if seen.len() != self.algorithms.len() {
+            return Err(Error::invalid("algos", "names an algorithm twice"));
+        }
+        if self.seeds.is_empty() {
+            return Err(Error::invalid("seeds", "must be at least 1"));
+        }
+        if self.episodes == 0 || self.episodes > MAX_EPISODES {
+            return Err(Error::invalid(
+                "episodes",
+                format!("must be in [1, {MAX_EPISODES}]"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Every pair, algorithm-major.
+    pub fn pairs(&self) -> Vec<Pair> {
+        self.algorithms
+            .iter()
+            .flat_map(|&algorithm| self.seeds.iter().map(move |&seed| (algorithm, seed)))
+            .enumerate()
+            .map(|(index, (algorithm, seed))| Pair {
+                index,
+                algorithm,
+                seed,
+            })
+            .collect()
+    }
+
+    /// The pairs of shard `k` of `n` (1-based): those whose index is k − 1 modulo n.
+    pub fn shard(&self, k: usize, n: usize) -> Result<Vec<Pair>> {
+        if n == 0 || k == 0 || k > n {
+            return Err(Error::invalid(
+                "shard",
+                format!("{k}/{n}: needs 1 ≤ K ≤ N"),
+            ));
+        }
+        Ok(self
+            .pairs()
+            .into_iter()
+            .filter(|p| p.index % n == k - 1)
+            .collect())
+    }
+}
+
+/// The learning curve of one pair: the mean policy's score after each update.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PairFile {
+    /// The comparison it belongs to.
+    pub spec: CompareSpec,
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// The seed.
+    pub seed: u64,
+    /// Exploring rollouts per update of the algorithm's defaults.
+    pub rollouts: usize,
+    /// Exploring episodes before each curve point.
+    pub episodes: Vec<usize>,
+    /// The mean policy's score at each point (distance in m, or return).
+    #[serde(with = "crate::json::nan_as_null_vec")]
+    pub score: Vec<f64>,
+}
+
+impl VersionedFile for PairFile {
+    const FORMAT: &'static str = "nac-sim compare run";
+    const VERSION: u32 = 1;
+    fn check(&self) -> std::result::Result<(), String> {
+        if self.episodes.len() != self.score.len() || self.score.is_empty() {
+            return Err("episodes and score differ in length or are empty".into());
+        }
+        Ok(())
+    }
+}
+
+/// The file of `pair` in the comparison folder `dir`.
+pub fn pair_path(dir: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
+    dir.join("runs")
+        .join(format!("{}_seed{seed:04}.json", algorithm.name()))
+}
+
+fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
+    let mut config = E::defaults_for(pair.algorithm, &serde_json::Value::Null)?;
+    config.train_mut().episodes = spec.episodes;
+    config.train_mut().seed = pair.seed;
+    let pool = thread_pool(1)?;
+    let finished = experiment::run(&config, &pool, RunOptions::default(), Observers::new())?;
+    let curve = &finished.run.curve;
+    Ok(PairFile {
+        spec: spec.clone(),
+        algorithm: pair.algorithm,
+        seed: pair.seed,
+        rollouts: config.train().rollouts,
+        episodes: curve.iter().map(|p| p.episodes).collect(),
+        score: curve.iter().map(|p| E::score(p).1).collect(),
+    })
+}
+
+/// Runs `pair` of `spec`.
+pub fn run_pair(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
+    match spec.task {
+        CompareTask::Baseball => run_one::<BaseballExperiment>(spec, pair),
+        CompareTask::Toy => run_one::<ToyExperiment>(spec, pair),
+        CompareTask::Cartpole => run_one::<CartPoleExperiment>(spec, pair),
+    }
+}
+
+/// Runs `pairs` of `spec` in parallel on `threads` workers (one run per worker), writing each
+/// pair's file into `dir` as it finishes and calling `done` with it; returns the files in the
+/// pairs' order.
+pub fn run_pairs(
+    spec: &CompareSpec,
+    pairs: &[Pair],
+    threads: usize,
+    dir: &Path,
+    done: &(dyn Fn(&PairFile) + Sync),
+) -> Result<Vec<PairFile>> {
+    spec.validate()?;
+    let runs = dir.join("runs");
+    std::fs::create_dir_all(&runs).map_err(|e| Error::io(&runs, e))?;
+    let pool = thread_pool(threads)?;
+    pool.install(|| {
+        pairs
+            .par_iter()
+            .map(|&pair| {
+                let file = run_pair(spec, pair)?;
+                files::save(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
+                done(&file);
+                Ok(file)
+            })
+            .collect()
+    })
+}
+
+/// Reads the pair files of the comparison folders `dirs` (shards of one comparison) and
+/// returns its spec and every pair's file in the spec's order; every pair must be present
+/// exactly once, and every file must belong to the same spec.
+pub fn merge(dirs: &[PathBuf]) -> Result<(CompareSpec, Vec<PairFile>)> {
+    let mut found: Vec<(PathBuf, PairFile)> = Vec::new();
+    for dir in dirs {
+        let runs = dir.join("runs");
+        let entries = std::fs::read_dir(&runs).map_err(|e| Error::io(&runs, e))?;
+        let mut paths: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .collect();
+        paths.sort();
+        for path in paths {
+            let file: PairFile = files::load(&path)?;
+            found.push((path, file));
+        }
+    }
+    let Some((first_path, first)) = found.first() else {
+        return Err(Error::invalid(
+            "merge",
+            format!(
+                "no runs found in {}",
+                dirs.iter()
+                    .map(|d| d.join("runs").display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    };
+    let spec = first.spec.clone();
+    spec.validate()?;
+    let mut ordered: Vec<Option<PairFile>> = vec![None; spec.pairs().len()];
+    for (path, file) in &found {
+        if file.spec != spec {
+            return Err(Error::invalid(
+                "merge",
+                format!(
+                    "{} belongs to another comparison than {}",
+                    path.display(),
+                    first_path.display()
+                ),
+            ));
+        }
+        let index = spec
+            .pairs()
+            .into_iter()
+            .find(|p| p.algorithm == file.algorithm && p.seed == file.seed)
+            .map(|p| p.index)
+            .ok_or_else(|| {
+                Error::invalid("merge", format!("{} is not a pair of its spec", path.display()))
+            })?;
+        if ordered[index].is_some() {
+            return Err(Error::invalid(
+                "merge",
+                format!("{} {} seed {} is present twice", path.display(), file.algorithm.name(), file.seed),
+            ));
+        }
+        ordered[index] = Some(file.clone());
+    }
+    let missing: Vec<String> = spec
+        .pairs()
+        .into_iter()
+        .filter(|p| ordered[p.index].is_none())
+        .map(|p| format!("{} seed {}", p.algorithm.name(), p.seed))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::invalid(
+            "merge",
+            format!("missing runs: {}", missing.join(", ")),
+        ));
+    }
+    Ok((spec, ordered.into_iter().flatten().collect()))
+}
