@@ -221,7 +221,12 @@ pub fn run_episode<T: Task>(
         episode_score: draw.score.clone(),
         perturbation: DVector::from_iterator(
             d,
-            (0..d).map(|i| draw.gains.get(i).zip(policy.gains().get(i)).map_or(0.0, |(a, b)| a - b)),
+            (0..d).map(|i| {
+                draw.gains
+                    .get(i)
+                    .zip(policy.gains().get(i))
+                    .map_or(0.0, |(a, b)| a - b)
+            }),
         ),
         critic_features: Vec::with_capacity((horizon + 1) * c),
         critic_dim: c,

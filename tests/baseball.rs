@@ -7,8 +7,10 @@ mod common;
 use std::fs;
 use std::path::Path;
 
-/// A short run: 4 updates of the default 100 rollouts, seed 1.
-const SHORT_RUN: [&str; 6] = ["--episodes", "400", "--rollouts", "100", "--seed", "1"];
+/// A short run: 20 updates of the default 10 rollouts, seed 1.
+const SHORT_RUN: [&str; 4] = ["--episodes", "200", "--seed", "1"];
+/// Its updates.
+const SHORT_UPDATES: usize = 20;
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
@@ -34,14 +36,19 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
             .lines()
             .filter(|l| l.starts_with("update "))
             .count(),
-        5
+        SHORT_UPDATES + 1
     );
     json(&dir.join(summary))
 }
 
 /// Final distance of the short run (m), measured when the test was written (default
-/// configuration, 4 updates × 100 rollouts, seed 1). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 16.3247;
+/// configuration, 20 updates × 10 rollouts, seed 1; eNAC carrying its statistics with β = 0.9,
+/// step halving). Change it only deliberately, saying why.
+const GOLDEN_FINAL_DISTANCE_M: f64 = 18.0144;
+/// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
+/// reached after 3000 episodes (m, commit b81a573's physics); the default must get there within
+/// 600, as the paper's few hundred episodes.
+const OLD_DEFAULT_AT_3000_M: f64 = 17.73;
 /// Tolerance (m). A learning run chains contact physics in f32, regressions and steps, and a
 /// strike is a cliff in an exploring swing's return (−10 m instead of its distance): perturbing
 /// the demonstration by 1e-14 or 1e-11 (relative) flips single swings of a batch and moved this
@@ -85,9 +92,9 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     ] {
         assert!(one.get(key).is_some(), "summary lacks {key}");
     }
-    assert_eq!(one["episodes"], 4 * 100);
+    assert_eq!(one["episodes"], SHORT_UPDATES * 10);
     let curve = one["curve"].as_array().unwrap();
-    assert_eq!(curve.len(), 5);
+    assert_eq!(curve.len(), SHORT_UPDATES + 1);
     for key in ["update", "episodes", "distance_m", "return"] {
         assert!(curve[0].get(key).is_some(), "curve point lacks {key}");
     }
@@ -99,12 +106,27 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     );
     assert!(
         last > FLOOR_M && last > RATIO * initial,
-        "4 updates improve the distance: {initial} → {last} m"
+        "{SHORT_UPDATES} updates improve the distance: {initial} → {last} m"
     );
     assert!(
         (last - GOLDEN_FINAL_DISTANCE_M).abs() < TOLERANCE_M,
         "final {last} m, golden {GOLDEN_FINAL_DISTANCE_M} m"
     );
+
+    // The short run is the start of the default run (same seed and streams): it reaches the old
+    // default's 3000-episode distance within 600 episodes, and no update drops the mean swing
+    // below 80 % of the best so far.
+    let reached = curve
+        .iter()
+        .find(|p| p["distance_m"].as_f64().unwrap() >= OLD_DEFAULT_AT_3000_M)
+        .map(|p| p["episodes"].as_u64().unwrap());
+    assert!(reached.is_some_and(|e| e <= 600), "reached at {reached:?}");
+    let mut best = 0.0f64;
+    for p in curve {
+        let d = p["distance_m"].as_f64().unwrap();
+        best = best.max(d);
+        assert!(d >= 0.8 * best, "dropped to {d} m after a best of {best} m");
+    }
 
     // The saved policy replays the final distance exactly.
     let out = common::nac_sim(
@@ -133,9 +155,17 @@ fn bad_options_get_clear_errors_and_leave_outputs_alone() {
     fs::write(p.join("baseball.rrd"), b"old recording").unwrap();
     fs::write(p.join("baseball_policy.json"), b"old policy").unwrap();
     fs::write(p.join("neg.json"), r#"{"sigma": -3}"#).unwrap();
+    fs::write(p.join("fresh.json"), r#"{"learner": {"forgetting": 0}}"#).unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["baseball", "--rollouts", "0"], "--rollouts"),
-        (vec!["baseball", "--rollouts", "20"], "at least 57"),
+        (
+            vec!["baseball", "--rollouts", "20", "--config", "fresh.json"],
+            "at least 57",
+        ),
+        (
+            vec!["baseball", "--algo", "cmaes", "--exploration", "action"],
+            "exploration",
+        ),
         (vec!["baseball", "--episodes", "0"], "--episodes"),
         (vec!["baseball", "--algo", "ppo"], "--algo"),
         (vec!["baseball", "--algo", "lstdq"], "lstdq"),

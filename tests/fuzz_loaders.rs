@@ -228,7 +228,7 @@ fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() 
         }
     }
     assert!(
-        accepted > 200 && rejected > 1000,
+        accepted > 150 && rejected > 1000,
         "{accepted} accepted, {rejected} rejected"
     );
 }

@@ -183,3 +183,37 @@ fn enac_estimates_the_analytic_natural_gradient_within_monte_carlo_error() {
         angle_deg(&v, &n)
     );
 }
+
+/// PoWER and CMA-ES on the paper's motor-primitive toy (parameter exploration, σ = 1 on each
+/// weight): both lower the cost from the same start within 900 episodes, CMA-ES by more than
+/// half; CMA-ES adapts the exploration it hands back.
+#[test]
+fn power_and_cmaes_lower_the_toy_cost() {
+    use nac_sim::experiment::toy::ToyExperiment;
+    use nac_sim::experiment::{RunOptions, run};
+    use nac_sim::learn::Algorithm;
+    use nac_sim::train::Observers;
+    let pool = thread_pool(1).unwrap();
+    for (algorithm, fraction) in [(Algorithm::Cmaes, 0.5), (Algorithm::Power, 0.9)] {
+        let mut toy = ToyExperiment::preset(algorithm);
+        toy.train.episodes = 900;
+        let finished = run(&toy, &pool, RunOptions::default(), Observers::new()).unwrap();
+        let curve = &finished.run.curve;
+        let (first, last) = (
+            -curve[0].evaluation_return,
+            -curve.last().unwrap().evaluation_return,
+        );
+        assert!(
+            last < fraction * first,
+            "{}: cost {first} → {last}",
+            algorithm.name()
+        );
+        if algorithm == Algorithm::Cmaes {
+            let Exploration::Parameter { sigma } = &finished.run.policy.exploration else {
+                panic!("CMA-ES left parameter exploration");
+            };
+            assert_eq!(sigma.len(), finished.run.policy.dim());
+            assert!(sigma.iter().any(|s| (s - 1.0).abs() > 0.05), "{sigma:?}");
+        }
+    }
+}

@@ -14,6 +14,7 @@ use nac_sim::experiment::toy::ToyExperiment;
 use nac_sim::experiment::{
     CheckpointTarget, Experiment, RunOptions, load_checkpoint, run, run_and_summarize,
 };
+use nac_sim::learn::Algorithm;
 use nac_sim::rollout::Task;
 use nac_sim::train::{
     FinishContext, Observer, Observers, StartContext, UpdateContext, thread_pool,
@@ -133,6 +134,19 @@ fn every_experiment_checkpoints_and_resumes_bit_identically() {
     baseball.train.episodes = 180;
     baseball.train.rollouts = 60;
     resumes_exactly(&baseball, 1);
+    // The learners that carry state of their own (CMA-ES's search distribution, PoWER's kept
+    // rollouts) and step halving's best policy and scale resume exactly too.
+    for algorithm in [Algorithm::Cmaes, Algorithm::Power] {
+        let mut toy = ToyExperiment::preset(algorithm);
+        toy.train.episodes = 300;
+        resumes_exactly(&toy, 4);
+    }
+    let mut halving = BaseballExperiment::default();
+    halving.train.episodes = 80;
+    halving.train.rollouts = 10;
+    halving.learner.forgetting = 0.9;
+    assert!(halving.train.step_halving);
+    resumes_exactly(&halving, 7);
 }
 
 fn json(path: &Path) -> serde_json::Value {

@@ -32,6 +32,10 @@ pub struct BaseballArgs {
     /// baseball_policy.json].
     #[arg(long, value_name = "PATH")]
     policy_out: Option<PathBuf>,
+    /// Also save the best policy the run evaluated (by return) here; under step halving (the
+    /// gradient learners' default) it is the final one.
+    #[arg(long, value_name = "PATH")]
+    best_out: Option<PathBuf>,
 }
 
 pub fn run(args: BaseballArgs) -> Result<()> {
@@ -113,6 +117,12 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         "  joint speed       ≤ {:.2} → ≤ {:.2} of the limits (any mean swing: ≤ {:.2})",
         a.max_joint_speed_ratio, b.max_joint_speed_ratio, s.max_joint_speed_ratio
     );
+    if cfg.train.step_halving {
+        println!(
+            "  step halving      {} of {} steps rejected (the run went back to the best policy)",
+            s.rejected_policies, s.updates
+        );
+    }
     println!("  wall time         {:.1} s", s.wall_s);
     if let Some(path) = &prepared.outputs.policy {
         files::save(path, &cfg.policy_file(&finished))?;
@@ -120,6 +130,16 @@ pub fn run(args: BaseballArgs) -> Result<()> {
             "  policy            {} (replay: cargo run --release -- swing --policy {})",
             path.display(),
             path.display()
+        );
+    }
+    if let Some(path) = &args.best_out {
+        let best = cfg.best_policy_file(&finished)?;
+        files::save(path, &best)?;
+        println!(
+            "  best policy       {} ({:.2} m, after {} episodes)",
+            path.display(),
+            best.flight_distance_m,
+            best.episodes
         );
     }
     prepared.print_outputs();

@@ -161,6 +161,9 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordAr
         "  best of all runs  {:.3}; the targets are 50 % and 90 % of the way to it from each run's start",
         table.best_of_all
     );
-    println!("  outputs           {}/compare.{{json,csv,md,rrd}}", out.display());
+    println!(
+        "  outputs           {}/compare.{{json,csv,md,rrd}}",
+        out.display()
+    );
     Ok(())
 }

@@ -39,8 +39,11 @@ pub enum CompareTask {
 
 impl CompareTask {
     /// Every task.
-    pub const ALL: &'static [CompareTask] =
-        &[CompareTask::Baseball, CompareTask::Toy, CompareTask::Cartpole];
+    pub const ALL: &'static [CompareTask] = &[
+        CompareTask::Baseball,
+        CompareTask::Toy,
+        CompareTask::Cartpole,
+    ];
 
     /// Its name on the command line.
     pub fn name(self) -> &'static str {
@@ -171,10 +174,7 @@ impl CompareSpec {
     /// The pairs of shard `k` of `n` (1-based): those whose index is k − 1 modulo n.
     pub fn shard(&self, k: usize, n: usize) -> Result<Vec<Pair>> {
         if n == 0 || k == 0 || k > n {
-            return Err(Error::invalid(
-                "shard",
-                format!("{k}/{n}: needs 1 ≤ K ≤ N"),
-            ));
+            return Err(Error::invalid("shard", format!("{k}/{n}: needs 1 ≤ K ≤ N")));
         }
         Ok(self
             .pairs()
@@ -323,12 +323,20 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(CompareSpec, Vec<PairFile>)> {
             .find(|p| p.algorithm == file.algorithm && p.seed == file.seed)
             .map(|p| p.index)
             .ok_or_else(|| {
-                Error::invalid("merge", format!("{} is not a pair of its spec", path.display()))
+                Error::invalid(
+                    "merge",
+                    format!("{} is not a pair of its spec", path.display()),
+                )
             })?;
         if ordered[index].is_some() {
             return Err(Error::invalid(
                 "merge",
-                format!("{} {} seed {} is present twice", path.display(), file.algorithm.name(), file.seed),
+                format!(
+                    "{} {} seed {} is present twice",
+                    path.display(),
+                    file.algorithm.name(),
+                    file.seed
+                ),
             ));
         }
         ordered[index] = Some(file.clone());

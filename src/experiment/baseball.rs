@@ -61,10 +61,11 @@ pub struct BaseballExperiment {
     pub sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
-    /// The run. Default 3000 episodes in updates of 100 rollouts, seed 1.
+    /// The run. Default 600 episodes in updates of 10 rollouts (eNAC; 20 for the others), seed 1,
+    /// with step halving for the gradient learners.
     pub train: TrainConfig,
     /// Record the mean policy's swing every this many updates (and always the first and the
-    /// last). Default 5.
+    /// last). Default 10.
     pub record_every: usize,
 }
 
@@ -82,6 +83,15 @@ impl BaseballExperiment {
         // than 2), σ = 10 on the forcing terms (of 10, 25, 50, 100) or 3 on the weights (of 3, 5,
         // 10), each by the mean swing's distance after 500 episodes over seeds 1 and 2.
         let step = StepRule::Normalized { epsilon: 1.0 };
+        // eNAC carries its regression across updates of 10 rollouts with forgetting β = 0.9
+        // (≈ 100 rollouts in memory; of β 0.8, 0.9, 0.95 and batches of 10 and 20, by the mean
+        // swing after 600 episodes over seeds 1–3); the other learners update every 20 rollouts
+        // (vanilla gradients: better than 100 at 600 episodes, seeds 1 and 2; CMA-ES: λ = 20 ≈
+        // its default 4 + 3 ln 56). Every gradient learner backs off by step halving.
+        let (rollouts, forgetting) = match algorithm {
+            Algorithm::Enac => (10, 0.9),
+            _ => (20, 0.0),
+        };
         Self {
             swing: SwingConfig::default(),
             exploration,
@@ -92,15 +102,17 @@ impl BaseballExperiment {
             learner: LearnerConfig {
                 algorithm,
                 step,
+                forgetting,
                 ..LearnerConfig::default()
             },
             train: TrainConfig {
-                episodes: 3000,
-                rollouts: 100,
+                episodes: 600,
+                rollouts,
                 seed: 1,
                 evaluation_rollouts: 1,
+                step_halving: !algorithm.needs_parameter_exploration(),
             },
-            record_every: 5,
+            record_every: 10,
         }
     }
 
@@ -141,6 +153,26 @@ impl BaseballExperiment {
             exploration,
             0.0,
         )
+    }
+
+    /// The policy file of the best policy a finished run evaluated (by return; the final policy
+    /// when nothing was evaluated), with its flight distance measured afresh.
+    pub fn best_policy_file(&self, finished: &Finished<Self>) -> Result<PolicyFile> {
+        let mut file = self.policy_file(finished);
+        if let Some((policy, _)) = &finished.run.best {
+            let setup = finished.task.setup();
+            let curve = &finished.run.curve;
+            let at = curve.iter().find(|p| {
+                p.evaluation_return == finished.run.best.as_ref().map_or(f64::NAN, |b| b.1)
+            });
+            file.flight_distance_m = mean_swing(setup, policy, false)?.outcome.flight_distance_m;
+            file.policy = policy.clone();
+            if let Some(p) = at {
+                file.update = p.update;
+                file.episodes = p.episodes;
+            }
+        }
+        Ok(file)
     }
 
     /// The policy file of a finished run's final policy.
@@ -249,6 +281,12 @@ impl Experiment for BaseballExperiment {
             wall_s: finished.wall_s,
             complete: finished.complete,
             diverged_rollouts: curve.iter().map(|p| p.batch_diverged).sum(),
+            rejected_policies: finished
+                .run
+                .curve
+                .iter()
+                .filter(|p| p.rejected_return.is_some())
+                .count(),
             self_collisions: curve.iter().map(|p| p.batch_self_collisions).sum(),
             ground_strikes: curve.iter().map(|p| p.batch_ground_strikes).sum(),
             tee_strikes: curve.iter().map(|p| p.batch_tee_strikes).sum(),
@@ -379,6 +417,9 @@ pub struct BaseballSummary {
     pub complete: bool,
     /// Exploring swings whose simulation diverged, in all.
     pub diverged_rollouts: usize,
+    /// Policies step halving rejected for evaluating worse than the best so far.
+    #[serde(default)]
+    pub rejected_policies: usize,
     /// Exploring swings that struck the body before the ball, in all.
     pub self_collisions: usize,
     /// Exploring swings that struck the ground before the ball, in all.

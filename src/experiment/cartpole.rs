@@ -62,6 +62,7 @@ impl CartPoleExperiment {
                 rollouts,
                 seed: 1,
                 evaluation_rollouts: 1,
+                step_halving: false,
             },
             tolerance: 0.05,
         }

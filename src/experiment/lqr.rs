@@ -58,6 +58,7 @@ impl LqrExperiment {
                 rollouts: 20,
                 seed: 1,
                 evaluation_rollouts: 50,
+                step_halving: false,
             },
         }
     }

@@ -53,6 +53,7 @@ impl ToyExperiment {
                 rollouts: 30,
                 seed: 1,
                 evaluation_rollouts: 1,
+                step_halving: false,
             },
             threshold: 0.05,
         }

@@ -63,6 +63,10 @@ impl Learner for Cmaes {
         "cmaes"
     }
 
+    fn takes_steps(&self) -> bool {
+        false
+    }
+
     fn min_batch(&self, _dim: usize) -> usize {
         2
     }

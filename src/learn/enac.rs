@@ -168,9 +168,7 @@ impl Enac {
         let qtb = eigen.eigenvectors.transpose() * s.b.component_mul(&scale);
         let inverted = DVector::from_iterator(
             d + 1,
-            qtb.iter()
-                .zip(eigen.eigenvalues.iter())
-                .map(|(q, e)| q / e),
+            qtb.iter().zip(eigen.eigenvalues.iter()).map(|(q, e)| q / e),
         );
         let solution = (&eigen.eigenvectors * inverted).component_mul(&scale);
         if !solution.iter().all(|v| v.is_finite()) {

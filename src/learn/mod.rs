@@ -258,6 +258,11 @@ pub trait Learner: Send {
     fn start(&mut self, _policy: &crate::policy::Policy) -> Result<()> {
         Ok(())
     }
+    /// Whether its updates are steps along an estimate, which may be scaled (gradient learners),
+    /// rather than moves of its own search distribution (PoWER, CMA-ES). Default true.
+    fn takes_steps(&self) -> bool {
+        true
+    }
     /// Digests a batch; `gamma` is the task's discount.
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update>;
     /// The statistics it carries between batches, for a checkpoint (null when none).

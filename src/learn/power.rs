@@ -48,7 +48,10 @@ impl Power {
 
 /// Whether a trajectory carries a parameter draw (PoWER and CMA-ES learn from nothing else).
 pub fn require_parameter_draws(learner: &'static str, batch: &[&Trajectory]) -> Result<()> {
-    if batch.iter().any(|t| t.perturbation.iter().all(|v| *v == 0.0)) {
+    if batch
+        .iter()
+        .any(|t| t.perturbation.iter().all(|v| *v == 0.0))
+    {
         return Err(Error::Learner {
             learner,
             message: "learns from parameter draws: use parameter exploration".into(),
@@ -60,6 +63,10 @@ pub fn require_parameter_draws(learner: &'static str, batch: &[&Trajectory]) -> 
 impl Learner for Power {
     fn name(&self) -> &'static str {
         "power"
+    }
+
+    fn takes_steps(&self) -> bool {
+        false
     }
 
     fn min_batch(&self, _dim: usize) -> usize {
@@ -83,8 +90,11 @@ impl Learner for Power {
             .offset
             .get_or_insert_with(|| DVector::zeros(d))
             .clone();
-        let batch_mean =
-            batch.iter().map(|t| t.discounted_return(gamma)).sum::<f64>() / batch.len() as f64;
+        let batch_mean = batch
+            .iter()
+            .map(|t| t.discounted_return(gamma))
+            .sum::<f64>()
+            / batch.len() as f64;
         for t in batch {
             self.state
                 .kept

@@ -25,7 +25,11 @@ const PALETTE: [[u8; 3]; 8] = [
 /// Logs `table` with the `command` that made it.
 pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str) -> Result<()> {
     let names: Vec<&str> = table.rows.iter().map(|r| r.algorithm.name()).collect();
-    send_compare_layout(rec, &names, table.best_of_all >= 0.0 && table.score.contains("(m)"))?;
+    send_compare_layout(
+        rec,
+        &names,
+        table.best_of_all >= 0.0 && table.score.contains("(m)"),
+    )?;
     let mut series = Vec::new();
     for (k, row) in table.rows.iter().enumerate() {
         let [r, g, b] = PALETTE[k % PALETTE.len()];
@@ -52,7 +56,12 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
                 rec.log(entity.as_str(), &Scalars::single(*v))
                     .map_err(|e| recording_error(&entity, e))?;
             }
-            series.push((format!("{name} {part}"), [r, g, b, alpha], part == "median", values));
+            series.push((
+                format!("{name} {part}"),
+                [r, g, b, alpha],
+                part == "median",
+                values,
+            ));
         }
     }
     let chart: Vec<Series<'_>> = table
@@ -60,20 +69,26 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
         .iter()
         .zip(series.chunks(3))
         .flat_map(|(row, parts)| {
-            parts.iter().map(move |(label, rgba, median, values)| Series {
-                name: if *median { row.algorithm.name() } else { label.as_str() },
-                rgba: *rgba,
-                width: if *median { 0.6 } else { 0.2 },
-                points: row
-                    .band
-                    .episodes
-                    .iter()
-                    .zip(values.iter())
-                    .filter(|(_, v)| v.is_finite())
-                    .map(|(e, v)| (*e as f64, v.max(0.0)))
-                    .collect(),
-                legend: *median,
-            })
+            parts
+                .iter()
+                .map(move |(label, rgba, median, values)| Series {
+                    name: if *median {
+                        row.algorithm.name()
+                    } else {
+                        label.as_str()
+                    },
+                    rgba: *rgba,
+                    width: if *median { 0.6 } else { 0.2 },
+                    points: row
+                        .band
+                        .episodes
+                        .iter()
+                        .zip(values.iter())
+                        .filter(|(_, v)| v.is_finite())
+                        .map(|(e, v)| (*e as f64, v.max(0.0)))
+                        .collect(),
+                    legend: *median,
+                })
         })
         .collect();
     if table.score.contains("(m)") {

@@ -302,11 +302,16 @@ pub fn send_flight_layout(rec: &RecordingStream) -> Result<()> {
 
 /// `compare.rrd`: the learners' curves on the `episodes` timeline, the chart (for distances),
 /// and the table.
-pub fn send_compare_layout(rec: &RecordingStream, algorithms: &[&str], with_chart: bool) -> Result<()> {
-    let curves: ContainerLike = TimeSeriesView::new("Median and interquartile range over seeds (timeline: episodes)")
-        .with_origin("/compare")
-        .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
-        .into();
+pub fn send_compare_layout(
+    rec: &RecordingStream,
+    algorithms: &[&str],
+    with_chart: bool,
+) -> Result<()> {
+    let curves: ContainerLike =
+        TimeSeriesView::new("Median and interquartile range over seeds (timeline: episodes)")
+            .with_origin("/compare")
+            .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
+            .into();
     let mut top = vec![curves];
     if with_chart {
         top.push(

@@ -37,6 +37,11 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Mean-policy rollouts per evaluation (0: none). Default 1.
     pub evaluation_rollouts: usize,
+    /// Step halving: when the mean policy evaluates worse than the best policy so far, the run
+    /// returns to that policy and halves the steps that follow (doubling them again, up to the
+    /// learner's own, after each improvement). For deterministic evaluations (the swing), where
+    /// a worse evaluation is a worse policy; gradient learners only. Default false.
+    pub step_halving: bool,
 }
 
 impl Default for TrainConfig {
@@ -46,9 +51,14 @@ impl Default for TrainConfig {
             rollouts: 20,
             seed: 1,
             evaluation_rollouts: 1,
+            step_halving: false,
         }
     }
 }
+
+/// The smallest factor step halving cuts a learner's steps to: 1/16, so that after a run of
+/// rejections fresh estimates still move the policy measurably.
+pub const MIN_STEP_SCALE: f64 = 1.0 / 16.0;
 
 /// Largest number of exploring episodes a run may ask for.
 pub const MAX_EPISODES: usize = 100_000_000;
@@ -79,6 +89,21 @@ impl TrainConfig {
             0.0,
             100_000.0,
         )?;
+        if self.step_halving && self.evaluation_rollouts == 0 {
+            return Err(Error::invalid(
+                "train.step_halving",
+                "needs evaluation rollouts to compare policies",
+            ));
+        }
+        if self.step_halving && !learner.takes_steps() {
+            return Err(Error::invalid(
+                "train.step_halving",
+                format!(
+                    "{} moves its own search distribution; step halving is for gradient learners",
+                    learner.name()
+                ),
+            ));
+        }
         let min = learner.min_batch(dim);
         if self.rollouts < min {
             return Err(Error::invalid(
@@ -114,6 +139,11 @@ pub struct CurvePoint<S> {
     pub diagnostics: Diagnostics,
     /// Whether the actor moved at this update.
     pub applied: bool,
+    /// Under step halving, the return of a policy that evaluated worse than the best and was
+    /// rejected for it (the point's own return is then the best policy's, which the run went
+    /// back to).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rejected_return: Option<f64>,
     /// θ of the evaluated policy, kept for policies of at most 20 parameters.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub parameters: Vec<f64>,
@@ -148,7 +178,15 @@ pub struct Run<S> {
     pub steps: usize,
     /// The curve so far.
     pub curve: Vec<CurvePoint<S>>,
+    /// The best evaluated policy so far and its mean return.
+    pub best: Option<(Policy, f64)>,
+    /// The factor on the learner's steps (1 unless step halving cut it).
+    pub step_scale: f64,
 }
+
+/// The evaluation of the policy a run holds after step halving's decision, and the return of a
+/// policy it rejected.
+type Decision<O> = (Vec<Rollout<O>>, Option<f64>);
 
 /// A [`Run`] as data: what a checkpoint holds, enough to continue the run bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -166,6 +204,16 @@ pub struct RunState<S> {
     pub steps: usize,
     /// The curve so far: one point per update applied.
     pub curve: Vec<CurvePoint<S>>,
+    /// The best evaluated policy so far and its mean return.
+    #[serde(default)]
+    pub best: Option<(Policy, f64)>,
+    /// The factor on the learner's steps.
+    #[serde(default = "unit")]
+    pub step_scale: f64,
+}
+
+fn unit() -> f64 {
+    1.0
 }
 
 /// Mean discounted return of rollouts (NaN for none).
@@ -234,6 +282,8 @@ impl<S: TaskStats> Run<S> {
             episodes: 0,
             steps: 0,
             curve: Vec::new(),
+            best: None,
+            step_scale: 1.0,
         }
     }
 
@@ -257,6 +307,8 @@ impl<S: TaskStats> Run<S> {
             episodes: state.episodes,
             steps: state.steps,
             curve: state.curve,
+            best: state.best,
+            step_scale: state.step_scale,
         })
     }
 
@@ -269,6 +321,8 @@ impl<S: TaskStats> Run<S> {
             episodes: self.episodes,
             steps: self.steps,
             curve: self.curve.clone(),
+            best: self.best.clone(),
+            step_scale: self.step_scale,
         })
     }
 
@@ -292,6 +346,38 @@ impl<S: TaskStats> Run<S> {
         )
     }
 
+    /// Evaluates the current policy and, under step halving, decides on it: a policy worse than
+    /// the best so far is dropped for the best (re-evaluated) and the step scale halved; a better
+    /// one becomes the best and the scale doubles (up to 1). Returns the evaluation of the policy
+    /// the run holds and the return of a rejected one.
+    fn evaluate_and_decide<T: Task<Stats = S>>(
+        &mut self,
+        task: &T,
+        config: &TrainConfig,
+        pool: &rayon::ThreadPool,
+    ) -> Result<Decision<T::Outcome>> {
+        let gamma = task.discount();
+        let evaluation = self.evaluate(task, config, pool)?;
+        let r = mean_return(&evaluation, gamma);
+        match &self.best {
+            Some((best, best_r)) if config.step_halving && (r.is_nan() || r < *best_r) => {
+                self.policy = best.clone();
+                self.step_scale = (self.step_scale * 0.5).max(MIN_STEP_SCALE);
+                Ok((self.evaluate(task, config, pool)?, Some(r)))
+            }
+            Some((_, best_r)) if r.is_nan() || r <= *best_r => Ok((evaluation, None)),
+            _ => {
+                if self.best.is_some() && config.step_halving {
+                    self.step_scale = (self.step_scale * 2.0).min(1.0);
+                }
+                if r.is_finite() {
+                    self.best = Some((self.policy.clone(), r));
+                }
+                Ok((evaluation, None))
+            }
+        }
+    }
+
     /// Runs updates until `config.updates()` are done or an observer asks to stop, then evaluates
     /// the final policy (when all updates are done) and tells the observers that the run
     /// finished. Returns whether the run is complete.
@@ -312,7 +398,7 @@ impl<S: TaskStats> Run<S> {
             run: self,
         })?;
         while self.update < updates {
-            let evaluation = self.evaluate(task, config, pool)?;
+            let (evaluation, rejected_return) = self.evaluate_and_decide(task, config, pool)?;
             let batch = rollouts(
                 task,
                 &self.policy,
@@ -330,7 +416,11 @@ impl<S: TaskStats> Run<S> {
             let update = self.learner.update(&trajectories, gamma)?;
             let evaluated = self.policy.clone();
             if let Some(step) = &update.step {
-                self.policy.apply(step)?;
+                if self.step_scale == 1.0 {
+                    self.policy.apply(step)?;
+                } else {
+                    self.policy.apply(&(step * self.step_scale))?;
+                }
             }
             if let Some(sigma) = update.exploration.clone() {
                 self.policy.set_parameter_sigma(sigma)?;
@@ -343,6 +433,7 @@ impl<S: TaskStats> Run<S> {
                 batch_return: mean_return(&batch, gamma),
                 diagnostics: update.diagnostics,
                 applied: update.step.is_some(),
+                rejected_return,
                 parameters: kept(&evaluated),
                 stats: stats_of(task, &evaluation, &batch),
             });
@@ -369,7 +460,7 @@ impl<S: TaskStats> Run<S> {
                 return Ok(false);
             }
         }
-        let evaluation = self.evaluate(task, config, pool)?;
+        let (evaluation, rejected_return) = self.evaluate_and_decide(task, config, pool)?;
         let final_point = CurvePoint {
             update: self.update,
             episodes: self.episodes,
@@ -378,6 +469,7 @@ impl<S: TaskStats> Run<S> {
             batch_return: f64::NAN,
             diagnostics: Diagnostics::default(),
             applied: false,
+            rejected_return,
             parameters: kept(&self.policy),
             stats: stats_of(task, &evaluation, &[]),
         };

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# One shard of a comparison per array task; submit with submit-compare.sh, or by hand:
+#   sbatch --array=1-N scripts/slurm/compare.sbatch OUT [compare options...]
+# Task K of N runs `nac-sim compare OPTIONS --shard K/N --out OUT/shard_K` (the pairs whose index
+# is K − 1 modulo N); merge.sbatch combines the shards into exactly the unsharded result.
+# NAC_SIM names the binary (default: nac-sim on PATH).
+#SBATCH --job-name=nac-sim-compare
+#SBATCH --cpus-per-task=1
+set -euo pipefail
+out=$1
+shift
+n=${SLURM_ARRAY_TASK_COUNT:?run as a job array (sbatch --array=1-N)}
+k=$((SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-1} + 1))
+exec "${NAC_SIM:-nac-sim}" compare "$@" --threads "${SLURM_CPUS_PER_TASK:-1}" \
+  --shard "$k/$n" --out "$out/shard_$k"

@@ -1,0 +1,144 @@
+//! `compare`: learners over seeds, deterministic for any thread count and any sharding, with
+//! clear errors for bad requests.
+
+mod common;
+
+use nac_sim::compare::{CompareSpec, CompareTask};
+use nac_sim::learn::Algorithm;
+
+const OPTIONS: [&str; 8] = [
+    "--task",
+    "toy",
+    "--seeds",
+    "3",
+    "--episodes",
+    "300",
+    "--algos",
+    "enac,gpomdp,power,cmaes",
+];
+
+fn compare(dir: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let args: Vec<&str> = ["compare"]
+        .iter()
+        .chain(OPTIONS.iter())
+        .chain(extra.iter())
+        .copied()
+        .collect();
+    common::nac_sim(dir, &args)
+}
+
+#[test]
+fn shards_merge_into_exactly_the_unsharded_result_for_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let whole = compare(d, &["--out", "whole", "--threads", "2"]);
+    assert!(whole.status.success(), "{}", common::stderr(&whole));
+    let stdout = String::from_utf8_lossy(&whole.stdout);
+    assert!(stdout.contains("| cmaes |"), "{stdout}");
+    for (k, threads) in [(1, "1"), (2, "2"), (3, "1")] {
+        let out = compare(
+            d,
+            &[
+                "--shard",
+                &format!("{k}/3"),
+                "--out",
+                &format!("s{k}"),
+                "--threads",
+                threads,
+            ],
+        );
+        assert!(out.status.success(), "{}", common::stderr(&out));
+    }
+    let merged = common::nac_sim(
+        d,
+        &["compare", "--merge", "s1", "s2", "s3", "--out", "merged"],
+    );
+    assert!(merged.status.success(), "{}", common::stderr(&merged));
+    for file in ["compare.json", "compare.csv", "compare.md"] {
+        assert_eq!(
+            std::fs::read(d.join("whole").join(file)).unwrap(),
+            std::fs::read(d.join("merged").join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    // The table: every algorithm over 3 seeds, and eNAC improves on the initial cost.
+    let table: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("whole/compare.json")).unwrap()).unwrap();
+    let rows = table["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for row in rows {
+        assert_eq!(row["runs"], 3);
+        let q = row["final_score"].as_array().unwrap();
+        let (p25, med, p75) = (
+            q[0].as_f64().unwrap(),
+            q[1].as_f64().unwrap(),
+            q[2].as_f64().unwrap(),
+        );
+        assert!(p25 <= med && med <= p75, "{row}");
+    }
+    let csv = std::fs::read_to_string(d.join("whole/compare.csv")).unwrap();
+    let first = csv.lines().nth(1).unwrap();
+    let initial: f64 = first.rsplit(',').next().unwrap().parse().unwrap();
+    let enac = rows[0]["final_score"][1].as_f64().unwrap();
+    assert!(
+        enac > initial + 0.3 * initial.abs(),
+        "eNAC {enac} vs initial {initial}"
+    );
+    // Merging an incomplete set names what is missing, and writes nothing.
+    let partial = common::nac_sim(d, &["compare", "--merge", "s1", "--out", "partial"]);
+    assert_eq!(partial.status.code(), Some(2));
+    assert!(
+        common::stderr(&partial).contains("missing runs"),
+        "{}",
+        common::stderr(&partial)
+    );
+    assert!(!d.join("partial/compare.json").exists());
+}
+
+#[test]
+fn bad_requests_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, culprit) in [
+        (
+            vec!["compare", "--task", "baseball", "--algos", "lstdq"],
+            "lstdq",
+        ),
+        (vec!["compare", "--task", "golf"], "golf"),
+        (vec!["compare", "--task", "toy", "--shard", "3/2"], "3/2"),
+        (
+            vec!["compare", "--task", "toy", "--algos", "enac,enac"],
+            "twice",
+        ),
+        (vec!["compare", "--merge", "nowhere"], "nowhere"),
+    ] {
+        let out = common::nac_sim(dir.path(), &args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            common::stderr(&out)
+        );
+        assert!(
+            common::stderr(&out).contains(culprit),
+            "{args:?}: {}",
+            common::stderr(&out)
+        );
+    }
+}
+
+#[test]
+fn shards_partition_the_pairs() {
+    let spec = CompareSpec {
+        task: CompareTask::Baseball,
+        algorithms: vec![Algorithm::Enac, Algorithm::Cmaes],
+        seeds: (1..=5).collect(),
+        episodes: 100,
+    };
+    let mut all: Vec<usize> = (1..=4)
+        .flat_map(|k| spec.shard(k, 4).unwrap())
+        .map(|p| p.index)
+        .collect();
+    all.sort();
+    assert_eq!(all, (0..10).collect::<Vec<_>>());
+    assert!(spec.shard(0, 4).is_err() && spec.shard(5, 4).is_err());
+}
