@@ -54,13 +54,19 @@ fn shards_merge_into_exactly_the_unsharded_result_for_any_thread_count() {
         &["compare", "--merge", "s1", "s2", "s3", "--out", "merged"],
     );
     assert!(merged.status.success(), "{}", common::stderr(&merged));
-    for file in ["compare.json", "compare.csv", "compare.md"] {
+    for file in ["compare.json", "compare.csv", "compare.md", "compare.png"] {
         assert_eq!(
             std::fs::read(d.join("whole").join(file)).unwrap(),
             std::fs::read(d.join("merged").join(file)).unwrap(),
             "{file}"
         );
     }
+    let png = std::fs::read(d.join("whole/compare.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 20_000,
+        "{} bytes",
+        png.len()
+    );
     // The table: every algorithm over 3 seeds, and eNAC improves on the initial cost.
     let table: serde_json::Value =
         serde_json::from_slice(&std::fs::read(d.join("whole/compare.json")).unwrap()).unwrap();

@@ -40,7 +40,8 @@ pub struct CompareArgs {
     /// Merge the shard folders DIR... into --out instead of running.
     #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["algos", "episodes", "first_seed"])]
     merge: Vec<PathBuf>,
-    /// Output folder: runs/, compare.json, compare.csv, compare.md [default: compare_<task>].
+    /// Output folder: runs/, compare.json, compare.csv, compare.md, compare.png [default:
+    /// compare_<task>].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     #[command(flatten)]
@@ -150,6 +151,21 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordAr
     files::write_atomically(&out.join("compare.csv"), CompareTable::csv(runs).as_bytes())?;
     let markdown = table.markdown();
     files::write_atomically(&out.join("compare.md"), markdown.as_bytes())?;
+    nac_sim::compare::plot::write_png(
+        &table,
+        &format!(
+            "{} on {}: {} seeds × {} episodes",
+            spec.algorithms
+                .iter()
+                .map(|a| a.name())
+                .collect::<Vec<_>>()
+                .join(", "),
+            spec.task.name(),
+            spec.seeds.len(),
+            spec.episodes
+        ),
+        &out.join("compare.png"),
+    )?;
     let default_rrd = out.join("compare.rrd");
     if let Some(target) = record.target(&default_rrd.to_string_lossy()) {
         let recorder = Recorder::open("nac-sim compare", target)?;
@@ -162,7 +178,7 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordAr
         table.best_of_all
     );
     println!(
-        "  outputs           {}/compare.{{json,csv,md,rrd}}",
+        "  outputs           {}/compare.{{json,csv,md,png,rrd}}",
         out.display()
     );
     Ok(())

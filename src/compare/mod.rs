@@ -7,6 +7,7 @@
 //! unsharded result, since every run is deterministic in its seed and the summary depends only
 //! on the pairs' results, taken in the spec's order.
 
+pub mod plot;
 pub mod table;
 
 use std::path::{Path, PathBuf};

@@ -307,11 +307,16 @@ pub fn send_compare_layout(
     algorithms: &[&str],
     with_chart: bool,
 ) -> Result<()> {
-    let curves: ContainerLike =
-        TimeSeriesView::new("Median and interquartile range over seeds (timeline: episodes)")
-            .with_origin("/compare")
-            .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
-            .into();
+    let mut props = Properties::default();
+    let curves: ContainerLike = TimeSeriesView::new(format!(
+        "Median and quartiles over seeds (timeline: episodes): {}",
+        algorithms.join(", ")
+    ))
+    .with_origin("/compare")
+    .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
+    .into();
+    // Three series per algorithm would bury the plot under its legend; the chart names them.
+    props.set(&curves, "PlotLegend", PlotLegend::new().with_visible(false));
     let mut top = vec![curves];
     if with_chart {
         top.push(
@@ -331,6 +336,6 @@ pub fn send_compare_layout(
         TimePanel::new()
             .with_timeline("episodes")
             .with_play_state(PlayState::Paused),
-        Properties::default(),
+        props,
     )
 }
