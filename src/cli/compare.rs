@@ -123,12 +123,15 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let start = std::time::Instant::now();
     let runs = compare::run_pairs(&spec, &pairs, args.threads, &out, &|f: &PairFile| {
         let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+        let outcome = match (&f.failure, f.score.first(), f.score.last()) {
+            (Some(why), _, _) => format!("failed: {why}"),
+            (None, Some(a), Some(b)) => format!("{a:.3} → {b:.3}"),
+            _ => "no curve".into(),
+        };
         eprintln!(
-            "[{n}/{total}] {} seed {}: {:.3} → {:.3} ({:.0} s)",
+            "[{n}/{total}] {} seed {}: {outcome} ({:.0} s)",
             f.algorithm.name(),
             f.seed,
-            f.score[0],
-            f.score.last().copied().unwrap_or(f64::NAN),
             start.elapsed().as_secs_f64()
         );
     })?;

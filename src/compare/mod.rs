@@ -202,13 +202,18 @@ pub struct PairFile {
     /// The mean policy's score at each point (distance in m, or return).
     #[serde(with = "crate::json::nan_as_null_vec")]
     pub score: Vec<f64>,
+    /// Why the run failed (its simulation diverged), with no curve; `None` for a finished run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
 }
 
 impl VersionedFile for PairFile {
     const FORMAT: &'static str = "nac-sim compare run";
     const VERSION: u32 = 1;
     fn check(&self) -> std::result::Result<(), String> {
-        if self.episodes.len() != self.score.len() || self.score.is_empty() {
+        if self.episodes.len() != self.score.len()
+            || (self.score.is_empty() && self.failure.is_none())
+        {
             return Err("episodes and score differ in length or are empty".into());
         }
         Ok(())
@@ -226,16 +231,27 @@ fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
     config.train_mut().episodes = spec.episodes;
     config.train_mut().seed = pair.seed;
     let pool = thread_pool(1)?;
-    let finished = experiment::run(&config, &pool, RunOptions::default(), Observers::new())?;
-    let curve = &finished.run.curve;
-    Ok(PairFile {
+    let mut file = PairFile {
         spec: spec.clone(),
         algorithm: pair.algorithm,
         seed: pair.seed,
         rollouts: config.train().rollouts,
-        episodes: curve.iter().map(|p| p.episodes).collect(),
-        score: curve.iter().map(|p| E::score(p).1).collect(),
-    })
+        episodes: Vec::new(),
+        score: Vec::new(),
+        failure: None,
+    };
+    match experiment::run(&config, &pool, RunOptions::default(), Observers::new()) {
+        Ok(finished) => {
+            let curve = &finished.run.curve;
+            file.episodes = curve.iter().map(|p| p.episodes).collect();
+            file.score = curve.iter().map(|p| E::score(p).1).collect();
+        }
+        // A learner that drives the simulation unstable has failed on this seed: a result of
+        // the comparison, not an error of it.
+        Err(e @ Error::Divergence(_)) => file.failure = Some(e.to_string()),
+        Err(e) => return Err(e),
+    }
+    Ok(file)
 }
 
 /// Runs `pair` of `spec`.

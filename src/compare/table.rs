@@ -55,6 +55,8 @@ pub struct AlgorithmRow {
     pub algorithm: Algorithm,
     /// Runs (seeds).
     pub runs: usize,
+    /// Runs that failed (diverged); the figures are over the others.
+    pub failed: usize,
     /// Exploring rollouts per update.
     pub rollouts: usize,
     /// Quartiles of the final score.
@@ -97,7 +99,9 @@ impl VersionedFile for CompareTable {
 /// The first episodes count at which `run` reached `fraction` of the way from its initial score
 /// to `best_of_all` (NaN if never).
 fn episodes_to(run: &PairFile, fraction: f64, best_of_all: f64) -> f64 {
-    let initial = run.score[0];
+    let Some(&initial) = run.score.first() else {
+        return f64::NAN;
+    };
     let target = initial + fraction * (best_of_all - initial);
     run.episodes
         .iter()
@@ -121,7 +125,12 @@ pub fn summarize(spec: &CompareSpec, runs: &[PairFile], score: &str) -> CompareT
         .algorithms
         .iter()
         .map(|&algorithm| {
-            let mine: Vec<&PairFile> = runs.iter().filter(|r| r.algorithm == algorithm).collect();
+            let all: Vec<&PairFile> = runs.iter().filter(|r| r.algorithm == algorithm).collect();
+            let mine: Vec<&PairFile> = all
+                .iter()
+                .copied()
+                .filter(|r| r.failure.is_none())
+                .collect();
             let finals: Vec<f64> = mine
                 .iter()
                 .map(|r| r.score.last().copied().unwrap_or(f64::NAN))
@@ -144,7 +153,8 @@ pub fn summarize(spec: &CompareSpec, runs: &[PairFile], score: &str) -> CompareT
             let q: Vec<[f64; 3]> = (0..points).map(at).collect();
             AlgorithmRow {
                 algorithm,
-                runs: mine.len(),
+                runs: all.len(),
+                failed: all.len() - mine.len(),
                 rollouts: mine.first().map_or(0, |r| r.rollouts),
                 final_score: quartiles(&finals),
                 best_score: quartiles(&bests),
@@ -185,14 +195,16 @@ impl CompareTable {
             }
         };
         let mut out = format!(
-            "| algorithm | rollouts/update | final {s}: median [IQR] | best {s}: median [IQR] | episodes to 50 % | episodes to 90 % |\n|---|---|---|---|---|---|\n",
+            "| algorithm | rollouts/update | failed | final {s}: median [IQR] | best {s}: median [IQR] | episodes to 50 % | episodes to 90 % |\n|---|---|---|---|---|---|---|\n",
             s = self.score
         );
         for r in &self.rows {
             out.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} |\n",
+                "| {} | {} | {}/{} | {} | {} | {} | {} |\n",
                 r.algorithm.name(),
                 r.rollouts,
+                r.failed,
+                r.runs,
                 fmt3(&r.final_score),
                 fmt3(&r.best_score),
                 reach(r.episodes_to_50, r.reached_50, r.runs),
@@ -217,6 +229,50 @@ impl CompareTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::compare::CompareTask;
+
+    fn run(algorithm: Algorithm, seed: u64, score: &[f64], spec: &CompareSpec) -> PairFile {
+        PairFile {
+            spec: spec.clone(),
+            algorithm,
+            seed,
+            rollouts: 10,
+            episodes: (0..score.len()).map(|i| 10 * i).collect(),
+            score: score.to_vec(),
+            failure: None,
+        }
+    }
+
+    #[test]
+    fn failed_runs_are_counted_and_left_out_of_the_figures() {
+        let spec = CompareSpec {
+            task: CompareTask::Toy,
+            algorithms: vec![Algorithm::Enac, Algorithm::Gpomdp],
+            seeds: vec![1, 2, 3],
+            episodes: 20,
+        };
+        let mut runs = vec![
+            run(Algorithm::Enac, 1, &[0.0, 5.0, 10.0], &spec),
+            run(Algorithm::Enac, 2, &[0.0, 9.0, 9.0], &spec),
+            run(Algorithm::Enac, 3, &[0.0, 2.0, 4.0], &spec),
+            run(Algorithm::Gpomdp, 1, &[0.0, 1.0, 2.0], &spec),
+            run(Algorithm::Gpomdp, 2, &[], &spec),
+            run(Algorithm::Gpomdp, 3, &[0.0, 3.0, 6.0], &spec),
+        ];
+        runs[4].failure = Some("simulation diverged".into());
+        let t = summarize(&spec, &runs, "return");
+        assert_eq!(t.best_of_all, 10.0);
+        let (enac, gpomdp) = (&t.rows[0], &t.rows[1]);
+        assert_eq!((enac.runs, enac.failed), (3, 0));
+        assert_eq!((gpomdp.runs, gpomdp.failed), (3, 1));
+        assert_eq!(enac.final_score, [6.5, 9.0, 9.5]);
+        assert_eq!(gpomdp.final_score, [3.0, 4.0, 5.0]);
+        // 50 % of the way to 10: enac seeds 1 and 2 at 10 episodes (seed 3 never); gpomdp seed 3 at 20.
+        assert_eq!((enac.episodes_to_50, enac.reached_50), (10.0, 2));
+        assert_eq!((gpomdp.episodes_to_50, gpomdp.reached_50), (20.0, 1));
+        assert_eq!(enac.band.median, vec![0.0, 5.0, 9.0]);
+        assert!(t.markdown().contains("| gpomdp | 10 | 1/3 |"));
+    }
 
     #[test]
     fn quantiles_interpolate_between_order_statistics() {
