@@ -174,11 +174,21 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             arm_variant(
                 p,
+                "floating.urdf",
+                r#"<joint name="elbow" type="revolute">"#,
+                r#"<joint name="elbow" type="floating">"#,
+            ),
+            "floating",
+        ),
+        (
+            // A prismatic elbow is held at zero, so the demonstration no longer fits the arm.
+            arm_variant(
+                p,
                 "prismatic.urdf",
                 r#"<joint name="elbow" type="revolute">"#,
                 r#"<joint name="elbow" type="prismatic">"#,
             ),
-            "prismatic",
+            "but the robot's joints are",
         ),
         (
             arm_variant(

@@ -27,6 +27,9 @@ pub struct SwingArgs {
     /// The link that holds the bat.
     #[arg(long, value_name = "NAME")]
     end_link: Option<String>,
+    /// Where `package://NAME/…` mesh URIs point (repeatable; before ROS_PACKAGE_PATH).
+    #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
+    package_path: Vec<(String, PathBuf)>,
     /// Turn air drag off.
     #[arg(long)]
     no_drag: bool,
@@ -41,6 +44,16 @@ pub struct SwingArgs {
     /// (columns `time_s`, then `<joint>_des` and `<joint>` per joint).
     #[arg(long, value_name = "PATH")]
     joints_csv: Option<PathBuf>,
+}
+
+/// `NAME=DIR` of `--package-path`.
+pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), String> {
+    match text.split_once('=') {
+        Some((name, dir)) if !name.is_empty() && !dir.is_empty() && !name.contains('/') => {
+            Ok((name.to_string(), PathBuf::from(dir)))
+        }
+        _ => Err(format!("expected NAME=DIR, got '{text}'")),
+    }
 }
 
 /// What `swing --summary` writes: the outcome and the effort of the swing.
@@ -66,6 +79,13 @@ pub fn run(args: SwingArgs) -> Result<()> {
     let mut config: SwingConfig = config::layered(&base, file.as_ref(), serde_json::Value::Null)?;
     if let Some(urdf) = &args.urdf {
         config.scene.urdf = urdf.clone();
+    }
+    for (name, dir) in &args.package_path {
+        config
+            .scene
+            .package_paths
+            .0
+            .insert(name.clone(), dir.clone());
     }
     if let Some(end_link) = &args.end_link {
         config.scene.end_link = end_link.clone();
@@ -106,6 +126,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
         setup.urdf_path().display(),
         setup.dof()
     );
+    if !setup.robot.model.held.is_empty() {
+        println!("  held at zero     {}", setup.robot.model.held.join(", "));
+    }
     for (label, value) in o.report() {
         println!("  {label:<16} {value}");
     }

@@ -2,9 +2,9 @@
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rerun::{
-    Arrows3D, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, LineStrips3D, Points3D,
-    Quaternion, RecordingStream, Scalars, SeriesLines, TextDocument, TimeColumn, Transform3D,
-    ViewCoordinates, components::FillMode,
+    Arrows3D, Boxes3D, Capsules3D, Color, Cylinders3D, Ellipsoids3D, LineStrips3D, Mesh3D,
+    Points3D, Quaternion, RecordingStream, Scalars, SeriesLines, TextDocument, TimeColumn,
+    Transform3D, ViewCoordinates, components::FillMode,
 };
 
 use crate::error::Result;
@@ -138,6 +138,16 @@ fn log_shape(
             &Cylinders3D::from_lengths_and_radii([*length as f32], [*radius as f32])
                 .with_colors([color])
                 .with_fill_mode(FillMode::Solid),
+        ),
+        Geometry::Mesh { mesh } => rec.log_static(
+            path,
+            &Mesh3D::new(
+                mesh.vertices
+                    .iter()
+                    .map(|v| [v[0] as f32, v[1] as f32, v[2] as f32]),
+            )
+            .with_triangle_indices(mesh.triangles.iter().copied())
+            .with_albedo_factor(color.0),
         ),
     }
     .map_err(err)

@@ -5,6 +5,7 @@ pub mod actuator;
 pub mod convert;
 pub mod flight;
 pub mod impact;
+pub mod mesh;
 pub mod motion;
 pub mod robot;
 pub mod scene;

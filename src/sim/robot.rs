@@ -376,6 +376,13 @@ pub fn shape_for(shape: &Shape, in_body: &Isometry3<f64>) -> (Isometry3<f64>, Sh
                 SharedShape::cylinder((*length / 2.0) as f32, *radius as f32),
             )
         }
+        // The hull was checked when the URDF was loaded; a ball of the mesh's reach stands in
+        // should parry still refuse it.
+        Geometry::Mesh { mesh } => (
+            pose,
+            SharedShape::convex_hull(&mesh.hull_points())
+                .unwrap_or_else(|| SharedShape::ball(mesh.bounding_radius() as f32)),
+        ),
     }
 }
 
@@ -402,5 +409,8 @@ pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder 
             ColliderBuilder::cylinder((*length / 2.0) as f32, *radius as f32)
                 .position(to_pose(&(pose * z_to_y)))
         }
+        Geometry::Mesh { mesh } => ColliderBuilder::convex_hull(&mesh.hull_points())
+            .unwrap_or_else(|| ColliderBuilder::ball(mesh.bounding_radius() as f32))
+            .position(to_pose(&pose)),
     }
 }

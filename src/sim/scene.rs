@@ -22,6 +22,7 @@ use crate::sim::actuator::ActuatorConfig;
 use crate::sim::convert::to_pose;
 use crate::sim::flight::{Aerodynamics, Field, GRAVITY, Projectile};
 use crate::sim::impact::ImpactConfig;
+use crate::sim::mesh::PackagePaths;
 use crate::sim::robot::{BodyGroups, Robot};
 use crate::sim::strikes::{Obstacle, StrikeDetector, StrikeKind};
 use crate::sim::urdf::RobotModel;
@@ -35,6 +36,14 @@ pub struct SceneConfig {
     pub urdf: PathBuf,
     /// The link that is the bat (its shapes meet the ball). Default `bat`.
     pub end_link: String,
+    /// Where the standard bat is gripped when the end link has no collision shapes of its own (a
+    /// foreign arm without a bat): its pose in the end link's frame, [x, y, z] (m) then
+    /// [roll, pitch, yaw] (rad), the bat's axis along the grip's +X. Default the shipped arm's
+    /// grip, [0.07, 0, 0, 0, 0, 0].
+    pub grip: [f64; 6],
+    /// Folders of ROS packages for `package://NAME/…` mesh URIs: NAME → folder (searched before
+    /// `ROS_PACKAGE_PATH`). Default none.
+    pub package_paths: PackagePaths,
     /// World position of the robot's root link (the shoulder), m. Default [0, 1.05, 1.40].
     pub mount_position: [f64; 3],
     /// Rotation of the root link about world Z (deg). Default −90: the arm's zero pose points at
@@ -67,6 +76,8 @@ impl Default for SceneConfig {
         Self {
             urdf: PathBuf::from("urdf/arm7_bat.urdf"),
             end_link: "bat".into(),
+            grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
+            package_paths: PackagePaths::default(),
             mount_position: [0.0, 1.05, 1.40],
             mount_yaw_deg: -90.0,
             tee_height: 0.70,
@@ -90,6 +101,9 @@ impl SceneConfig {
             check_range(&format!("scene.mount_position[{i}]"), *v, -100.0, 100.0)?;
         }
         check_range("scene.mount_yaw_deg", self.mount_yaw_deg, -360.0, 360.0)?;
+        for (i, v) in self.grip.iter().enumerate() {
+            check_range(&format!("scene.grip[{i}]"), *v, -10.0, 10.0)?;
+        }
         check_range("scene.tee_height", self.tee_height, 0.05, 3.0)?;
         check_range(
             "scene.tee_radius",
@@ -152,8 +166,8 @@ impl SceneConfig {
     /// Loads the robot named by [`Self::urdf`] and finds [`Self::end_link`] in it.
     pub fn load_robot(&self) -> Result<LoadedRobot> {
         let path = self.resolved_urdf();
-        let model = RobotModel::load(&path)?;
-        let end_link = model
+        let mut model = RobotModel::load_with(&path, &self.package_paths)?;
+        let mut end_link = model
             .link_index(&self.end_link)
             .ok_or_else(|| Error::Urdf {
                 path: path.clone(),
@@ -168,6 +182,9 @@ impl SceneConfig {
                 message: "has no revolute or continuous joint to actuate".into(),
             });
         }
+        if model.links[end_link].collisions.is_empty() {
+            end_link = self.attach_standard_bat(&mut model, end_link)?;
+        }
         let bat = BatModel::of(&model, end_link).map_err(|message| Error::Urdf {
             path: path.clone(),
             message,
@@ -177,6 +194,31 @@ impl SceneConfig {
             end_link,
             bat,
         })
+    }
+}
+
+/// The shipped arm, whose bat is the standard bat.
+const STANDARD_BAT_URDF: &str = "urdf/arm7_bat.urdf";
+
+impl SceneConfig {
+    /// Attaches the standard bat (the shipped arm's `bat` link: 0.9 kg, 0.84 m) to link `holder`
+    /// of `model` at [`Self::grip`]; returns the bat's link index.
+    fn attach_standard_bat(&self, model: &mut RobotModel, holder: usize) -> Result<usize> {
+        let source = resolve_asset(Path::new(STANDARD_BAT_URDF));
+        let standard = RobotModel::load(&source)?;
+        let bat = standard
+            .link_index("bat")
+            .map(|i| standard.links[i].clone())
+            .ok_or_else(|| Error::Urdf {
+                path: source.clone(),
+                message: "has no link 'bat' (the standard bat)".into(),
+            })?;
+        let [x, y, z, roll, pitch, yaw] = self.grip;
+        let grip = Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        );
+        Ok(model.attach_fixed(holder, bat, grip, "standard_bat_grip"))
     }
 }
 

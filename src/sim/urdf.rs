@@ -5,9 +5,13 @@
 //! Every problem is reported as [`Error::Urdf`] naming the file and the culprit link or joint.
 //!
 //! Supported: `revolute`, `continuous` and `fixed` joints in a tree with one root; box, cylinder,
-//! capsule and sphere geometry (URDF cylinders and capsules lie along their local Z axis). Not
-//! supported: prismatic, floating and planar joints, `<mimic>`, collision meshes (visual meshes are
-//! skipped, not drawn). Units are SI: metres, kilograms, radians, N·m, N·m·s/rad.
+//! capsule and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ
+//! and COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
+//! colliding as their convex hulls and drawn as triangles. Prismatic joints and joints with
+//! `<mimic>` are held at zero: they become fixed joints, listed in [`RobotModel::held`] (a
+//! gripper's fingers do not take part in a swing). Floating and planar joints are refused. Tags
+//! that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are SI:
+//! metres, kilograms, radians, N·m, N·m·s/rad.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -15,6 +19,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result};
+use crate::sim::mesh::{self, MeshData, PackagePaths};
 
 /// A primitive shape, in the frame of its `<origin>`.
 #[derive(Clone, Debug, PartialEq)]
@@ -43,6 +48,11 @@ pub enum Geometry {
         /// Radius (m).
         radius: f64,
     },
+    /// A triangle mesh read from a file; it collides as its convex hull.
+    Mesh {
+        /// The mesh, shared by every copy of the model.
+        mesh: std::sync::Arc<MeshData>,
+    },
 }
 
 impl Geometry {
@@ -53,6 +63,7 @@ impl Geometry {
             Geometry::Cylinder { radius, length } => radius.hypot(length / 2.0),
             Geometry::Capsule { radius, length } => radius + length / 2.0,
             Geometry::Sphere { radius } => *radius,
+            Geometry::Mesh { mesh } => mesh.bounding_radius(),
         }
     }
 }
@@ -158,24 +169,74 @@ pub struct RobotModel {
     /// Joints in topological order: each joint's parent link is the root or the child of an
     /// earlier joint.
     pub joints: Vec<Joint>,
+    /// Joints the URDF moves but the simulation holds at zero (prismatic or `<mimic>`), with the
+    /// reason, as "name (reason)".
+    pub held: Vec<String>,
 }
 
 impl RobotModel {
-    /// Reads and validates the URDF file at `path`.
+    /// Reads and validates the URDF file at `path` (packages only through `ROS_PACKAGE_PATH`).
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_urdf_str(&text, path)
+        Self::load_with(path, &PackagePaths::default())
     }
 
-    /// Parses and validates URDF `text`; `source` names it in errors.
+    /// Reads and validates the URDF file at `path`, resolving `package://` mesh URIs through
+    /// `packages` (then `ROS_PACKAGE_PATH`).
+    pub fn load_with(path: &Path, packages: &PackagePaths) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_urdf_str_with(&text, path, packages)
+    }
+
+    /// Parses and validates URDF `text`; `source` names it in errors and its folder anchors
+    /// relative mesh paths.
     pub fn from_urdf_str(text: &str, source: &Path) -> Result<Self> {
+        Self::from_urdf_str_with(text, source, &PackagePaths::default())
+    }
+
+    /// [`Self::from_urdf_str`] with package paths for `package://` meshes.
+    pub fn from_urdf_str_with(text: &str, source: &Path, packages: &PackagePaths) -> Result<Self> {
         let fail = |message: String| Error::Urdf {
             path: source.to_path_buf(),
             message,
         };
         let robot = urdf_rs::read_from_string(text)
             .map_err(|e| fail(format!("malformed URDF: {}", first_line(&e.to_string()))))?;
-        build_model(&robot, source).map_err(fail)
+        let meshes = MeshContext {
+            dir: source.parent().unwrap_or(Path::new(".")).to_path_buf(),
+            packages,
+        };
+        build_model(&robot, source, &meshes).map_err(fail)
+    }
+
+    /// Adds `link` to the tree, fixed to link `parent` at pose `origin` by a joint called
+    /// `joint_name` (a link name already taken gets a suffix); returns the new link's index.
+    pub fn attach_fixed(
+        &mut self,
+        parent: usize,
+        mut link: Link,
+        origin: Isometry3<f64>,
+        joint_name: &str,
+    ) -> usize {
+        while self.link_index(&link.name).is_some() {
+            link.name.push('_');
+        }
+        self.links.push(link);
+        let child = self.links.len() - 1;
+        self.joints.push(Joint {
+            name: joint_name.to_string(),
+            kind: JointKind::Fixed,
+            parent,
+            child,
+            origin,
+            axis: Unit::new_normalize(Vector3::x()),
+            lower: 0.0,
+            upper: 0.0,
+            effort: f64::INFINITY,
+            velocity: f64::INFINITY,
+            damping: 0.0,
+            friction: 0.0,
+        });
+        child
     }
 
     /// Indices into [`Self::joints`] of the joints with a degree of freedom, in order.
@@ -256,7 +317,17 @@ fn pose_of(p: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>,
     ))
 }
 
-fn geometry_of(g: &urdf_rs::Geometry, what: &str) -> std::result::Result<Option<Geometry>, String> {
+/// Where mesh URIs are resolved: the URDF's folder and the package paths.
+struct MeshContext<'a> {
+    dir: PathBuf,
+    packages: &'a PackagePaths,
+}
+
+fn geometry_of(
+    g: &urdf_rs::Geometry,
+    what: &str,
+    meshes: &MeshContext<'_>,
+) -> std::result::Result<Geometry, String> {
     let positive = |name: &str, v: f64| {
         if v.is_finite() && (SIZE_RANGE[0]..=SIZE_RANGE[1]).contains(&v) {
             Ok(v)
@@ -267,7 +338,7 @@ fn geometry_of(g: &urdf_rs::Geometry, what: &str) -> std::result::Result<Option<
             ))
         }
     };
-    Ok(Some(match g {
+    Ok(match g {
         urdf_rs::Geometry::Box { size } => Geometry::Cuboid {
             half_extents: Vector3::new(
                 positive("box size x", size[0])? / 2.0,
@@ -294,8 +365,17 @@ fn geometry_of(g: &urdf_rs::Geometry, what: &str) -> std::result::Result<Option<
         urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere {
             radius: positive("sphere radius", *radius)?,
         },
-        urdf_rs::Geometry::Mesh { .. } => return Ok(None),
-    }))
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let path = mesh::resolve(filename, &meshes.dir, meshes.packages)
+                .map_err(|e| format!("{what}: {e}"))?;
+            let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
+            Geometry::Mesh {
+                mesh: std::sync::Arc::new(
+                    mesh::load(&path, scale).map_err(|e| format!("{what}: {e}"))?,
+                ),
+            }
+        }
+    })
 }
 
 fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, String> {
@@ -354,7 +434,11 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, St
     }))
 }
 
-fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<RobotModel, String> {
+fn build_model(
+    robot: &urdf_rs::Robot,
+    source: &Path,
+    meshes: &MeshContext<'_>,
+) -> std::result::Result<RobotModel, String> {
     if robot.links.is_empty() {
         return Err("the robot has no links".into());
     }
@@ -444,22 +528,26 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
         let mut collisions = Vec::new();
         for (k, c) in l.collision.iter().enumerate() {
             let what = format!("link '{}' collision {k}", l.name);
-            match geometry_of(&c.geometry, &what)? {
-                Some(geometry) => collisions.push(Shape {
-                    origin: pose_of(&c.origin, &what)?,
-                    geometry,
-                }),
-                None => {
-                    return Err(format!(
-                        "{what}: mesh geometry is not supported for collisions (use box, cylinder, capsule or sphere)"
-                    ));
-                }
+            let geometry = geometry_of(&c.geometry, &what, meshes)?;
+            if let Geometry::Mesh { mesh } = &geometry
+                && mesh.hull.is_empty()
+            {
+                return Err(format!(
+                    "{what}: mesh {} spans no volume (convex hull under {} m³) and cannot collide",
+                    mesh.source.display(),
+                    mesh::MIN_HULL_VOLUME
+                ));
             }
+            collisions.push(Shape {
+                origin: pose_of(&c.origin, &what)?,
+                geometry,
+            });
         }
         let mut visuals = Vec::new();
         for (k, v) in l.visual.iter().enumerate() {
             let what = format!("link '{}' visual {k}", l.name);
-            if let Some(geometry) = geometry_of(&v.geometry, &what)? {
+            {
+                let geometry = geometry_of(&v.geometry, &what, meshes)?;
                 let rgba = material_color(v.material.as_ref(), &robot.materials);
                 visuals.push(VisualShape {
                     shape: Shape {
@@ -479,6 +567,7 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
     }
 
     let mut joints = Vec::with_capacity(joint_order.len());
+    let mut held = Vec::new();
     for &j in &joint_order {
         let joint = &robot.joints[j];
         let name = &joint.name;
@@ -486,6 +575,7 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
             urdf_rs::JointType::Revolute => JointKind::Revolute,
             urdf_rs::JointType::Continuous => JointKind::Continuous,
             urdf_rs::JointType::Fixed => JointKind::Fixed,
+            urdf_rs::JointType::Prismatic => JointKind::Fixed,
             ref other => {
                 return Err(format!(
                     "joint '{name}' has type '{}', but nac-sim supports only revolute, continuous and fixed joints",
@@ -493,9 +583,18 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
                 ));
             }
         };
-        if joint.mimic.is_some() {
-            return Err(format!("joint '{name}': <mimic> is not supported"));
-        }
+        let prismatic = matches!(joint.joint_type, urdf_rs::JointType::Prismatic);
+        let kind = match &joint.mimic {
+            Some(m) if kind != JointKind::Fixed || prismatic => {
+                held.push(format!("{name} (mimics {})", m.joint));
+                JointKind::Fixed
+            }
+            _ if prismatic => {
+                held.push(format!("{name} (prismatic)"));
+                JointKind::Fixed
+            }
+            _ => kind,
+        };
         let origin = pose_of(&joint.origin, &format!("joint '{name}'"))?;
         let axis_v = Vector3::from(joint.axis.xyz.0);
         let axis = if kind == JointKind::Fixed {
@@ -598,6 +697,7 @@ fn build_model(robot: &urdf_rs::Robot, source: &Path) -> std::result::Result<Rob
         source: source.to_path_buf(),
         links,
         joints,
+        held,
     })
 }
 
@@ -673,10 +773,15 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("cycle"), "{err}");
-        let pri = TWO_LINK.replace(r#"type="revolute""#, r#"type="prismatic""#);
-        let err = RobotModel::from_urdf_str(&pri, Path::new("t.urdf"))
+        let floating = TWO_LINK.replace(r#"type="revolute""#, r#"type="floating""#);
+        let err = RobotModel::from_urdf_str(&floating, Path::new("t.urdf"))
             .unwrap_err()
             .to_string();
-        assert!(err.contains("'j'") && err.contains("prismatic"), "{err}");
+        assert!(err.contains("'j'") && err.contains("floating"), "{err}");
+        // A prismatic joint is held at zero (a fixed joint), and said so.
+        let pri = TWO_LINK.replace(r#"type="revolute""#, r#"type="prismatic""#);
+        let model = RobotModel::from_urdf_str(&pri, Path::new("t.urdf")).unwrap();
+        assert_eq!(model.dof(), 0);
+        assert_eq!(model.held, ["j (prismatic)"]);
     }
 }

@@ -1,0 +1,200 @@
+//! Meshes of real robot descriptions: resolving a URDF's mesh URI (`package://NAME/…` through
+//! package paths and `ROS_PACKAGE_PATH`, `file://…`, or a path relative to the URDF) and loading
+//! STL, OBJ and COLLADA files with mesh-loader into one triangle mesh, scaled by the URDF's
+//! `scale`.
+//!
+//! Collisions use the convex hull of a mesh's vertices (parry's quickhull, computed once per
+//! mesh when the scene is built): exact for convex links, an over-approximation for concave ones
+//! (documented in the README). Visuals draw the triangles.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+/// A triangle mesh in its link's frame (m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshData {
+    /// Where it was read from.
+    pub source: PathBuf,
+    /// Vertex positions (m).
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles as vertex indices.
+    pub triangles: Vec<[u32; 3]>,
+    /// The vertices of the convex hull (m, f32 as the physics uses them): the collision shape.
+    pub hull: Vec<[f32; 3]>,
+}
+
+impl MeshData {
+    /// The largest distance of a vertex from the mesh's origin (m).
+    pub fn bounding_radius(&self) -> f64 {
+        self.vertices
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    /// The hull's vertices as parry points.
+    pub fn hull_points(&self) -> Vec<parry3d::math::Vector> {
+        self.hull
+            .iter()
+            .map(|v| parry3d::math::Vector::new(v[0], v[1], v[2]))
+            .collect()
+    }
+}
+
+/// The convex hull of `vertices` by parry's quickhull: its vertices and volume (m³; 0 when the
+/// points span no volume).
+fn convex_hull(vertices: &[[f64; 3]]) -> (Vec<[f32; 3]>, f64) {
+    let p: Vec<parry3d::math::Vector> = vertices
+        .iter()
+        .map(|v| parry3d::math::Vector::new(v[0] as f32, v[1] as f32, v[2] as f32))
+        .collect();
+    if p.len() < 4 {
+        return (Vec::new(), 0.0);
+    }
+    let Ok((hull, triangles)) = parry3d::transformation::try_convex_hull(&p) else {
+        return (Vec::new(), 0.0);
+    };
+    let Some(&o) = hull.first() else {
+        return (Vec::new(), 0.0);
+    };
+    // Σ of signed tetrahedra from the hull's first vertex.
+    let volume = triangles
+        .iter()
+        .map(|t| {
+            let (a, b, c) = (
+                hull[t[0] as usize] - o,
+                hull[t[1] as usize] - o,
+                hull[t[2] as usize] - o,
+            );
+            f64::from(a.dot(b.cross(c))) / 6.0
+        })
+        .sum::<f64>()
+        .abs();
+    (hull.iter().map(|v| [v.x, v.y, v.z]).collect(), volume)
+}
+
+/// Smallest convex-hull volume of a collision mesh (m³): 1 mm³.
+pub const MIN_HULL_VOLUME: f64 = 1e-9;
+
+/// Where `package://NAME/…` URIs point: NAME → the package's folder. Given in the
+/// configuration (`scene.package_paths`) and by `--package-path NAME=DIR`; `ROS_PACKAGE_PATH`
+/// folders are searched after them (for a folder NAME inside one, or one named NAME).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct PackagePaths(pub BTreeMap<String, PathBuf>);
+
+impl PackagePaths {
+    /// The folder of package `name`, if known.
+    pub fn find(&self, name: &str) -> Option<PathBuf> {
+        if let Some(dir) = self.0.get(name) {
+            return Some(dir.clone());
+        }
+        let ros = std::env::var_os("ROS_PACKAGE_PATH")?;
+        std::env::split_paths(&ros).find_map(|root| {
+            if root.file_name().is_some_and(|n| n == name) && root.is_dir() {
+                Some(root)
+            } else {
+                let inside = root.join(name);
+                inside.is_dir().then_some(inside)
+            }
+        })
+    }
+}
+
+/// Resolves a URDF mesh `uri` for the URDF in folder `urdf_dir`.
+pub fn resolve(uri: &str, urdf_dir: &Path, packages: &PackagePaths) -> Result<PathBuf, String> {
+    if let Some(rest) = uri.strip_prefix("package://") {
+        let (name, inner) = rest.split_once('/').unwrap_or((rest, ""));
+        let dir = packages.find(name).ok_or_else(|| {
+            format!(
+                "mesh '{uri}': unknown package '{name}' (give --package-path {name}=DIR, scene.package_paths or ROS_PACKAGE_PATH)"
+            )
+        })?;
+        return Ok(dir.join(inner));
+    }
+    if let Some(path) = uri.strip_prefix("file://") {
+        return Ok(PathBuf::from(path));
+    }
+    if uri.contains("://") {
+        return Err(format!(
+            "mesh '{uri}': only package://, file:// and file paths are supported"
+        ));
+    }
+    let path = Path::new(uri);
+    Ok(if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        urdf_dir.join(path)
+    })
+}
+
+/// Largest number of vertices a mesh may have.
+const MAX_VERTICES: usize = 2_000_000;
+
+/// Loads the mesh file at `path` (STL, OBJ or COLLADA, by extension) as one triangle mesh scaled
+/// by `scale`, with its convex hull (empty when the mesh spans less than [`MIN_HULL_VOLUME`]:
+/// such a mesh can be drawn but not collide).
+pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
+    let shown = path.display();
+    if !path.is_file() {
+        return Err(format!("mesh file {shown} does not exist"));
+    }
+    if !scale
+        .iter()
+        .all(|s| s.is_finite() && *s != 0.0 && s.abs() < 1e6)
+    {
+        return Err(format!(
+            "mesh {shown}: scale {scale:?} must be finite and non-zero"
+        ));
+    }
+    let scene = mesh_loader::Loader::default()
+        .merge_meshes(true)
+        .load(path)
+        .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for mesh in &scene.meshes {
+        let base = vertices.len() as u32;
+        for v in &mesh.vertices {
+            let p = [
+                f64::from(v[0]) * scale[0],
+                f64::from(v[1]) * scale[1],
+                f64::from(v[2]) * scale[2],
+            ];
+            if !p.iter().all(|x| x.is_finite()) {
+                return Err(format!("mesh {shown} has a non-finite vertex"));
+            }
+            vertices.push(p);
+        }
+        for f in &mesh.faces {
+            if f.iter().any(|i| *i as usize >= mesh.vertices.len()) {
+                return Err(format!(
+                    "mesh {shown} has a face with a vertex index out of range"
+                ));
+            }
+            triangles.push([base + f[0], base + f[1], base + f[2]]);
+        }
+    }
+    if vertices.is_empty() || triangles.is_empty() {
+        return Err(format!("mesh {shown} is empty (no triangles)"));
+    }
+    if vertices.len() > MAX_VERTICES {
+        return Err(format!(
+            "mesh {shown} has {} vertices, more than {MAX_VERTICES}",
+            vertices.len()
+        ));
+    }
+    let (hull, volume) = convex_hull(&vertices);
+    Ok(MeshData {
+        source: path.to_path_buf(),
+        vertices,
+        triangles,
+        hull: if volume >= MIN_HULL_VOLUME {
+            hull
+        } else {
+            Vec::new()
+        },
+    })
+}
