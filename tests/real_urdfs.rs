@@ -392,3 +392,109 @@ fn an_arm_without_a_bat_gets_the_standard_bat_at_its_flange() {
         serde_json::from_slice(&std::fs::read(tmp.path().join("g.json")).unwrap()).unwrap();
     assert_ne!(g["impact_from_knob_m"], s["impact_from_knob_m"], "{g}");
 }
+
+#[test]
+fn a_generated_demonstration_swings_a_foreign_arm_into_the_ball_and_learning_improves_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = export_arm(tmp.path(), false);
+    let package = tmp.path().join(PACKAGE);
+    let p = tmp.path();
+    let pkg = format!("{PACKAGE}={}", package.display());
+    let out = common::nac_sim(
+        p,
+        &[
+            "demo",
+            "--urdf",
+            urdf.to_str().unwrap(),
+            "--end-link",
+            "tool0",
+            "--package-path",
+            &pkg,
+            "--out",
+            "d.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("checked swing    contact"), "{stdout}");
+    // The demonstration drives the arm's seven joints (not the gripper's) over 0.8 s at 500 Hz.
+    let demo: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p.join("d.json")).unwrap()).unwrap();
+    assert_eq!(demo["joint_names"].as_array().unwrap().len(), 7);
+    assert_eq!(demo["time_s"].as_array().unwrap().len(), 401);
+    let out = swing(
+        p,
+        &urdf,
+        Some(&package),
+        &[
+            "--end-link",
+            "tool0",
+            "--demo",
+            "d.json",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p.join("s.json")).unwrap()).unwrap();
+    assert_eq!(s["contact"], true);
+    let initial = s["flight_distance_m"].as_f64().unwrap();
+
+    // A short learning run from it goes further.
+    let config = serde_json::json!({
+        "swing": {
+            "scene": {
+                "urdf": urdf,
+                "end_link": "tool0",
+                "package_paths": { PACKAGE: package },
+            },
+            "demonstration": p.join("d.json"),
+        }
+    });
+    std::fs::write(p.join("c.json"), config.to_string()).unwrap();
+    let out = common::nac_sim(
+        p,
+        &[
+            "baseball",
+            "--config",
+            "c.json",
+            "--episodes",
+            "150",
+            "--no-rrd",
+            "--summary",
+            "b.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let b: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(p.join("b.json")).unwrap()).unwrap();
+    let (start, end) = (
+        b["initial_distance_m"].as_f64().unwrap(),
+        b["final_distance_m"].as_f64().unwrap(),
+    );
+    assert!((start - initial).abs() < 1e-9, "{start} vs {initial}");
+    eprintln!(
+        "generated demo: bat {} m/s, {initial} m; after 150 episodes {end} m",
+        s["bat_speed_mps"]
+    );
+    assert!(end > start + 2.0, "learning: {start} → {end} m");
+
+    // An arm mounted out of reach of the ball is told so.
+    std::fs::write(
+        p.join("far.json"),
+        r#"{"scene": {"mount_position": [0, 5, 1.4]}}"#,
+    )
+    .unwrap();
+    let out = common::nac_sim(
+        p,
+        &["demo", "--config", "far.json", "--out", "far_demo.json"],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+    assert!(
+        common::stderr(&out).contains("mount_position"),
+        "{}",
+        common::stderr(&out)
+    );
+    assert!(!p.join("far_demo.json").exists());
+}

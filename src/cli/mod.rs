@@ -9,6 +9,7 @@ mod baseball;
 mod bench;
 mod compare;
 mod config;
+mod demo;
 mod experiments;
 mod flight;
 mod learning;
@@ -49,6 +50,9 @@ enum Command {
     Cartpole(experiments::ExperimentArgs),
     /// The paper's single-DOF motor primitive (Fig. 4).
     Toy(experiments::ExperimentArgs),
+    /// Generate an imitation swing for any arm (inverse kinematics of a batter's arc), checked in
+    /// simulation.
+    Demo(demo::DemoArgs),
     /// The flight of one batted ball from the tee: carry, hang time, apex, landing point.
     Flight(flight::FlightArgs),
     /// Compare learners over many seeds (median and interquartile range), optionally as shards
@@ -179,6 +183,7 @@ pub fn run() -> Result<()> {
         Command::Lqr(args) => experiments::lqr(args),
         Command::Cartpole(args) => experiments::cartpole(args),
         Command::Toy(args) => experiments::toy(args),
+        Command::Demo(args) => demo::run(args),
         Command::Flight(args) => flight::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Bench(args) => bench::run(args),

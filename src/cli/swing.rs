@@ -30,6 +30,9 @@ pub struct SwingArgs {
     /// Where `package://NAME/…` mesh URIs point (repeatable; before ROS_PACKAGE_PATH).
     #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
     package_path: Vec<(String, PathBuf)>,
+    /// The demonstration the primitive imitates (e.g. one written by `nac-sim demo`).
+    #[arg(long, value_name = "PATH", conflicts_with = "policy")]
+    demo: Option<PathBuf>,
     /// Turn air drag off.
     #[arg(long)]
     no_drag: bool,
@@ -89,6 +92,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
     }
     if let Some(end_link) = &args.end_link {
         config.scene.end_link = end_link.clone();
+    }
+    if let Some(demo) = &args.demo {
+        config.demonstration = demo.clone();
     }
     if args.no_drag {
         config.scene.air.drag = false;

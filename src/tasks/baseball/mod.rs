@@ -13,6 +13,7 @@
 //! flagged in its outcome, so that it never feeds NaN to the learner.
 
 pub mod accuracy;
+pub mod demo;
 pub mod swing;
 
 use std::sync::Arc;

@@ -1,0 +1,86 @@
+//! `demo`: generate an imitation swing for any arm by inverse kinematics, checked in simulation.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+
+use nac_sim::files;
+use nac_sim::tasks::baseball::demo::generate;
+use nac_sim::tasks::baseball::swing::SwingConfig;
+
+use super::swing::parse_package_path;
+use super::{ConfigArgs, config, print_config};
+
+#[derive(Args, Debug)]
+pub struct DemoArgs {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// The robot's URDF file.
+    #[arg(long, value_name = "PATH")]
+    urdf: Option<PathBuf>,
+    /// The link that is (or holds) the bat.
+    #[arg(long, value_name = "NAME")]
+    end_link: Option<String>,
+    /// Where `package://NAME/…` mesh URIs point (repeatable).
+    #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
+    package_path: Vec<(String, PathBuf)>,
+    /// Where to write the demonstration.
+    #[arg(long, value_name = "PATH", default_value = "demo.json")]
+    out: PathBuf,
+}
+
+pub fn run(args: DemoArgs) -> Result<()> {
+    let file = config::load(args.config.config.as_deref())?;
+    let mut config: SwingConfig = config::layered(
+        &SwingConfig::default(),
+        file.as_ref(),
+        serde_json::Value::Null,
+    )?;
+    if let Some(urdf) = &args.urdf {
+        config.scene.urdf = urdf.clone();
+    }
+    if let Some(end_link) = &args.end_link {
+        config.scene.end_link = end_link.clone();
+    }
+    for (name, dir) in &args.package_path {
+        config
+            .scene
+            .package_paths
+            .0
+            .insert(name.clone(), dir.clone());
+    }
+    config.validate()?;
+    if print_config(&args.config, &config)? {
+        return Ok(());
+    }
+    let generated = generate(&config)?;
+    files::write_atomically(
+        &args.out,
+        serde_json::to_string(&generated.demo)
+            .map_err(|e| nac_sim::Error::Internal(e.to_string()))?
+            .as_bytes(),
+    )?;
+    println!(
+        "demo for {} ({} joints): arc {:+.2} m from the ball, IK error at contact {:.1} mm",
+        config.scene.resolved_urdf().display(),
+        generated.demo.joint_names.len(),
+        generated.offset_m,
+        generated.contact_error_m * 1e3
+    );
+    println!(
+        "  checked swing    {}, {:.2} m",
+        if generated.contact {
+            "contact"
+        } else {
+            "no contact (the closest arc)"
+        },
+        generated.distance_m
+    );
+    println!(
+        "  demonstration    {} (use: swing --demo {} / baseball config swing.demonstration)",
+        args.out.display(),
+        args.out.display()
+    );
+    Ok(())
+}
