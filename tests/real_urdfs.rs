@@ -195,10 +195,16 @@ fn export_arm(root: &Path, with_bat: bool) -> PathBuf {
         )),
     )
     .unwrap();
+    // The finger's visual as COLLADA (a 10 × 10 × 40 mm box, tests/fixtures/finger.dae).
+    std::fs::copy(
+        common::root().join("tests/fixtures/finger.dae"),
+        meshes.join("finger.dae"),
+    )
+    .unwrap();
     let finger = |side: &str, y: f64, mimic: &str| {
         format!(
             r#"<link name="finger_{side}"><inertial><mass value="0.02"/><inertia ixx="3e-6" ixy="0" ixz="0" iyy="3e-6" iyz="0" izz="1e-6"/></inertial>
-  <visual><geometry><mesh filename="package://{PACKAGE}/meshes/finger.stl" scale="0.001 0.001 0.001"/></geometry></visual>
+  <visual><geometry><mesh filename="package://{PACKAGE}/meshes/finger.dae" scale="0.001 0.001 0.001"/></geometry></visual>
   <collision><geometry><mesh filename="package://{PACKAGE}/meshes/finger.stl" scale="0.001 0.001 0.001"/></geometry></collision></link>
 <joint name="finger_{side}_joint" type="prismatic"><parent link="hand"/><child link="finger_{side}"/>
   <origin xyz="0.0 {y} -0.06" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="0" upper="0.02" effort="20" velocity="0.1"/>{mimic}</joint>
@@ -213,7 +219,13 @@ fn export_arm(root: &Path, with_bat: bool) -> PathBuf {
 "#
         .to_string()
     };
+    // A camera on the torso that pans: revolute, but off the chain to the bat.
+    let camera = r#"<link name="camera"><inertial><mass value="0.1"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial></link>
+<joint name="camera_pan" type="revolute"><parent link="torso"/><child link="camera"/><origin xyz="0 0 0.3" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+"#
+    .to_string();
     let extra = [
+        camera,
         tool0,
         finger("left", 0.03, ""),
         finger("right", -0.03, r#"<mimic joint="finger_left_joint" multiplier="-1"/>"#),
@@ -256,7 +268,11 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     let mut paths = PackagePaths::default();
     paths.0.insert(PACKAGE.into(), package.clone());
     let model = RobotModel::load_with(&urdf, &paths).unwrap();
-    assert_eq!(model.dof(), 7, "the gripper's joints are not driven");
+    assert_eq!(
+        model.dof(),
+        8,
+        "the arm's seven and the camera's pan; the gripper is held"
+    );
     assert_eq!(
         model.held,
         [
@@ -273,6 +289,28 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
         (mesh.bounding_radius() - 0.5 * (0.04f64.powi(2) + 2.0 * 0.01f64.powi(2)).sqrt()).abs()
             < 1e-6
     );
+
+    // The scene drives only the chain to the bat: the camera's pan is held too.
+    let mut scene = nac_sim::sim::scene::SceneConfig {
+        urdf: urdf.clone(),
+        package_paths: paths.clone(),
+        ..Default::default()
+    };
+    let loaded = scene.load_robot().unwrap();
+    assert_eq!(loaded.model.dof(), 7);
+    assert!(
+        loaded
+            .model
+            .held
+            .iter()
+            .any(|h| h == "camera_pan (off the chain to the end link)"),
+        "{:?}",
+        loaded.model.held
+    );
+    // Naming the driven joints: one that does not exist is named.
+    scene.joints = vec!["elbow".into(), "no_such_joint".into()];
+    let err = scene.load_robot().unwrap_err().to_string();
+    assert!(err.contains("no_such_joint"), "{err}");
 
     // It swings the default demonstration (same joint names) and hits the ball much as the
     // primitive-shaped arm does (6.53 m; the 32-gon hulls are slightly smaller than the shapes).
@@ -497,4 +535,29 @@ fn a_generated_demonstration_swings_a_foreign_arm_into_the_ball_and_learning_imp
         common::stderr(&out)
     );
     assert!(!p.join("far_demo.json").exists());
+}
+
+#[test]
+fn a_foreign_arm_without_a_demonstration_gets_one_generated() {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = export_arm(tmp.path(), false);
+    let package = tmp.path().join(PACKAGE);
+    // The default demonstration is the shipped arm's: with its joints renamed, as another
+    // vendor's arm would name them, `swing` generates one for the arm instead.
+    let text = std::fs::read_to_string(&urdf)
+        .unwrap()
+        .replace("\"elbow\"", "\"joint_4\"");
+    std::fs::write(&urdf, text).unwrap();
+    let out = swing(
+        tmp.path(),
+        &urdf,
+        Some(&package),
+        &["--end-link", "tool0", "--summary", "s.json"],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("generated for this arm"), "{stdout}");
+    let s: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(tmp.path().join("s.json")).unwrap()).unwrap();
+    assert_eq!(s["contact"], true, "{s}");
 }

@@ -139,6 +139,17 @@ fn arm_variant(dir: &Path, name: &str, from: &str, to: &str) -> String {
 fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
+    let prismatic = arm_variant(
+        p,
+        "prismatic.urdf",
+        r#"<joint name="elbow" type="revolute">"#,
+        r#"<joint name="elbow" type="prismatic">"#,
+    );
+    fs::copy(
+        common::root().join("assets/demo_swing.json"),
+        p.join("demo_copy.json"),
+    )
+    .unwrap();
     let outputs = [
         "baseball.rrd",
         "baseball_policy.json",
@@ -179,16 +190,6 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
                 r#"<joint name="elbow" type="floating">"#,
             ),
             "floating",
-        ),
-        (
-            // A prismatic elbow is held at zero, so the demonstration no longer fits the arm.
-            arm_variant(
-                p,
-                "prismatic.urdf",
-                r#"<joint name="elbow" type="revolute">"#,
-                r#"<joint name="elbow" type="prismatic">"#,
-            ),
-            "but the robot's joints are",
         ),
         (
             arm_variant(
@@ -260,6 +261,12 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             vec!["swing", "--policy", "no_such_policy.json"],
             "no_such_policy.json",
+        ),
+        // A prismatic elbow is held at zero, so a demonstration named for the arm no longer
+        // fits it (the default one would be replaced by a generated one).
+        (
+            vec!["swing", "--urdf", &prismatic, "--demo", "demo_copy.json"],
+            "but the robot's joints are",
         ),
     ] {
         cases.push((

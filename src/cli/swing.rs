@@ -111,10 +111,15 @@ pub fn run(args: SwingArgs) -> Result<()> {
             policy_setup(config, file, path)?,
             format!("policy {}", path.display()),
         ),
-        _ => (
-            SwingSetup::load(config)?,
-            "imitation-initialised primitive".to_string(),
-        ),
+        _ => {
+            let setup = SwingSetup::load(config)?;
+            let source = if setup.generated_demo {
+                "primitive imitating a demonstration generated for this arm (nac-sim demo)"
+            } else {
+                "imitation-initialised primitive"
+            };
+            (setup, source.to_string())
+        }
     };
     let target = args.record.target("swing.rrd");
     let recorder = target

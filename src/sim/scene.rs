@@ -36,6 +36,10 @@ pub struct SceneConfig {
     pub urdf: PathBuf,
     /// The link that is the bat (its shapes meet the ball). Default `bat`.
     pub end_link: String,
+    /// The joints the swing drives, by name; the URDF's other movable joints are held at zero.
+    /// Default (empty): the revolute and continuous joints on the chain from the root to the end
+    /// link.
+    pub joints: Vec<String>,
     /// Where the standard bat is gripped when the end link has no collision shapes of its own (a
     /// foreign arm without a bat): its pose in the end link's frame, [x, y, z] (m) then
     /// [roll, pitch, yaw] (rad), the bat's axis along the grip's +X. Default the shipped arm's
@@ -76,6 +80,7 @@ impl Default for SceneConfig {
         Self {
             urdf: PathBuf::from("urdf/arm7_bat.urdf"),
             end_link: "bat".into(),
+            joints: Vec::new(),
             grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
             package_paths: PackagePaths::default(),
             mount_position: [0.0, 1.05, 1.40],
@@ -176,10 +181,19 @@ impl SceneConfig {
                     self.end_link
                 ),
             })?;
+        model
+            .drive_only(&self.joints, end_link)
+            .map_err(|message| Error::Urdf {
+                path: path.clone(),
+                message,
+            })?;
         if model.dof() == 0 {
             return Err(Error::Urdf {
                 path,
-                message: "has no revolute or continuous joint to actuate".into(),
+                message: format!(
+                    "has no revolute or continuous joint between its root and '{}' to actuate",
+                    self.end_link
+                ),
             });
         }
         if model.links[end_link].collisions.is_empty() {

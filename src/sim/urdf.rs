@@ -208,6 +208,49 @@ impl RobotModel {
         build_model(&robot, source, &meshes).map_err(fail)
     }
 
+    /// Holds every movable joint but those named in `driven` (empty: those on the chain from the
+    /// root to link `end`) at zero, listing them in [`Self::held`]. The message names a joint in
+    /// `driven` that does not exist or cannot move.
+    pub fn drive_only(&mut self, driven: &[String], end: usize) -> std::result::Result<(), String> {
+        for name in driven {
+            match self.joints.iter().find(|j| &j.name == name) {
+                None => return Err(format!("has no joint '{name}' (scene.joints)")),
+                Some(j) if !j.is_actuated() => {
+                    return Err(format!(
+                        "joint '{name}' (scene.joints) is fixed or held and cannot be driven"
+                    ));
+                }
+                Some(_) => {}
+            }
+        }
+        let mut chain = Vec::new();
+        let mut link = end;
+        while let Some(j) = self.parent_joint(link) {
+            chain.push(j);
+            link = self.joints[j].parent;
+        }
+        for (k, joint) in self.joints.iter_mut().enumerate() {
+            let keep = if driven.is_empty() {
+                chain.contains(&k)
+            } else {
+                driven.contains(&joint.name)
+            };
+            if joint.is_actuated() && !keep {
+                self.held.push(format!(
+                    "{} ({})",
+                    joint.name,
+                    if driven.is_empty() {
+                        "off the chain to the end link"
+                    } else {
+                        "not in scene.joints"
+                    }
+                ));
+                joint.kind = JointKind::Fixed;
+            }
+        }
+        Ok(())
+    }
+
     /// Adds `link` to the tree, fixed to link `parent` at pose `origin` by a joint called
     /// `joint_name` (a link name already taken gets a suffix); returns the new link's index.
     pub fn attach_fixed(

@@ -87,6 +87,9 @@ pub struct SwingSetup {
     pub control_period: f64,
     /// Control periods per episode.
     pub episode_steps: usize,
+    /// Whether the demonstration was generated for this arm (the default one names other
+    /// joints) rather than read from [`SwingConfig::demonstration`].
+    pub generated_demo: bool,
 }
 
 impl SwingSetup {
@@ -102,7 +105,20 @@ impl SwingSetup {
             .collect();
         let demo_path = resolve_asset(&config.demonstration);
         let demo = Demonstration::load(&demo_path)?;
-        demo.check_joints(&joint_names, &demo_path)?;
+        if let Err(mismatch) = demo.check_joints(&joint_names, &demo_path) {
+            // The default demonstration is the shipped arm's: another arm gets one generated
+            // for it. A demonstration the user named must fit.
+            if config.demonstration != SwingConfig::default().demonstration {
+                return Err(mismatch);
+            }
+            let generated = crate::tasks::baseball::demo::generate(&config)?;
+            let dmp = fit_weights(&generated.demo, config.dmp.clone())?;
+            let mut setup = Self::with_dmp(config, robot, joint_names, dmp)?;
+            if let Some(s) = Arc::get_mut(&mut setup) {
+                s.generated_demo = true;
+            }
+            return Ok(setup);
+        }
         let dmp = fit_weights(&demo, config.dmp.clone())?;
         Self::with_dmp(config, robot, joint_names, dmp)
     }
@@ -129,6 +145,7 @@ impl SwingSetup {
             dmp,
             control_period,
             episode_steps,
+            generated_demo: false,
         }))
     }
 
