@@ -561,3 +561,31 @@ fn a_foreign_arm_without_a_demonstration_gets_one_generated() {
         serde_json::from_slice(&std::fs::read(tmp.path().join("s.json")).unwrap()).unwrap();
     assert_eq!(s["contact"], true, "{s}");
 }
+
+#[test]
+fn an_automatic_mount_puts_the_ball_within_reach_of_a_foreign_arm() {
+    let tmp = tempfile::tempdir().unwrap();
+    let urdf = export_arm(tmp.path(), false);
+    let package = tmp.path().join(PACKAGE);
+    let config = serde_json::json!({
+        "scene": {
+            "urdf": urdf,
+            "end_link": "tool0",
+            "auto_mount": true,
+            // Far away: auto_mount replaces it.
+            "mount_position": [0.0, 5.0, 1.4],
+            "package_paths": { PACKAGE: package },
+        }
+    });
+    std::fs::write(tmp.path().join("auto.json"), config.to_string()).unwrap();
+    let out = common::nac_sim(
+        tmp.path(),
+        &["demo", "--config", "auto.json", "--out", "d.json"],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("mount (auto)") && stdout.contains("checked swing    contact"),
+        "{stdout}"
+    );
+}

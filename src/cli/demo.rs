@@ -68,6 +68,17 @@ pub fn run(args: DemoArgs) -> Result<()> {
         generated.offset_m,
         generated.contact_error_m * 1e3
     );
+    if config.scene.auto_mount {
+        let robot = config.scene.load_robot()?;
+        let m = config.scene.with_mount_for(&robot).mount_position;
+        println!(
+            "  mount (auto)     [{:.3}, {:.3}, {:.3}] m, reach {:.2} m",
+            m[0],
+            m[1],
+            m[2],
+            robot.reach()
+        );
+    }
     println!(
         "  checked swing    {}, {:.2} m",
         if generated.contact {

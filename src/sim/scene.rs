@@ -50,6 +50,11 @@ pub struct SceneConfig {
     pub package_paths: PackagePaths,
     /// World position of the robot's root link (the shoulder), m. Default [0, 1.05, 1.40].
     pub mount_position: [f64; 3],
+    /// Place the root automatically instead (for an arm brought along): beside the tee on the +Y
+    /// side, at 80 % of the arm's reach (the chain's joint offsets plus the bat to its sweet spot)
+    /// from the ball, 30° above it, so the ball is within reach where a batter would stand; it
+    /// replaces `mount_position`. Default false.
+    pub auto_mount: bool,
     /// Rotation of the root link about world Z (deg). Default −90: the arm's zero pose points at
     /// the tee.
     pub mount_yaw_deg: f64,
@@ -84,6 +89,7 @@ impl Default for SceneConfig {
             grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
             package_paths: PackagePaths::default(),
             mount_position: [0.0, 1.05, 1.40],
+            auto_mount: false,
             mount_yaw_deg: -90.0,
             tee_height: 0.70,
             tee_radius: 0.02,
@@ -208,6 +214,48 @@ impl SceneConfig {
             end_link,
             bat,
         })
+    }
+}
+
+/// The fraction of the arm's reach at which [`SceneConfig::auto_mount`] places the ball, and the
+/// elevation of the root above it (rad): the shipped arm's own mount is at 0.88 of its reach and
+/// 32° up.
+const AUTO_MOUNT_REACH: f64 = 0.8;
+const AUTO_MOUNT_ELEVATION: f64 = std::f64::consts::PI / 6.0;
+
+impl SceneConfig {
+    /// With [`Self::auto_mount`], the configuration with `mount_position` placed for `robot`
+    /// (unchanged otherwise).
+    pub fn with_mount_for(&self, robot: &LoadedRobot) -> Self {
+        let mut config = self.clone();
+        if !self.auto_mount {
+            return config;
+        }
+        let reach = robot.reach();
+        let ball = self.ball_rest();
+        let d = AUTO_MOUNT_REACH * reach;
+        config.mount_position = [
+            ball.x,
+            ball.y + d * AUTO_MOUNT_ELEVATION.cos(),
+            ball.z + d * AUTO_MOUNT_ELEVATION.sin(),
+        ];
+        config
+    }
+}
+
+impl LoadedRobot {
+    /// An upper bound of the distance from the root to the bat's sweet spot (m): the joint
+    /// offsets along the chain to the end link plus the sweet spot's offset in it.
+    pub fn reach(&self) -> f64 {
+        let model = &self.model;
+        let mut reach = 0.0;
+        let mut link = self.end_link;
+        while let Some(j) = model.parent_joint(link) {
+            reach += model.joints[j].origin.translation.vector.norm();
+            link = model.joints[j].parent;
+        }
+        let axis = (self.bat.tip - self.bat.knob).normalize();
+        reach + (self.bat.tip - axis * 0.15).norm()
     }
 }
 

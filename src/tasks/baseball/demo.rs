@@ -215,6 +215,9 @@ fn arc_trajectory(
 /// the candidate arcs whose swing hits the ball, else the one that came closest (contact false).
 pub fn generate(config: &SwingConfig) -> Result<GeneratedDemo> {
     let robot = config.scene.load_robot()?;
+    let mut config = config.clone();
+    config.scene = config.scene.with_mount_for(&robot);
+    let config = &config;
     let joint_names: Vec<String> = robot
         .model
         .actuated_joints()

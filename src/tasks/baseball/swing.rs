@@ -94,9 +94,10 @@ pub struct SwingSetup {
 
 impl SwingSetup {
     /// Loads the robot and the demonstration, fits the primitive by imitation.
-    pub fn load(config: SwingConfig) -> Result<Arc<Self>> {
+    pub fn load(mut config: SwingConfig) -> Result<Arc<Self>> {
         config.validate()?;
         let robot = config.scene.load_robot()?;
+        config.scene = config.scene.with_mount_for(&robot);
         let joint_names: Vec<String> = robot
             .model
             .actuated_joints()
