@@ -371,6 +371,22 @@ fn bad_meshes_and_packages_are_named() {
     .unwrap();
     check(Some(&package), "spans no volume");
     std::fs::write(&hand, saved).unwrap();
+    // A chain from the root to the end link without a joint to drive, and an unknown joint.
+    for (extra, culprit) in [
+        (
+            ["--end-link", "torso"],
+            "no revolute or continuous joint between its root and 'torso'",
+        ),
+        (["--joints", "elbow,wrist_twist"], "no joint 'wrist_twist'"),
+    ] {
+        let out = swing(tmp.path(), &urdf, Some(&package), &extra);
+        assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+        assert!(
+            common::stderr(&out).contains(culprit),
+            "{}",
+            common::stderr(&out)
+        );
+    }
     let out = swing(tmp.path(), &urdf, Some(&package), &[]);
     assert!(out.status.success(), "{}", common::stderr(&out));
 }

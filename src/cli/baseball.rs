@@ -32,6 +32,9 @@ pub struct BaseballArgs {
     /// baseball_policy.json].
     #[arg(long, value_name = "PATH")]
     policy_out: Option<PathBuf>,
+    /// The demonstration the primitive imitates (e.g. one written by `nac-sim demo`).
+    #[arg(long, value_name = "PATH", conflicts_with = "resume")]
+    demo: Option<PathBuf>,
     /// Also save the best policy the run evaluated (by return) here; under step halving (the
     /// gradient learners' default) it is the final one.
     #[arg(long, value_name = "PATH")]
@@ -39,9 +42,17 @@ pub struct BaseballArgs {
 }
 
 pub fn run(args: BaseballArgs) -> Result<()> {
-    let overlay = match args.exploration {
-        Some(kind) => serde_json::json!({ "exploration": kind.name() }),
-        None => serde_json::Value::Null,
+    let mut overlay = serde_json::Map::new();
+    if let Some(kind) = args.exploration {
+        overlay.insert("exploration".into(), kind.name().into());
+    }
+    if let Some(demo) = &args.demo {
+        overlay.insert("swing".into(), serde_json::json!({ "demonstration": demo }));
+    }
+    let overlay = if overlay.is_empty() {
+        serde_json::Value::Null
+    } else {
+        serde_json::Value::Object(overlay)
     };
     let command = Command {
         name: BaseballExperiment::NAME,
@@ -87,10 +98,14 @@ pub fn run(args: BaseballArgs) -> Result<()> {
     let s = prepared.conclude(&finished, recorder)?;
     let ratio = s.final_distance_m / s.initial_distance_m;
     println!("  imitation swing   {:.2} m", s.initial_distance_m);
-    println!(
-        "  final swing       {:.2} m ({ratio:.2}× the imitation)",
-        s.final_distance_m
-    );
+    if ratio.is_finite() {
+        println!(
+            "  final swing       {:.2} m ({ratio:.2}× the imitation)",
+            s.final_distance_m
+        );
+    } else {
+        println!("  final swing       {:.2} m", s.final_distance_m);
+    }
     println!(
         "  best              {:.2} m at update {}",
         s.best_distance_m, s.best_update

@@ -25,6 +25,10 @@ pub struct DemoArgs {
     /// Where `package://NAME/…` mesh URIs point (repeatable).
     #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
     package_path: Vec<(String, PathBuf)>,
+    /// Comma-separated joints the swing drives [default: the revolute chain from the root to the
+    /// end link].
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    joints: Vec<String>,
     /// Where to write the demonstration.
     #[arg(long, value_name = "PATH", default_value = "demo.json")]
     out: PathBuf,

@@ -33,6 +33,10 @@ pub struct SwingArgs {
     /// The demonstration the primitive imitates (e.g. one written by `nac-sim demo`).
     #[arg(long, value_name = "PATH", conflicts_with = "policy")]
     demo: Option<PathBuf>,
+    /// Comma-separated joints the swing drives [default: the revolute chain from the root to the
+    /// end link]; the others are held at zero.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    joints: Vec<String>,
     /// Turn air drag off.
     #[arg(long)]
     no_drag: bool,
@@ -95,6 +99,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
     }
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();
+    }
+    if !args.joints.is_empty() {
+        config.scene.joints = args.joints.clone();
     }
     if args.no_drag {
         config.scene.air.drag = false;
