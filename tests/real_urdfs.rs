@@ -307,6 +307,10 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
         "{:?}",
         loaded.model.held
     );
+    // Bodies: the base, one per driven joint, and the left finger on its simulated slider (the
+    // right one mimics it and is locked to the hand, the camera's pan too).
+    let groups = nac_sim::sim::robot::BodyGroups::of(&loaded.model);
+    assert_eq!(groups.body_links.len(), 1 + 7 + 1);
     // Naming the driven joints: one that does not exist is named.
     scene.joints = vec!["elbow".into(), "no_such_joint".into()];
     let err = scene.load_robot().unwrap_err().to_string();
@@ -418,13 +422,17 @@ fn an_arm_without_a_bat_gets_the_standard_bat_at_its_flange() {
     assert!(out.status.success(), "{}", common::stderr(&out));
     let b: serde_json::Value =
         serde_json::from_slice(&std::fs::read(tmp.path().join("b.json")).unwrap()).unwrap();
-    let (d, e) = (
-        s["flight_distance_m"].as_f64().unwrap(),
-        b["flight_distance_m"].as_f64().unwrap(),
+    // The attached bat sits where the URDF's did: the same bat speed and impact point on it
+    // within 2 % and 1 cm (the exported URDF's bat collides as 32-gon hulls, the attached one as
+    // the standard bat's exact capsules, so the flights differ by a few tenths of a metre).
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    let (vs, vb) = (f(&s, "bat_speed_mps"), f(&b, "bat_speed_mps"));
+    assert!((vs - vb).abs() < 0.02 * vb, "bat speed {vs} vs {vb} m/s");
+    let (ks, kb) = (f(&s, "impact_from_knob_m"), f(&b, "impact_from_knob_m"));
+    assert!(
+        (ks - kb).abs() < 0.01,
+        "impact {ks} vs {kb} m from the knob"
     );
-    // Within 0.15 m: the exported URDF's bat collides as 32-gon hulls, the attached one as the
-    // standard bat's exact capsules (measured: 6.61 m against 6.55 m).
-    assert!((d - e).abs() < 0.15, "attached bat {d} m, URDF bat {e} m");
     // A grip that puts the bat elsewhere changes the swing: the option is used.
     let cfg = tmp.path().join("grip.json");
     std::fs::write(&cfg, r#"{"scene": {"grip": [0.2, 0, 0, 0, 0, 0]}}"#).unwrap();

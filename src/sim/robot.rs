@@ -1,6 +1,6 @@
 //! A [`RobotModel`] inserted into a Rapier world as one fixed-base multibody (reduced coordinates).
 //!
-//! Each link moved by a revolute or continuous joint becomes a dynamic rigid body; links attached by
+//! Each link moved by a revolute, continuous or prismatic joint becomes a dynamic rigid body; links attached by
 //! fixed joints are merged into their parent's body (their mass properties added, their shapes
 //! attached). The joint frames follow URDF: `local_frame1 = origin · R`, `local_frame2 = R`, where
 //! `R` turns Rapier's X axis onto the URDF axis, so the joint's angular X coordinate is the URDF
@@ -206,6 +206,39 @@ impl Robot {
             effort.push(joint.effort);
             velocity.push(joint.velocity);
             limits.push((joint.lower, joint.upper));
+        }
+
+        // Prismatic joints (a gripper's fingers): sliders within their limits, held at zero by a
+        // stiff motor capped at their effort (N). 1 mm of deflection asks for the full effort.
+        for joint in model
+            .joints
+            .iter()
+            .filter(|j| j.kind == JointKind::Prismatic)
+        {
+            let (parent_body, parent_in_body) = link_in_body[joint.parent];
+            let child_body = link_in_body[joint.child].0;
+            let align = UnitQuaternion::rotation_between(&Vector3::x(), &joint.axis)
+                .unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+                });
+            let align = Isometry3::from_parts(Default::default(), align);
+            let stiffness = (joint.effort / 1e-3) as f32;
+            let builder = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
+                .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
+                .local_frame2(to_pose(&align))
+                .limits(JointAxis::LinX, [joint.lower as f32, joint.upper as f32])
+                .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+                .motor_position(JointAxis::LinX, 0.0, stiffness, (stiffness * 0.05).sqrt())
+                .motor_max_force(JointAxis::LinX, joint.effort as f32)
+                .contacts_enabled(false);
+            world
+                .insert_multibody_joint(bodies[parent_body], bodies[child_body], builder.build())
+                .ok_or_else(|| {
+                    Error::invalid(
+                        "robot",
+                        format!("joint '{}' could not be inserted", joint.name),
+                    )
+                })?;
         }
 
         let link_id = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();

@@ -83,12 +83,26 @@ impl StrikeDetector {
     /// The detector for `shapes` of `model` (one per collision shape, with its link and body)
     /// and the scene's `obstacles`.
     pub fn new(model: &RobotModel, shapes: &[RobotShape], obstacles: Vec<Obstacle>) -> Self {
+        // A link on a prismatic joint (a finger) counts as part of its parent for self-contact:
+        // fingers touch what the hand holds by design.
+        let group = |mut l: usize| {
+            while let Some(j) = model.joints.iter().find(|j| j.child == l) {
+                if j.kind != crate::sim::urdf::JointKind::Prismatic {
+                    break;
+                }
+                l = j.parent;
+            }
+            l
+        };
         let adjacent = |a: usize, b: usize| {
+            let (a, b) = (group(a), group(b));
+            let body_of = |l: usize| shapes.iter().find(|s| s.link == l).map(|s| s.body);
             a == b
                 || model
                     .joints
                     .iter()
                     .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
+                || (body_of(a).is_some() && body_of(a) == body_of(b))
         };
         let mut self_pairs = Vec::new();
         for i in 0..shapes.len() {

@@ -7,9 +7,9 @@
 //! Supported: `revolute`, `continuous` and `fixed` joints in a tree with one root; box, cylinder,
 //! capsule and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ
 //! and COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
-//! colliding as their convex hulls and drawn as triangles. Prismatic joints and joints with
-//! `<mimic>` are held at zero: they become fixed joints, listed in [`RobotModel::held`] (a
-//! gripper's fingers do not take part in a swing). Floating and planar joints are refused. Tags
+//! colliding as their convex hulls and drawn as triangles. Prismatic joints are simulated within
+//! their limits and held at zero by their motors; joints with `<mimic>` are locked at zero (fixed);
+//! both are listed in [`RobotModel::held`] (a gripper's fingers do not take part in a swing). Floating and planar joints are refused. Tags
 //! that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are SI:
 //! metres, kilograms, radians, N·m, N·m·s/rad.
 
@@ -119,6 +119,9 @@ pub enum JointKind {
     Continuous,
     /// A rigid attachment.
     Fixed,
+    /// A slider with position limits (m), simulated and held at zero by its motor (a gripper's
+    /// finger); not driven by the swing.
+    Prismatic,
 }
 
 /// One joint. The child link's frame is `parent frame · origin · rotation(axis, q)`.
@@ -151,9 +154,9 @@ pub struct Joint {
 }
 
 impl Joint {
-    /// Whether the joint has a degree of freedom.
+    /// Whether the swing can drive it: a revolute or continuous joint.
     pub fn is_actuated(&self) -> bool {
-        self.kind != JointKind::Fixed
+        matches!(self.kind, JointKind::Revolute | JointKind::Continuous)
     }
 }
 
@@ -169,8 +172,9 @@ pub struct RobotModel {
     /// Joints in topological order: each joint's parent link is the root or the child of an
     /// earlier joint.
     pub joints: Vec<Joint>,
-    /// Joints the URDF moves but the simulation holds at zero (prismatic or `<mimic>`), with the
-    /// reason, as "name (reason)".
+    /// Joints the URDF moves but the swing does not drive, as "name (reason)": prismatic joints
+    /// (simulated within their limits, held at zero by a motor capped at their effort), and
+    /// joints locked at zero (`<mimic>`, or off the driven chain).
     pub held: Vec<String>,
 }
 
@@ -618,7 +622,7 @@ fn build_model(
             urdf_rs::JointType::Revolute => JointKind::Revolute,
             urdf_rs::JointType::Continuous => JointKind::Continuous,
             urdf_rs::JointType::Fixed => JointKind::Fixed,
-            urdf_rs::JointType::Prismatic => JointKind::Fixed,
+            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
             ref other => {
                 return Err(format!(
                     "joint '{name}' has type '{}', but nac-sim supports only revolute, continuous and fixed joints",
@@ -634,7 +638,7 @@ fn build_model(
             }
             _ if prismatic => {
                 held.push(format!("{name} (prismatic)"));
-                JointKind::Fixed
+                JointKind::Prismatic
             }
             _ => kind,
         };
@@ -658,6 +662,19 @@ fn build_model(
                 {
                     return Err(format!(
                         "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower < upper",
+                        limit.lower, limit.upper
+                    ));
+                }
+                (limit.lower, limit.upper)
+            }
+            JointKind::Prismatic => {
+                if !(limit.lower.is_finite() && limit.upper.is_finite())
+                    || limit.lower > limit.upper
+                    || limit.lower > 0.0
+                    || limit.upper < 0.0
+                {
+                    return Err(format!(
+                        "joint '{name}' has limits [{}, {}] m; a prismatic joint (held at 0) needs finite lower ≤ 0 ≤ upper",
                         limit.lower, limit.upper
                     ));
                 }
