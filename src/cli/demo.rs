@@ -72,8 +72,8 @@ pub fn run(args: DemoArgs) -> Result<()> {
         generated.offset_m,
         generated.contact_error_m * 1e3
     );
-    if config.scene.auto_mount {
-        let robot = config.scene.load_robot()?;
+    let robot = config.scene.load_robot()?;
+    if config.scene.mounts_automatically(&robot) {
         let m = config.scene.with_mount_for(&robot).mount_position;
         println!(
             "  mount (auto)     [{:.3}, {:.3}, {:.3}] m, reach {:.2} m",

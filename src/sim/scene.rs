@@ -53,8 +53,9 @@ pub struct SceneConfig {
     /// Place the root automatically instead (for an arm brought along): beside the tee on the +Y
     /// side, at 80 % of the arm's reach (the chain's joint offsets plus the bat to its sweet spot)
     /// from the ball, 30° above it, so the ball is within reach where a batter would stand; it
-    /// replaces `mount_position`. Default false.
-    pub auto_mount: bool,
+    /// replaces `mount_position`. Default (null): automatic for an arm whose driven joints are not
+    /// the shipped arm's.
+    pub auto_mount: Option<bool>,
     /// Rotation of the root link about world Z (deg). Default −90: the arm's zero pose points at
     /// the tee.
     pub mount_yaw_deg: f64,
@@ -89,7 +90,7 @@ impl Default for SceneConfig {
             grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
             package_paths: PackagePaths::default(),
             mount_position: [0.0, 1.05, 1.40],
-            auto_mount: false,
+            auto_mount: None,
             mount_yaw_deg: -90.0,
             tee_height: 0.70,
             tee_radius: 0.02,
@@ -224,11 +225,35 @@ const AUTO_MOUNT_REACH: f64 = 0.8;
 const AUTO_MOUNT_ELEVATION: f64 = std::f64::consts::PI / 6.0;
 
 impl SceneConfig {
+    /// Whether [`Self::auto_mount`] applies to `robot`: as set, or by default when the robot's
+    /// driven joints are not the shipped arm's (whose measured mount `mount_position` is, and
+    /// whose demonstration the arm could not use anyway).
+    pub fn mounts_automatically(&self, robot: &LoadedRobot) -> bool {
+        self.auto_mount.unwrap_or_else(|| {
+            let shipped = [
+                "shoulder_yaw",
+                "shoulder_pitch",
+                "shoulder_roll",
+                "elbow",
+                "wrist_roll",
+                "wrist_pitch",
+                "wrist_yaw",
+            ];
+            let model = &robot.model;
+            let names: Vec<&str> = model
+                .actuated_joints()
+                .iter()
+                .map(|&j| model.joints[j].name.as_str())
+                .collect();
+            names != shipped
+        })
+    }
+
     /// With [`Self::auto_mount`], the configuration with `mount_position` placed for `robot`
     /// (unchanged otherwise).
     pub fn with_mount_for(&self, robot: &LoadedRobot) -> Self {
         let mut config = self.clone();
-        if !self.auto_mount {
+        if !self.mounts_automatically(robot) {
             return config;
         }
         let reach = robot.reach();
