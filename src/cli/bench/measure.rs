@@ -361,7 +361,7 @@ pub fn baseball(
     r?;
     figures.single(
         "baseball.update_s",
-        "one update (100 rollouts), recording off",
+        &format!("one update ({} rollouts), recording off", short.train.rollouts),
         "s",
         s / 3.0,
     );
