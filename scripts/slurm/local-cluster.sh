@@ -61,8 +61,23 @@ CONF
   exit 1
   ;;
 stop)
+  pids=()
   for pid in "$dir/slurmd.pid" "$dir/slurmctld.pid"; do
-    [ -f "$pid" ] && kill "$(cat "$pid")" 2>/dev/null || true
+    if [ -f "$pid" ]; then
+      pids+=("$(cat "$pid")")
+      kill "${pids[-1]}" 2>/dev/null || true
+    fi
+  done
+  # Wait (up to 5 s) until they are gone, so that a new cluster can take their ports.
+  for _ in $(seq 1 50); do
+    alive=0
+    for p in "${pids[@]}"; do
+      if kill -0 "$p" 2>/dev/null && ! grep -q '^State:.*Z' "/proc/$p/status" 2>/dev/null; then
+        alive=1
+      fi
+    done
+    [ "$alive" = 0 ] && break
+    sleep 0.1
   done
   ;;
 *)
