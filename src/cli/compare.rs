@@ -106,11 +106,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let total = pairs.len();
     println!(
         "compare: {} on {}, seeds {}–{}, {} episodes each: {} runs{}",
-        spec.algorithms
-            .iter()
-            .map(|a| a.name())
-            .collect::<Vec<_>>()
-            .join(", "),
+        spec.algorithm_names(),
         spec.task.name(),
         spec.seeds[0],
         spec.seeds[spec.seeds.len() - 1],
@@ -158,11 +154,7 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordAr
         &table,
         &format!(
             "{} on {}: {} seeds × {} episodes",
-            spec.algorithms
-                .iter()
-                .map(|a| a.name())
-                .collect::<Vec<_>>()
-                .join(", "),
+            spec.algorithm_names(),
             spec.task.name(),
             spec.seeds.len(),
             spec.episodes

@@ -9,26 +9,14 @@ use nac_sim::files;
 use nac_sim::tasks::baseball::demo::generate;
 use nac_sim::tasks::baseball::swing::SwingConfig;
 
-use super::swing::parse_package_path;
-use super::{ConfigArgs, config, print_config};
+use super::{ConfigArgs, RobotArgs, config, print_config};
 
 #[derive(Args, Debug)]
 pub struct DemoArgs {
     #[command(flatten)]
     config: ConfigArgs,
-    /// The robot's URDF file.
-    #[arg(long, value_name = "PATH")]
-    urdf: Option<PathBuf>,
-    /// The link that is (or holds) the bat.
-    #[arg(long, value_name = "NAME")]
-    end_link: Option<String>,
-    /// Where `package://NAME/…` mesh URIs point (repeatable).
-    #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
-    package_path: Vec<(String, PathBuf)>,
-    /// Comma-separated joints the swing drives [default: the revolute chain from the root to the
-    /// end link].
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
-    joints: Vec<String>,
+    #[command(flatten)]
+    robot: RobotArgs,
     /// Where to write the demonstration.
     #[arg(long, value_name = "PATH", default_value = "demo.json")]
     out: PathBuf,
@@ -41,19 +29,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         file.as_ref(),
         serde_json::Value::Null,
     )?;
-    if let Some(urdf) = &args.urdf {
-        config.scene.urdf = urdf.clone();
-    }
-    if let Some(end_link) = &args.end_link {
-        config.scene.end_link = end_link.clone();
-    }
-    for (name, dir) in &args.package_path {
-        config
-            .scene
-            .package_paths
-            .0
-            .insert(name.clone(), dir.clone());
-    }
+    args.robot.apply(&mut config.scene);
     config.validate()?;
     if print_config(&args.config, &config)? {
         return Ok(());

@@ -106,6 +106,52 @@ impl RecordArgs {
     }
 }
 
+/// Which robot and how it is read: the options `swing` and `demo` share.
+#[derive(Args, Debug, Clone)]
+pub struct RobotArgs {
+    /// Another robot's URDF file (its bat/end link is named by --end-link or the configuration).
+    #[arg(long, value_name = "PATH")]
+    pub urdf: Option<PathBuf>,
+    /// The link that is (or holds) the bat.
+    #[arg(long, value_name = "NAME")]
+    pub end_link: Option<String>,
+    /// Where `package://NAME/…` mesh URIs point (repeatable; before ROS_PACKAGE_PATH).
+    #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
+    pub package_path: Vec<(String, PathBuf)>,
+    /// Comma-separated joints the swing drives [default: the revolute chain from the root to the
+    /// end link]; the others are held at zero.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    pub joints: Vec<String>,
+}
+
+impl RobotArgs {
+    /// Writes the given options into `scene`.
+    pub fn apply(&self, scene: &mut nac_sim::sim::scene::SceneConfig) {
+        if let Some(urdf) = &self.urdf {
+            scene.urdf = urdf.clone();
+        }
+        if let Some(end_link) = &self.end_link {
+            scene.end_link = end_link.clone();
+        }
+        for (name, dir) in &self.package_path {
+            scene.package_paths.0.insert(name.clone(), dir.clone());
+        }
+        if !self.joints.is_empty() {
+            scene.joints = self.joints.clone();
+        }
+    }
+}
+
+/// `NAME=DIR` of `--package-path`.
+pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), String> {
+    match text.split_once('=') {
+        Some((name, dir)) if !name.is_empty() && !dir.is_empty() && !name.contains('/') => {
+            Ok((name.to_string(), PathBuf::from(dir)))
+        }
+        _ => Err(format!("expected NAME=DIR, got '{text}'")),
+    }
+}
+
 /// Learning options every learning command takes.
 #[derive(Args, Debug, Clone)]
 pub struct LearnArgs {

@@ -13,7 +13,7 @@ use nac_sim::record::{
 use nac_sim::sim::swing::SwingOutcome;
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, mean_swing, run_swing};
 
-use super::{ConfigArgs, RecordArgs, config, print_config};
+use super::{ConfigArgs, RecordArgs, RobotArgs, config, print_config};
 
 #[derive(Args, Debug)]
 pub struct SwingArgs {
@@ -21,22 +21,11 @@ pub struct SwingArgs {
     config: ConfigArgs,
     #[command(flatten)]
     record: RecordArgs,
-    /// Another robot's URDF file (its bat/end link is named by --end-link or the configuration).
-    #[arg(long, value_name = "PATH")]
-    urdf: Option<PathBuf>,
-    /// The link that holds the bat.
-    #[arg(long, value_name = "NAME")]
-    end_link: Option<String>,
-    /// Where `package://NAME/…` mesh URIs point (repeatable; before ROS_PACKAGE_PATH).
-    #[arg(long, value_name = "NAME=DIR", value_parser = parse_package_path)]
-    package_path: Vec<(String, PathBuf)>,
+    #[command(flatten)]
+    robot: RobotArgs,
     /// The demonstration the primitive imitates (e.g. one written by `nac-sim demo`).
     #[arg(long, value_name = "PATH", conflicts_with = "policy")]
     demo: Option<PathBuf>,
-    /// Comma-separated joints the swing drives [default: the revolute chain from the root to the
-    /// end link]; the others are held at zero.
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
-    joints: Vec<String>,
     /// Turn air drag off.
     #[arg(long)]
     no_drag: bool,
@@ -51,16 +40,6 @@ pub struct SwingArgs {
     /// (columns `time_s`, then `<joint>_des` and `<joint>` per joint).
     #[arg(long, value_name = "PATH")]
     joints_csv: Option<PathBuf>,
-}
-
-/// `NAME=DIR` of `--package-path`.
-pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), String> {
-    match text.split_once('=') {
-        Some((name, dir)) if !name.is_empty() && !dir.is_empty() && !name.contains('/') => {
-            Ok((name.to_string(), PathBuf::from(dir)))
-        }
-        _ => Err(format!("expected NAME=DIR, got '{text}'")),
-    }
 }
 
 /// What `swing --summary` writes: the outcome and the effort of the swing.
@@ -84,24 +63,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
     let file = config::load(args.config.config.as_deref())?;
     let mut config: SwingConfig = config::layered(&base, file.as_ref(), serde_json::Value::Null)?;
-    if let Some(urdf) = &args.urdf {
-        config.scene.urdf = urdf.clone();
-    }
-    for (name, dir) in &args.package_path {
-        config
-            .scene
-            .package_paths
-            .0
-            .insert(name.clone(), dir.clone());
-    }
-    if let Some(end_link) = &args.end_link {
-        config.scene.end_link = end_link.clone();
-    }
+    args.robot.apply(&mut config.scene);
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();
-    }
-    if !args.joints.is_empty() {
-        config.scene.joints = args.joints.clone();
     }
     if args.no_drag {
         config.scene.air.drag = false;

@@ -158,6 +158,15 @@ impl CompareSpec {
         Ok(())
     }
 
+    /// The algorithms' names, comma-separated.
+    pub fn algorithm_names(&self) -> String {
+        self.algorithms
+            .iter()
+            .map(|a| a.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
     /// Every pair, algorithm-major.
     pub fn pairs(&self) -> Vec<Pair> {
         self.algorithms

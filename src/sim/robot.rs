@@ -181,11 +181,7 @@ impl Robot {
         for joint in model.joints.iter().filter(|j| j.is_actuated()) {
             let (parent_body, parent_in_body) = link_in_body[joint.parent];
             let child_body = link_in_body[joint.child].0;
-            let align = UnitQuaternion::rotation_between(&Vector3::x(), &joint.axis)
-                .unwrap_or_else(|| {
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-                });
-            let align = Isometry3::from_parts(Default::default(), align);
+            let align = axis_frame(&joint.axis);
             let mut builder = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                 .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
                 .local_frame2(to_pose(&align))
@@ -217,11 +213,7 @@ impl Robot {
         {
             let (parent_body, parent_in_body) = link_in_body[joint.parent];
             let child_body = link_in_body[joint.child].0;
-            let align = UnitQuaternion::rotation_between(&Vector3::x(), &joint.axis)
-                .unwrap_or_else(|| {
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-                });
-            let align = Isometry3::from_parts(Default::default(), align);
+            let align = axis_frame(&joint.axis);
             let stiffness = (joint.effort / 1e-3) as f32;
             let builder = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
                 .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
@@ -381,6 +373,15 @@ impl Robot {
         let v = body.velocity_at_point(to_vec(&point));
         Vector3::new(v.x as f64, v.y as f64, v.z as f64)
     }
+}
+
+/// The rotation that turns Rapier's joint X axis onto the URDF joint `axis` (a half turn about Z
+/// for −X).
+fn axis_frame(axis: &nalgebra::Unit<Vector3<f64>>) -> Isometry3<f64> {
+    let align = UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+    });
+    Isometry3::from_parts(Default::default(), align)
 }
 
 /// The pose in the body (whose frame is `in_body` relative to the link frame) and parry3d shape

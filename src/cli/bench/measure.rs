@@ -361,7 +361,10 @@ pub fn baseball(
     r?;
     figures.single(
         "baseball.update_s",
-        &format!("one update ({} rollouts), recording off", short.train.rollouts),
+        &format!(
+            "one update ({} rollouts), recording off",
+            short.train.rollouts
+        ),
         "s",
         s / 3.0,
     );
