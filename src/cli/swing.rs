@@ -7,9 +7,7 @@ use clap::Args;
 
 use nac_sim::Error;
 use nac_sim::files::{self, PolicyFile, Summary};
-use nac_sim::record::{
-    Recorder, RecordingTarget, log_field, log_swing, reach_for, send_swing_layout,
-};
+use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, send_swing_layout};
 use nac_sim::sim::swing::SwingOutcome;
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, mean_swing, run_swing};
 
@@ -120,18 +118,7 @@ pub fn run(args: SwingArgs) -> Result<()> {
     }
     if let Some(recorder) = recorder {
         send_swing_layout(&recorder.stream, "swing", &setup.joint_names)?;
-        log_field(
-            &recorder.stream,
-            &setup.config.scene,
-            reach_for(o.flight_distance_m),
-        )?;
-        log_swing(
-            &recorder.stream,
-            "swing",
-            &setup,
-            &result,
-            Some(format!("{:.1} m", result.outcome.flight_distance_m)),
-        )?;
+        log_single_swing(&recorder.stream, &setup, &result)?;
         recorder.finish()?;
         if let Some(RecordingTarget::File(path)) = &target {
             println!("  recording        {}", path.display());

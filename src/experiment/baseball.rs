@@ -195,13 +195,7 @@ impl Experiment for BaseballExperiment {
     type Task = Baseball;
     type Summary = BaseballSummary;
     const NAME: &'static str = "baseball";
-    const ALGORITHMS: &'static [Algorithm] = &[
-        Algorithm::Enac,
-        Algorithm::Gpomdp,
-        Algorithm::Reinforce,
-        Algorithm::Power,
-        Algorithm::Cmaes,
-    ];
+    const ALGORITHMS: &'static [Algorithm] = Algorithm::EPISODIC;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     fn defaults_for(algorithm: Algorithm, preset: &serde_json::Value) -> Result<Self> {

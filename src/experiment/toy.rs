@@ -64,13 +64,7 @@ impl Experiment for ToyExperiment {
     type Task = MotorToy;
     type Summary = ExperimentResult;
     const NAME: &'static str = "toy";
-    const ALGORITHMS: &'static [Algorithm] = &[
-        Algorithm::Enac,
-        Algorithm::Gpomdp,
-        Algorithm::Reinforce,
-        Algorithm::Power,
-        Algorithm::Cmaes,
-    ];
+    const ALGORITHMS: &'static [Algorithm] = Algorithm::EPISODIC;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {

@@ -60,6 +60,15 @@ impl Algorithm {
         Algorithm::Reinforce,
     ];
 
+    /// The learners of episodic tasks without critic features (baseball, the motor-primitive toy).
+    pub const EPISODIC: &'static [Algorithm] = &[
+        Algorithm::Enac,
+        Algorithm::Gpomdp,
+        Algorithm::Reinforce,
+        Algorithm::Power,
+        Algorithm::Cmaes,
+    ];
+
     /// Whether it learns from parameter draws only (and so needs parameter exploration).
     pub fn needs_parameter_exploration(self) -> bool {
         matches!(self, Algorithm::Power | Algorithm::Cmaes)

@@ -25,4 +25,4 @@ pub use layouts::{
 };
 pub use lqr_field::log_gradient_field;
 pub use recorder::{DEFAULT_VIEWER, Recorder, RecordingTarget};
-pub use swing_log::{SIM_TIME, log_field, log_swing};
+pub use swing_log::{SIM_TIME, log_field, log_single_swing, log_swing};

@@ -153,6 +153,28 @@ fn log_shape(
     .map_err(err)
 }
 
+/// Logs what `swing.rrd` holds: the field (reaching past the landing) and the swing as `swing`,
+/// its landing labelled with the distance.
+pub fn log_single_swing(
+    rec: &RecordingStream,
+    setup: &SwingSetup,
+    result: &SwingResult,
+) -> Result<()> {
+    let distance = result.outcome.flight_distance_m;
+    log_field(
+        rec,
+        &setup.config.scene,
+        crate::record::field_map::reach_for(distance),
+    )?;
+    log_swing(
+        rec,
+        "swing",
+        setup,
+        result,
+        Some(format!("{distance:.1} m")),
+    )
+}
+
 /// Logs a whole swing under `world/<name>`: the robot's shapes (static) and body poses, the ball
 /// (and `ball_near`, only while near the batter), its path and landing point, the bat's path, the
 /// ball's spin, measured and desired joint angles with the limits, and a text summary; on the

@@ -84,25 +84,30 @@ impl StrikeDetector {
     /// and the scene's `obstacles`.
     pub fn new(model: &RobotModel, shapes: &[RobotShape], obstacles: Vec<Obstacle>) -> Self {
         // A link on a prismatic joint (a finger) counts as part of its parent for self-contact:
-        // fingers touch what the hand holds by design.
-        let group = |mut l: usize| {
-            while let Some(j) = model.joints.iter().find(|j| j.child == l) {
-                if j.kind != crate::sim::urdf::JointKind::Prismatic {
-                    break;
+        // fingers touch what the hand holds by design. Computed once per link, not per pair.
+        let group: Vec<usize> = (0..model.links.len())
+            .map(|mut l| {
+                while let Some(j) = model.parent_joint(l) {
+                    if model.joints[j].kind != crate::sim::urdf::JointKind::Prismatic {
+                        break;
+                    }
+                    l = model.joints[j].parent;
                 }
-                l = j.parent;
-            }
-            l
-        };
+                l
+            })
+            .collect();
+        let mut link_body = vec![None; model.links.len()];
+        for s in shapes {
+            link_body[s.link] = Some(s.body);
+        }
         let adjacent = |a: usize, b: usize| {
-            let (a, b) = (group(a), group(b));
-            let body_of = |l: usize| shapes.iter().find(|s| s.link == l).map(|s| s.body);
+            let (a, b) = (group[a], group[b]);
             a == b
                 || model
                     .joints
                     .iter()
                     .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
-                || (body_of(a).is_some() && body_of(a) == body_of(b))
+                || (link_body[a].is_some() && link_body[a] == link_body[b])
         };
         let mut self_pairs = Vec::new();
         for i in 0..shapes.len() {

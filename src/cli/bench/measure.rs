@@ -10,9 +10,7 @@ use nac_sim::experiment::cartpole::CartPoleExperiment;
 use nac_sim::experiment::toy::ToyExperiment;
 use nac_sim::experiment::{self, Experiment, RunOptions, run_and_summarize};
 use nac_sim::learn::{Algorithm, StepRule};
-use nac_sim::record::{
-    BaseballRecorder, Recorder, RecordingTarget, log_field, log_swing, reach_for,
-};
+use nac_sim::record::{BaseballRecorder, Recorder, RecordingTarget, log_single_swing};
 use nac_sim::rng::Purpose;
 use nac_sim::sim::flight::{FlightState, RPM, fly_to_ground};
 use nac_sim::sim::scene::Scene;
@@ -96,18 +94,7 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
         let (s, r) = timed(|| -> Result<()> {
             let result = run_swing(&setup, &params, true)?;
             let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
-            log_field(
-                &recorder.stream,
-                &config.scene,
-                reach_for(result.outcome.flight_distance_m),
-            )?;
-            log_swing(
-                &recorder.stream,
-                "swing",
-                &setup,
-                &result,
-                Some(format!("{:.1} m", result.outcome.flight_distance_m)),
-            )?;
+            log_single_swing(&recorder.stream, &setup, &result)?;
             recorder.finish()
         });
         r?;
@@ -124,18 +111,7 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
     let path = dir.join("swing.rrd");
     let result = run_swing(&setup, &params, true)?;
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::File(path.clone()))?;
-    log_field(
-        &recorder.stream,
-        &config.scene,
-        reach_for(result.outcome.flight_distance_m),
-    )?;
-    log_swing(
-        &recorder.stream,
-        "swing",
-        &setup,
-        &result,
-        Some(format!("{:.1} m", result.outcome.flight_distance_m)),
-    )?;
+    log_single_swing(&recorder.stream, &setup, &result)?;
     recorder.finish()?;
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_dir_all(&dir);
