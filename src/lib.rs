@@ -5,21 +5,27 @@
 //! Movement Primitives generate its joint trajectories; episodic NAC learns their weights.
 //!
 //! ## Layout, by concept
-//! - [`sim`]: the physical world — URDF loading with validation ([`sim::urdf`]), one Rapier
-//!   multibody per robot keeping limits, efforts, damping and friction ([`sim::robot`]), the T-ball
-//!   scene ([`sim::scene`]), swing physics with bat–ball contact ([`sim::swing`]) and the ball's
-//!   flight ([`sim::flight`]). Knows nothing of learning.
+//! Data flows one way: configuration → [`experiment`] (task, policy, learner) → [`train`]
+//! (rollouts in parallel, update) → observers ([`record`], checkpoints, progress).
+//! - [`sim`]: the physical world — URDF loading with validation ([`sim::urdf`]) and its meshes
+//!   ([`sim::mesh`]), one Rapier multibody per robot with Hill-type actuators ([`sim::robot`],
+//!   [`sim::actuator`]), the T-ball scene ([`sim::scene`]), swing physics ([`sim::swing`]) with
+//!   the bat–ball impact ([`sim::impact`]) and strikes ([`sim::strikes`]), the ball's flight
+//!   ([`sim::flight`]). Knows nothing of learning.
 //! - [`dmp`]: discrete DMPs (Ijspeert et al. 2013) with imitation learning.
 //! - [`policy`]: linear-Gaussian policies, exploration, ∇θ log π.
-//! - [`rollout`]: the [`rollout::Task`] trait and the one episode runner every rollout goes through.
-//! - [`tasks`]: LQR, cart-pole, motor-primitive toy, and baseball (the swing episode beside its
-//!   task).
-//! - [`learn`]: eNAC, LSTD-Q(λ) NAC, GPOMDP, REINFORCE, analytic LQR quantities.
+//! - [`rollout`]: the [`rollout::Task`] trait and the one episode runner every rollout goes through
+//!   (learning, evaluation, replay).
+//! - [`tasks`]: LQR, cart-pole, motor-primitive toy, and baseball (the task, its swing episode and
+//!   the demonstration generator for any arm).
+//! - [`learn`]: eNAC, LSTD-Q(λ) NAC, GPOMDP, REINFORCE, PoWER, sep-CMA-ES, analytic LQR quantities.
 //! - [`train`]: the one learning loop (parallel, bit-identical for any thread count), its
-//!   observers and its serialisable run state.
+//!   observers (start, update, finish) and its serialisable run state.
 //! - [`experiment`]: configured runs of each task behind one trait, checkpointed and resumable.
+//! - [`compare`]: learners over many seeds, sharded and merged; the table and its plot.
 //! - [`files`]: atomic writes and the versioned JSON files (policy, checkpoint, summary).
-//! - [`record`]: Rerun recordings of swings and learning curves.
+//! - [`record`]: Rerun recordings of swings, runs and comparisons, with their layouts.
+//! - [`error`], [`rng`], [`json`]: the error type with exit codes; seeded streams; JSON helpers.
 //!
 //! ## Units
 //! SI throughout: m, kg, s, rad (rad/s, N·m, N·m·s/rad) unless a name says `_deg`; the world is Z-up
@@ -27,9 +33,10 @@
 //! (Rapier's), learning in f64. Every random draw comes from a seeded stream ([`rng`]).
 //!
 //! ## Limitations
-//! No Magnus lift or wind; no bat–tee contact (a flexible tee) and no self-collision of the arm;
-//! collision meshes, prismatic, floating and planar joints and `<mimic>` are rejected; only DMP
-//! weights are learned; LSTD-Q's actor steps between batches.
+//! An arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind; the arm's
+//! recoil from the impact is not applied; collision meshes collide as their convex hulls;
+//! prismatic joints are held at zero by their motors, `<mimic>` joints locked, floating and
+//! planar joints rejected; only DMP weights are learned; LSTD-Q's actor steps between batches.
 
 #![warn(missing_docs)]
 

@@ -8,26 +8,17 @@ use std::path::Path;
 
 use nac_sim::dmp::Demonstration;
 use nac_sim::sim::robot::collider_for;
+use nac_sim::sim::scene::SHIPPED_ARM_JOINTS;
 use nac_sim::sim::urdf::{Geometry, JointKind, RobotModel};
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use parry3d::query;
-
-const JOINTS: [&str; 7] = [
-    "shoulder_yaw",
-    "shoulder_pitch",
-    "shoulder_roll",
-    "elbow",
-    "wrist_roll",
-    "wrist_pitch",
-    "wrist_yaw",
-];
 
 #[test]
 fn arm_has_seven_revolute_joints_with_human_strength_and_speed() {
     let model = RobotModel::load(&common::arm_urdf()).unwrap();
     let actuated: Vec<_> = model.joints.iter().filter(|j| j.is_actuated()).collect();
     let names: Vec<&str> = actuated.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names, JOINTS);
+    assert_eq!(names, SHIPPED_ARM_JOINTS);
     // Efforts (N·m) and speeds (rad/s) as cited in the URDF's header.
     let cited = [
         (90.0, 16.4),

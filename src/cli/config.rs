@@ -71,23 +71,6 @@ pub fn layered<T: Serialize + DeserializeOwned>(
     serde_json::from_value(base).map_err(|e| fail(file.map(|f| f.path.as_path()), e))
 }
 
-/// Checks that experiment `E` can run `algorithm`, naming `field` otherwise.
-fn supported<E: Experiment>(field: &str, algorithm: Algorithm) -> Result<Algorithm> {
-    if E::ALGORITHMS.contains(&algorithm) {
-        return Ok(algorithm);
-    }
-    let names: Vec<&str> = E::ALGORITHMS.iter().map(|a| a.name()).collect();
-    Err(Error::invalid(
-        field,
-        format!(
-            "{} cannot learn {} (it takes {})",
-            algorithm.name(),
-            E::NAME,
-            names.join(", ")
-        ),
-    ))
-}
-
 /// The effective configuration of a fresh run of `E`: the defaults for the chosen algorithm (and
 /// whatever else `E` presets on, from the file and `overlay`), the file, `overlay` (the command's
 /// own flags as JSON), then the learning flags; validated.
@@ -102,15 +85,16 @@ pub fn experiment<E: Experiment>(
         .map_or_else(|| Value::Object(Default::default()), |f| f.value.clone());
     merge(&mut preset, overlay.clone());
     let algorithm = match learn.algo {
-        Some(a) => supported::<E>("--algo", a)?,
+        Some(a) => E::check_algorithm("--algo", a)?,
         None => match preset.pointer("/learner/algorithm") {
             None => E::DEFAULT_ALGORITHM,
             Some(v) => {
                 let name = v
                     .as_str()
                     .ok_or_else(|| Error::invalid("learner.algorithm", "must be a string"))?;
-                Algorithm::parse_among(name, E::ALGORITHMS)
-                    .map_err(|m| Error::invalid("learner.algorithm", m))?
+                let algorithm = Algorithm::parse_among(name, Algorithm::ALL)
+                    .map_err(|m| Error::invalid("learner.algorithm", m))?;
+                E::check_algorithm("learner.algorithm", algorithm)?
             }
         },
     };

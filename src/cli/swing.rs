@@ -146,12 +146,7 @@ fn policy_setup(
     path: &std::path::Path,
 ) -> nac_sim::Result<std::sync::Arc<SwingSetup>> {
     let robot = config.scene.load_robot()?;
-    let names: Vec<String> = robot
-        .model
-        .actuated_joints()
-        .iter()
-        .map(|&j| robot.model.joints[j].name.clone())
-        .collect();
+    let names = robot.model.actuated_joint_names();
     if names != file.joint_names {
         return Err(Error::Json {
             path: path.to_path_buf(),

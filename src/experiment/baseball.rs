@@ -252,11 +252,11 @@ impl Experiment for BaseballExperiment {
         let initial_swing = mean_swing(setup, &finished.initial, false)?.outcome;
         let final_swing = mean_swing(setup, &finished.run.policy, false)?.outcome;
         let curve: Vec<BaseballPoint> = finished.run.curve.iter().map(BaseballPoint::of).collect();
-        let first = curve.first().map_or(f64::NAN, |p| p.distance_m);
-        let last = curve.last().map_or(f64::NAN, |p| p.distance_m);
+        let first = curve.first().map_or(f64::NAN, |p| p.stats.distance_m);
+        let last = curve.last().map_or(f64::NAN, |p| p.stats.distance_m);
         let (best_update, best) = curve
             .iter()
-            .map(|p| (p.update, p.distance_m))
+            .map(|p| (p.update, p.stats.distance_m))
             .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
         Ok(BaseballSummary {
             task: Self::NAME.into(),
@@ -274,19 +274,19 @@ impl Experiment for BaseballExperiment {
             best_update,
             wall_s: finished.wall_s,
             complete: finished.complete,
-            diverged_rollouts: curve.iter().map(|p| p.batch_diverged).sum(),
+            diverged_rollouts: curve.iter().map(|p| p.stats.batch_diverged).sum(),
             rejected_policies: finished
                 .run
                 .curve
                 .iter()
                 .filter(|p| p.rejected_return.is_some())
                 .count(),
-            self_collisions: curve.iter().map(|p| p.batch_self_collisions).sum(),
-            ground_strikes: curve.iter().map(|p| p.batch_ground_strikes).sum(),
-            tee_strikes: curve.iter().map(|p| p.batch_tee_strikes).sum(),
+            self_collisions: curve.iter().map(|p| p.stats.batch_self_collisions).sum(),
+            ground_strikes: curve.iter().map(|p| p.stats.batch_ground_strikes).sum(),
+            tee_strikes: curve.iter().map(|p| p.stats.batch_tee_strikes).sum(),
             max_joint_speed_ratio: curve
                 .iter()
-                .map(|p| p.max_joint_speed_ratio)
+                .map(|p| p.stats.max_joint_speed_ratio)
                 .fold(0.0, f64::max),
             initial_swing,
             final_swing,
@@ -299,44 +299,20 @@ impl Experiment for BaseballExperiment {
     }
 }
 
-/// One point of the baseball learning curve.
+/// One point of the baseball learning curve: the mean swing and the exploring batch (flat in the
+/// JSON, beside the update's counters and diagnostics).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BaseballPoint {
     /// Updates applied.
     pub update: usize,
     /// Exploring episodes so far.
     pub episodes: usize,
-    /// The mean policy's flight distance (m).
-    pub distance_m: f64,
+    /// The mean swing and the exploring batch.
+    #[serde(flatten)]
+    pub stats: BaseballStats,
     /// The mean policy's return (distance minus effort cost).
     #[serde(rename = "return")]
     pub ret: f64,
-    /// Whether the mean swing hit the ball.
-    pub contact: bool,
-    /// Whether it landed fair.
-    pub fair: bool,
-    /// Exit speed of the mean swing (m/s).
-    pub exit_speed_mps: f64,
-    /// Launch angle of the mean swing (deg).
-    pub launch_angle_deg: f64,
-    /// Mean flight distance of the update's exploring swings (m); null for the final point.
-    #[serde(with = "crate::json::nan_as_null")]
-    pub batch_distance_m: f64,
-    /// Exploring swings of the update that missed the ball.
-    pub batch_misses: usize,
-    /// Exploring swings of the update whose simulation diverged (scored as misses).
-    #[serde(default)]
-    pub batch_diverged: usize,
-    /// Exploring swings of the update that struck the body before the ball.
-    pub batch_self_collisions: usize,
-    /// Exploring swings of the update that struck the ground before the ball.
-    pub batch_ground_strikes: usize,
-    /// Exploring swings of the update that struck the tee before the ball.
-    pub batch_tee_strikes: usize,
-    /// What the mean swing struck before the ball, if anything.
-    pub strike: Option<String>,
-    /// Largest |q̇|/q̇_max of the mean swing's joints.
-    pub max_joint_speed_ratio: f64,
     /// ‖Δθ‖ of the update.
     pub step_norm: f64,
     /// ‖w‖ (or ‖g‖) of the update.
@@ -348,24 +324,11 @@ pub struct BaseballPoint {
 impl BaseballPoint {
     /// The point of a learning-curve point.
     pub fn of(p: &CurvePoint<BaseballStats>) -> Self {
-        let s = &p.stats;
         Self {
             update: p.update,
             episodes: p.episodes,
-            distance_m: s.distance_m,
+            stats: p.stats.clone(),
             ret: p.evaluation_return,
-            contact: s.contact,
-            fair: s.fair,
-            exit_speed_mps: s.exit_speed_mps,
-            launch_angle_deg: s.launch_angle_deg,
-            batch_distance_m: s.batch_distance_m,
-            batch_misses: s.batch_misses,
-            batch_diverged: s.batch_diverged,
-            batch_self_collisions: s.batch_self_collisions,
-            batch_ground_strikes: s.batch_ground_strikes,
-            batch_tee_strikes: s.batch_tee_strikes,
-            strike: s.strike.clone(),
-            max_joint_speed_ratio: s.max_joint_speed_ratio,
             step_norm: p.diagnostics.step_norm,
             gradient_norm: p.diagnostics.gradient_norm,
             angle_deg: p.diagnostics.angle_deg,

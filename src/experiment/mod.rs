@@ -58,17 +58,26 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     fn train_mut(&mut self) -> &mut TrainConfig;
     /// Builds the task and the initial policy (deterministic in the configuration and seed).
     fn build(&self) -> Result<(Self::Task, Policy)>;
+    /// `algorithm` if this experiment runs it, else an error naming `field` and listing those it
+    /// runs.
+    fn check_algorithm(field: &str, algorithm: Algorithm) -> Result<Algorithm> {
+        if Self::ALGORITHMS.contains(&algorithm) {
+            return Ok(algorithm);
+        }
+        Err(Error::invalid(
+            field,
+            format!(
+                "{} cannot learn {} (it takes {})",
+                algorithm.name(),
+                Self::NAME,
+                Algorithm::names(Self::ALGORITHMS)
+            ),
+        ))
+    }
     /// Checks the whole configuration: builds the task and the learner and checks the run against
     /// the learner's needs, naming the bad field.
     fn validate(&self) -> Result<()> {
-        if !Self::ALGORITHMS.contains(&self.learner().algorithm) {
-            return Err(Error::invalid(
-                "learner.algorithm",
-                Algorithm::parse_among(self.learner().algorithm.name(), Self::ALGORITHMS)
-                    .err()
-                    .unwrap_or_default(),
-            ));
-        }
+        Self::check_algorithm("learner.algorithm", self.learner().algorithm)?;
         let (_, policy) = self.build()?;
         self.train()
             .validate(self.learner().build()?.as_ref(), policy.dim())

@@ -84,13 +84,18 @@ impl Algorithm {
             .ok_or_else(|| {
                 format!(
                     "unknown algorithm '{name}' (one of {})",
-                    allowed
-                        .iter()
-                        .map(|a| a.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    Self::names(allowed)
                 )
             })
+    }
+
+    /// The names of `algorithms`, comma-separated.
+    pub fn names(algorithms: &[Algorithm]) -> String {
+        algorithms
+            .iter()
+            .map(|a| a.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// Its name on the command line and in summaries.

@@ -191,14 +191,12 @@ impl Robot {
             if joint.kind == JointKind::Revolute {
                 builder = builder.limits(JointAxis::AngX, [joint.lower as f32, joint.upper as f32]);
             }
-            world
-                .insert_multibody_joint(bodies[parent_body], bodies[child_body], builder.build())
-                .ok_or_else(|| {
-                    Error::invalid(
-                        "robot",
-                        format!("joint '{}' could not be inserted", joint.name),
-                    )
-                })?;
+            let inserted = world.insert_multibody_joint(
+                bodies[parent_body],
+                bodies[child_body],
+                builder.build(),
+            );
+            inserted.ok_or_else(|| not_inserted(&joint.name))?;
             effort.push(joint.effort);
             velocity.push(joint.velocity);
             limits.push((joint.lower, joint.upper));
@@ -223,14 +221,12 @@ impl Robot {
                 .motor_position(JointAxis::LinX, 0.0, stiffness, (stiffness * 0.05).sqrt())
                 .motor_max_force(JointAxis::LinX, joint.effort as f32)
                 .contacts_enabled(false);
-            world
-                .insert_multibody_joint(bodies[parent_body], bodies[child_body], builder.build())
-                .ok_or_else(|| {
-                    Error::invalid(
-                        "robot",
-                        format!("joint '{}' could not be inserted", joint.name),
-                    )
-                })?;
+            let inserted = world.insert_multibody_joint(
+                bodies[parent_body],
+                bodies[child_body],
+                builder.build(),
+            );
+            inserted.ok_or_else(|| not_inserted(&joint.name))?;
         }
 
         let link_id = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();
@@ -447,4 +443,9 @@ pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder 
             .unwrap_or_else(|| ColliderBuilder::ball(mesh.bounding_radius() as f32))
             .position(to_pose(&pose)),
     }
+}
+
+/// The error of a joint Rapier would not insert (it would close a loop).
+fn not_inserted(joint: &str) -> Error {
+    Error::invalid("robot", format!("joint '{joint}' could not be inserted"))
 }

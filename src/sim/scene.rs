@@ -27,6 +27,18 @@ use crate::sim::robot::{BodyGroups, Robot};
 use crate::sim::strikes::{Obstacle, StrikeDetector, StrikeKind};
 use crate::sim::urdf::RobotModel;
 
+/// The driven joints of the shipped arm (`urdf/arm7_bat.urdf`), root to bat: the arm whose
+/// measured mount and demonstration are the defaults.
+pub const SHIPPED_ARM_JOINTS: [&str; 7] = [
+    "shoulder_yaw",
+    "shoulder_pitch",
+    "shoulder_roll",
+    "elbow",
+    "wrist_roll",
+    "wrist_pitch",
+    "wrist_yaw",
+];
+
 /// Everything physical about the scene. Lengths in m, masses in kg, times in s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -229,24 +241,8 @@ impl SceneConfig {
     /// driven joints are not the shipped arm's (whose measured mount `mount_position` is, and
     /// whose demonstration the arm could not use anyway).
     pub fn mounts_automatically(&self, robot: &LoadedRobot) -> bool {
-        self.auto_mount.unwrap_or_else(|| {
-            let shipped = [
-                "shoulder_yaw",
-                "shoulder_pitch",
-                "shoulder_roll",
-                "elbow",
-                "wrist_roll",
-                "wrist_pitch",
-                "wrist_yaw",
-            ];
-            let model = &robot.model;
-            let names: Vec<&str> = model
-                .actuated_joints()
-                .iter()
-                .map(|&j| model.joints[j].name.as_str())
-                .collect();
-            names != shipped
-        })
+        self.auto_mount
+            .unwrap_or_else(|| robot.model.actuated_joint_names() != SHIPPED_ARM_JOINTS)
     }
 
     /// With [`Self::auto_mount`], the configuration with `mount_position` placed for `robot`

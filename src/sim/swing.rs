@@ -502,13 +502,7 @@ impl SwingSim {
             velocity,
             spin,
         };
-        let landing = fly_to_ground(
-            &self.projectile,
-            start,
-            FLIGHT_DT,
-            MAX_FLIGHT_TIME,
-            FLIGHT_SAMPLE_EVERY,
-        );
+        let landing = self.fly(start);
         let result = impact::ImpactResult {
             ball: BallState {
                 position: start.position,
@@ -745,18 +739,11 @@ impl SwingSim {
             // Touching but not approaching (a graze moving apart): no impulse.
             return;
         };
-        let start = FlightState {
+        let landing = self.fly(FlightState {
             position: centre,
             velocity: result.ball.velocity,
             spin: result.ball.spin,
-        };
-        let landing = fly_to_ground(
-            &self.projectile,
-            start,
-            FLIGHT_DT,
-            MAX_FLIGHT_TIME,
-            FLIGHT_SAMPLE_EVERY,
-        );
+        });
         self.set_hit(Hit {
             time: self.time() - self.dt + tau,
             launch: Launch::of(&result.ball.velocity, &result.ball.spin),
@@ -764,6 +751,17 @@ impl SwingSim {
             from_knob,
             landing,
         });
+    }
+
+    /// The batted ball's flight from `start` to the ground (integrated at once).
+    fn fly(&self, start: FlightState) -> Landing {
+        fly_to_ground(
+            &self.projectile,
+            start,
+            FLIGHT_DT,
+            MAX_FLIGHT_TIME,
+            FLIGHT_SAMPLE_EVERY,
+        )
     }
 
     /// Distance between the ball's surface and the nearest bat shape (m).

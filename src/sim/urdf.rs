@@ -293,6 +293,14 @@ impl RobotModel {
             .collect()
     }
 
+    /// The names of the actuated joints, in [`Self::actuated_joints`]' order.
+    pub fn actuated_joint_names(&self) -> Vec<String> {
+        self.actuated_joints()
+            .into_iter()
+            .map(|j| self.joints[j].name.clone())
+            .collect()
+    }
+
     /// Number of degrees of freedom.
     pub fn dof(&self) -> usize {
         self.joints.iter().filter(|j| j.is_actuated()).count()

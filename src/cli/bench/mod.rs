@@ -100,7 +100,7 @@ pub fn run(args: BenchArgs) -> Result<()> {
                         .iter()
                         .rev()
                         .find(|p| p.episodes <= episodes)
-                        .map_or(f64::NAN, |p| p.distance_m)
+                        .map_or(f64::NAN, |p| p.stats.distance_m)
                 };
                 println!(
                     "  {label:<34} distance at 0 / 600 / 1200 / 1800 / {} episodes: {:.1} / {:.1} / {:.1} / {:.1} / {:.1} m (best {:.1} m), {:.1} s",

@@ -218,12 +218,7 @@ pub fn generate(config: &SwingConfig) -> Result<GeneratedDemo> {
     let mut config = config.clone();
     config.scene = config.scene.with_mount_for(&robot);
     let config = &config;
-    let joint_names: Vec<String> = robot
-        .model
-        .actuated_joints()
-        .iter()
-        .map(|&j| robot.model.joints[j].name.clone())
-        .collect();
+    let joint_names = robot.model.actuated_joint_names();
     let mut best: Option<GeneratedDemo> = None;
     for offset in [0.0, -0.02, 0.02, -0.04, 0.04] {
         let (demo, contact_error) = arc_trajectory(&config.scene, &robot, &joint_names, offset)?;

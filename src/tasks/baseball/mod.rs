@@ -71,7 +71,9 @@ pub struct BaseballStats {
     pub batch_distance_m: f64,
     /// Exploring swings that missed the ball.
     pub batch_misses: usize,
-    /// Exploring swings whose simulation diverged (scored as misses).
+    /// Exploring swings whose simulation diverged (scored as misses); 0 in files from before it
+    /// was counted.
+    #[serde(default)]
     pub batch_diverged: usize,
     /// Exploring swings that struck the batter's own body before the ball.
     pub batch_self_collisions: usize,

@@ -98,12 +98,7 @@ impl SwingSetup {
         config.validate()?;
         let robot = config.scene.load_robot()?;
         config.scene = config.scene.with_mount_for(&robot);
-        let joint_names: Vec<String> = robot
-            .model
-            .actuated_joints()
-            .iter()
-            .map(|&j| robot.model.joints[j].name.clone())
-            .collect();
+        let joint_names = robot.model.actuated_joint_names();
         let demo_path = resolve_asset(&config.demonstration);
         let demo = Demonstration::load(&demo_path)?;
         if let Err(mismatch) = demo.check_joints(&joint_names, &demo_path) {
