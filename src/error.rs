@@ -24,6 +24,14 @@ pub enum Error {
         /// What is wrong, naming the link or joint.
         message: String,
     },
+    /// An SRDF file cannot be read, is malformed, or names links the robot does not have.
+    #[error("SRDF {path}: {message}")]
+    Srdf {
+        /// The SRDF file.
+        path: PathBuf,
+        /// What is wrong, naming the element or link.
+        message: String,
+    },
     /// A JSON file (configuration, demonstration, policy) does not parse or does not fit.
     #[error("{path}: {message}")]
     Json {
@@ -105,7 +113,10 @@ impl Error {
     /// internal faults), 130 for an interrupt.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Urdf { .. } | Error::Json { .. } | Error::Invalid { .. } => 2,
+            Error::Urdf { .. }
+            | Error::Srdf { .. }
+            | Error::Json { .. }
+            | Error::Invalid { .. } => 2,
             Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => 2,
             Error::Interrupted(_) => 130,
             _ => 1,

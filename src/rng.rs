@@ -24,6 +24,8 @@ pub enum Purpose {
     Fixture = 3,
     /// Mean-policy evaluation rollouts (start states of stochastic tasks).
     Evaluation = 4,
+    /// Starting points of deterministic searches (inverse-kinematics restarts).
+    Search = 5,
 }
 
 /// SplitMix64: a bijective mixer, used to spread seeds and indices over the key.

@@ -8,6 +8,7 @@ use nac_sim::experiment::Experiment;
 use nac_sim::experiment::baseball::BaseballExperiment;
 use nac_sim::rng::{Purpose, Rng, stream, uniform};
 use nac_sim::sim::scene::{BatModel, LoadedRobot, Scene, SceneConfig};
+use nac_sim::sim::srdf::touching_at_rest;
 use nac_sim::sim::swing::{ControlConfig, SwingSim};
 use nac_sim::sim::urdf::RobotModel;
 use rand::RngExt as _;
@@ -135,10 +136,12 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
                         continue;
                     }
                 };
+                let unchecked_pairs = touching_at_rest(&model);
                 let robot = LoadedRobot {
                     model: Arc::new(model),
                     end_link,
                     bat,
+                    unchecked_pairs,
                 };
                 let q0 = vec![0.0; robot.model.dof()];
                 if let Ok(scene) = Scene::build(&config, &robot, &q0) {

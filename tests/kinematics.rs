@@ -140,3 +140,43 @@ fn measured_angles_after_motion_match_the_chain_product() {
     assert!((q[0] - qs[1][0]).abs() > 0.5, "the arm moved: {q:?}");
     assert_matches(sim.scene(), &q, &config, 1e-4);
 }
+
+#[test]
+fn inverse_kinematics_puts_the_bat_where_a_reachable_pose_had_it() {
+    // Targets from forward kinematics of seeded poses are reachable by construction: IK (with
+    // its restarts) must find a pose that puts the sweet spot and tip there (within 0.1 mm),
+    // and the error it reports is the distance that remains.
+    let config = SceneConfig::default();
+    let robot = config.load_robot().unwrap();
+    let points = robot.bat_points(&config.mount(), 0.15);
+    let mut rng = stream(5, Purpose::Fixture, &[]);
+    let limits = points.limits();
+    for _ in 0..10 {
+        let pose: Vec<f64> = limits
+            .iter()
+            .map(|&(lo, hi)| uniform(&mut rng, 0.7 * lo, 0.7 * hi))
+            .collect();
+        let targets = points.at(&pose);
+        let mut q = nac_sim::sim::ik::ik_seed(&robot.model);
+        let error = points.solve_with_restarts(&mut q, &targets, 600, 20, 1e-5);
+        let reached = points.at(&q);
+        let gap = targets
+            .iter()
+            .zip(&reached)
+            .map(|(t, r)| (t - r).norm())
+            .fold(0.0, f64::max);
+        assert!(error < 1e-4, "IK left {error} m from {pose:?}");
+        assert!(
+            (gap - error).abs() < 1e-12,
+            "reported {error}, actual {gap}"
+        );
+        for (k, (&x, &(lo, hi))) in q.iter().zip(&limits).enumerate() {
+            assert!(lo <= x && x <= hi, "joint {k} at {x} outside [{lo}, {hi}]");
+        }
+    }
+    // A target out of reach is reported as such.
+    let far = [Vector3::new(10.0, 0.0, 1.0), Vector3::new(10.15, 0.0, 1.0)];
+    let mut q = nac_sim::sim::ik::ik_seed(&robot.model);
+    let error = points.solve(&mut q, &far, 200);
+    assert!(error > 5.0 && (error - points.error(&q, &far)).abs() < 1e-12);
+}

@@ -60,6 +60,11 @@ pub fn run(args: DemoArgs) -> Result<()> {
         );
     }
     println!(
+        "  duration         {:.3} s (joints at ≤ {} of their speed limits)",
+        generated.duration_s,
+        nac_sim::tasks::baseball::demo::DEMO_MAX_SPEED_RATIO
+    );
+    println!(
         "  checked swing    {}, {:.2} m",
         if generated.contact {
             "contact"

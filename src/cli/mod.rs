@@ -122,6 +122,9 @@ pub struct RobotArgs {
     /// end link]; the others are held at zero.
     #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
     pub joints: Vec<String>,
+    /// A MoveIt SRDF whose <disable_collisions> link pairs are not checked for self-collision.
+    #[arg(long, value_name = "PATH")]
+    pub srdf: Option<PathBuf>,
 }
 
 impl RobotArgs {
@@ -138,6 +141,9 @@ impl RobotArgs {
         }
         if !self.joints.is_empty() {
             scene.joints = self.joints.clone();
+        }
+        if let Some(srdf) = &self.srdf {
+            scene.srdf = Some(srdf.clone());
         }
     }
 }

@@ -109,6 +109,9 @@ pub fn run(args: SwingArgs) -> Result<()> {
     if !setup.robot.model.held.is_empty() {
         println!("  held at zero     {}", setup.robot.model.held.join(", "));
     }
+    if let Some(pairs) = setup.robot.unchecked_report() {
+        println!("  not checked      {pairs}");
+    }
     for (label, value) in o.report() {
         println!("  {label:<16} {value}");
     }

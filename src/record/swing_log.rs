@@ -23,7 +23,7 @@ const NEAR_M: f64 = 3.0;
 
 /// Logs the static scene: Z-up view coordinates, the ground, foul lines, distance arcs, the tee,
 /// a patch of ground under the batter (`world/home`), and the field seen from above out to
-/// `reach_m` ([`crate::record::field_map`]).
+/// `reach_m` (drawn by the field-map module).
 pub fn log_field(rec: &RecordingStream, scene: &SceneConfig, reach_m: f64) -> Result<()> {
     let err = |e| recording_error("world", e);
     rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP())

@@ -21,9 +21,11 @@ use crate::error::{Error, Result, check_range};
 use crate::sim::actuator::ActuatorConfig;
 use crate::sim::convert::to_pose;
 use crate::sim::flight::{Aerodynamics, Field, GRAVITY, Projectile};
+use crate::sim::ik::{LinkPoints, ik_seed};
 use crate::sim::impact::ImpactConfig;
 use crate::sim::mesh::PackagePaths;
 use crate::sim::robot::{BodyGroups, Robot};
+use crate::sim::srdf::{UncheckedPair, srdf_pairs, touching_at_rest};
 use crate::sim::strikes::{Obstacle, StrikeDetector, StrikeKind};
 use crate::sim::urdf::RobotModel;
 
@@ -60,6 +62,9 @@ pub struct SceneConfig {
     /// Folders of ROS packages for `package://NAME/…` mesh URIs: NAME → folder (searched before
     /// `ROS_PACKAGE_PATH`). Default none.
     pub package_paths: PackagePaths,
+    /// A MoveIt SRDF whose `<disable_collisions>` link pairs are not checked for self-collision
+    /// (pairs touching in the rest pose never are). Default none.
+    pub srdf: Option<PathBuf>,
     /// World position of the robot's root link (the shoulder), m. Default [0, 1.05, 1.40].
     pub mount_position: [f64; 3],
     /// Place the root automatically instead (for an arm brought along): beside the tee on the +Y
@@ -101,6 +106,7 @@ impl Default for SceneConfig {
             joints: Vec::new(),
             grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
             package_paths: PackagePaths::default(),
+            srdf: None,
             mount_position: [0.0, 1.05, 1.40],
             auto_mount: None,
             mount_yaw_deg: -90.0,
@@ -222,19 +228,48 @@ impl SceneConfig {
             path: path.clone(),
             message,
         })?;
+        let mut unchecked_pairs = match &self.srdf {
+            Some(srdf) => srdf_pairs(&resolve_asset(srdf), &model)?,
+            None => Vec::new(),
+        };
+        for pair in touching_at_rest(&model) {
+            if !unchecked_pairs
+                .iter()
+                .any(|p| (p.a, p.b) == (pair.a, pair.b))
+            {
+                unchecked_pairs.push(pair);
+            }
+        }
         Ok(LoadedRobot {
             model: Arc::new(model),
             end_link,
             bat,
+            unchecked_pairs,
         })
     }
 }
 
-/// The fraction of the arm's reach at which [`SceneConfig::auto_mount`] places the ball, and the
-/// elevation of the root above it (rad): the shipped arm's own mount is at 0.88 of its reach and
-/// 32° up.
+/// The largest fraction of the arm's reach at which [`SceneConfig::auto_mount`] places the ball,
+/// the step by which it comes closer until the bat can be placed on the ball, and the elevation
+/// of the root above the ball (rad): the shipped arm's own mount is at 0.88 of its reach and 32°
+/// up. The reach is an upper bound (joint offsets laid end to end), so a real arm's ball is often
+/// nearer.
 const AUTO_MOUNT_REACH: f64 = 0.8;
+const AUTO_MOUNT_REACH_STEP: f64 = 0.05;
+const AUTO_MOUNT_NEAREST: f64 = 0.2;
 const AUTO_MOUNT_ELEVATION: f64 = std::f64::consts::PI / 6.0;
+
+/// The point of the bat that a demonstration and the automatic mount put on the ball: its
+/// distance from the tip (m), the impact model's default sweet spot.
+pub const SWEET_SPOT_FROM_TIP: f64 = 0.15;
+/// Largest distance of the bat's sweet spot or tip from its place at contact for the pose to
+/// count as reached (m).
+pub const MAX_CONTACT_ERROR: f64 = 0.02;
+/// Inverse-kinematics iterations for the contact pose, and restarts from other poses where they
+/// stall farther than [`MAX_CONTACT_ERROR`] from it (a pose within it is kept, not polished).
+pub const CONTACT_ITERATIONS: usize = 600;
+/// See [`CONTACT_ITERATIONS`].
+pub const CONTACT_RESTARTS: usize = 20;
 
 impl SceneConfig {
     /// Whether [`Self::auto_mount`] applies to `robot`: as set, or by default when the robot's
@@ -254,17 +289,74 @@ impl SceneConfig {
         }
         let reach = robot.reach();
         let ball = self.ball_rest();
-        let d = AUTO_MOUNT_REACH * reach;
-        config.mount_position = [
-            ball.x,
-            ball.y + d * AUTO_MOUNT_ELEVATION.cos(),
-            ball.z + d * AUTO_MOUNT_ELEVATION.sin(),
-        ];
+        let place = |fraction: f64| {
+            let d = fraction * reach;
+            [
+                ball.x,
+                ball.y + d * AUTO_MOUNT_ELEVATION.cos(),
+                ball.z + d * AUTO_MOUNT_ELEVATION.sin(),
+            ]
+        };
+        // From the farthest stance inwards, the first where the bat's sweet spot can be put on
+        // the ball with the bat pointing away from the root (the demonstration's contact pose);
+        // the farthest if none can.
+        let steps =
+            ((AUTO_MOUNT_REACH - AUTO_MOUNT_NEAREST) / AUTO_MOUNT_REACH_STEP).round() as usize;
+        config.mount_position = (0..=steps)
+            .map(|k| place(AUTO_MOUNT_REACH - k as f64 * AUTO_MOUNT_REACH_STEP))
+            .find(|&position| {
+                let mut trial = self.clone();
+                trial.mount_position = position;
+                let mount = trial.mount();
+                let root = mount.translation.vector;
+                let outwards = Vector3::new(ball.x - root.x, ball.y - root.y, 0.0).normalize();
+                let targets = [ball, ball + outwards * SWEET_SPOT_FROM_TIP];
+                let mut q = ik_seed(&robot.model);
+                let error = robot
+                    .bat_points(&mount, SWEET_SPOT_FROM_TIP)
+                    .solve_with_restarts(
+                        &mut q,
+                        &targets,
+                        CONTACT_ITERATIONS,
+                        CONTACT_RESTARTS,
+                        MAX_CONTACT_ERROR,
+                    );
+                error <= MAX_CONTACT_ERROR
+            })
+            .unwrap_or_else(|| place(AUTO_MOUNT_REACH));
         config
     }
 }
 
 impl LoadedRobot {
+    /// The link pairs not checked for self-collision that would otherwise be (on different
+    /// bodies, not joined directly by a joint), as `a–b (why)`, comma-separated; `None` if there are none.
+    pub fn unchecked_report(&self) -> Option<String> {
+        let model = &self.model;
+        let body = BodyGroups::of(model).link_in_body;
+        let listed: Vec<String> = self
+            .unchecked_pairs
+            .iter()
+            .filter(|p| {
+                body[p.a].0 != body[p.b].0
+                    && !model.joints.iter().any(|j| {
+                        (j.parent, j.child) == (p.a, p.b) || (j.parent, j.child) == (p.b, p.a)
+                    })
+            })
+            .map(|p| {
+                let why = match p.reason {
+                    crate::sim::srdf::Unchecked::Srdf => "SRDF",
+                    crate::sim::srdf::Unchecked::TouchingAtRest => "touching at rest",
+                };
+                format!(
+                    "{}–{} ({why})",
+                    model.links[p.a].name, model.links[p.b].name
+                )
+            })
+            .collect();
+        (!listed.is_empty()).then(|| listed.join(", "))
+    }
+
     /// An upper bound of the distance from the root to the bat's sweet spot (m): the joint
     /// offsets along the chain to the end link plus the sweet spot's offset in it.
     pub fn reach(&self) -> f64 {
@@ -276,7 +368,19 @@ impl LoadedRobot {
             link = model.joints[j].parent;
         }
         let axis = (self.bat.tip - self.bat.knob).normalize();
-        reach + (self.bat.tip - axis * 0.15).norm()
+        reach + (self.bat.tip - axis * SWEET_SPOT_FROM_TIP).norm()
+    }
+
+    /// The bat's point `from_tip` m from its tip (the sweet spot) and its tip, on the end link of
+    /// the robot mounted at `mount`, for inverse kinematics.
+    pub fn bat_points(&self, mount: &Isometry3<f64>, from_tip: f64) -> LinkPoints<'_> {
+        let axis = (self.bat.tip - self.bat.knob).normalize();
+        LinkPoints {
+            model: &self.model,
+            mount: *mount,
+            link: self.end_link,
+            points: vec![self.bat.tip - axis * from_tip, self.bat.tip],
+        }
     }
 }
 
@@ -397,6 +501,8 @@ pub struct LoadedRobot {
     pub end_link: usize,
     /// The bat's mass properties and axis.
     pub bat: BatModel,
+    /// Link pairs not checked for self-collision: the SRDF's and those touching at rest.
+    pub unchecked_pairs: Vec<UncheckedPair>,
 }
 
 /// The scene in a Rapier world, ready to step.
@@ -450,7 +556,12 @@ impl Scene {
                 shape: SharedShape::cylinder((half - 1e-3) as f32, config.tee_radius as f32),
             },
         ];
-        let strikes = StrikeDetector::new(&robot.model, &robot_in_world.shapes, obstacles);
+        let strikes = StrikeDetector::new(
+            &robot.model,
+            &robot_in_world.shapes,
+            obstacles,
+            &robot.unchecked_pairs,
+        );
         // The bat's model in its body's frame.
         let in_body = BodyGroups::of(&robot.model).link_in_body[robot.end_link].1;
         let r = in_body.rotation.to_rotation_matrix();

@@ -3,7 +3,8 @@
 //! Every physics step before the impact, the robot's collision shapes are tested against each
 //! other and against the ground and the tee (parry3d intersection tests at the bodies' poses):
 //! - **self**: every pair of links not joined directly by a joint (the bat counts as a link; the
-//!   torso and head are the root link's shapes);
+//!   torso and head are the root link's shapes), except the pairs an SRDF disables and those
+//!   touching in the rest pose ([`crate::sim::srdf`]);
 //! - **ground**: any moving link against the ground plane z = 0;
 //! - **tee**: any moving link against the tee's post.
 //!
@@ -20,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::sim::convert::to_pose;
 use crate::sim::robot::RobotShape;
+use crate::sim::srdf::UncheckedPair;
 use crate::sim::urdf::RobotModel;
 
 /// What a swing struck before the ball.
@@ -81,8 +83,13 @@ pub struct StrikeDetector {
 
 impl StrikeDetector {
     /// The detector for `shapes` of `model` (one per collision shape, with its link and body)
-    /// and the scene's `obstacles`.
-    pub fn new(model: &RobotModel, shapes: &[RobotShape], obstacles: Vec<Obstacle>) -> Self {
+    /// and the scene's `obstacles`; the link pairs `unchecked` are not tested against each other.
+    pub fn new(
+        model: &RobotModel,
+        shapes: &[RobotShape],
+        obstacles: Vec<Obstacle>,
+        unchecked: &[UncheckedPair],
+    ) -> Self {
         // A link on a prismatic joint (a finger) counts as part of its parent for self-contact:
         // fingers touch what the hand holds by design. Computed once per link, not per pair.
         let group: Vec<usize> = (0..model.links.len())
@@ -113,7 +120,9 @@ impl StrikeDetector {
         for i in 0..shapes.len() {
             for k in (i + 1)..shapes.len() {
                 let (a, b) = (&shapes[i], &shapes[k]);
-                if a.body != b.body && !adjacent(a.link, b.link) {
+                let (la, lb) = (a.link.min(b.link), a.link.max(b.link));
+                let skipped = unchecked.iter().any(|p| p.a == la && p.b == lb);
+                if a.body != b.body && !adjacent(a.link, b.link) && !skipped {
                     self_pairs.push((i, k));
                 }
             }

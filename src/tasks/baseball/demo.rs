@@ -10,11 +10,14 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{DMatrix, DVector, Point3, Vector3};
+use nalgebra::Vector3;
 
 use crate::dmp::{Demonstration, fit_weights};
 use crate::error::{Error, Result};
-use crate::sim::scene::LoadedRobot;
+use crate::sim::ik::ik_seed;
+use crate::sim::scene::{
+    CONTACT_ITERATIONS, CONTACT_RESTARTS, LoadedRobot, MAX_CONTACT_ERROR, SWEET_SPOT_FROM_TIP,
+};
 use crate::sim::urdf::RobotModel;
 use crate::tasks::baseball::run_swing;
 use crate::tasks::baseball::swing::{SwingConfig, SwingSetup};
@@ -26,10 +29,6 @@ pub const DEMO_RATE_HZ: f64 = 500.0;
 /// Wind-up and follow-through of the arc (rad).
 const WIND_UP: f64 = 100.0 * PI / 180.0;
 const FOLLOW_THROUGH: f64 = 60.0 * PI / 180.0;
-/// The sweet spot's distance from the tip (m).
-const SWEET_SPOT_FROM_TIP: f64 = 0.15;
-/// Largest tracking error of the two points at the contact sample (m).
-const MAX_CONTACT_ERROR: f64 = 0.02;
 
 /// A generated demonstration and what its check found.
 #[derive(Clone, Debug)]
@@ -40,84 +39,43 @@ pub struct GeneratedDemo {
     pub offset_m: f64,
     /// Largest IK error of the sweet spot and tip at contact (m).
     pub contact_error_m: f64,
+    /// Its duration (s): [`DEMO_DURATION_S`], or longer for joints too slow for it.
+    pub duration_s: f64,
     /// Whether its swing hits the ball.
     pub contact: bool,
     /// Its swing's flight distance (m).
     pub distance_m: f64,
 }
 
+/// The largest fraction of any joint's speed limit a generated demonstration asks for: the
+/// shipped arm's hand-made demonstration peaks at 0.44, and under Hill's curve a joint at half its
+/// limit still has a sixth of its torque. A faster path is slowed down uniformly to it.
+pub const DEMO_MAX_SPEED_RATIO: f64 = 0.5;
+
+/// The largest |q̇|/q̇_max of joint positions sampled at [`DEMO_RATE_HZ`] over
+/// [`DEMO_DURATION_S`] (finite differences).
+fn peak_speed_ratio(model: &RobotModel, positions: &[Vec<f64>]) -> f64 {
+    let limits: Vec<f64> = model
+        .actuated_joints()
+        .iter()
+        .map(|&j| model.joints[j].velocity)
+        .collect();
+    positions
+        .windows(2)
+        .flat_map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .zip(&limits)
+                .map(|((a, b), limit)| (b - a).abs() * DEMO_RATE_HZ / limit)
+                .collect::<Vec<_>>()
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Minimum-jerk progress 10u³ − 15u⁴ + 6u⁵.
 fn min_jerk(u: f64) -> f64 {
     let u = u.clamp(0.0, 1.0);
     u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
-}
-
-/// Sweet spot and tip of the bat (world) for joint angles `q` of the driven joints.
-fn bat_points(
-    model: &RobotModel,
-    robot: &LoadedRobot,
-    mount: &nalgebra::Isometry3<f64>,
-    q: &[f64],
-) -> (Vector3<f64>, Vector3<f64>) {
-    let pose = mount * model.link_poses(q)[robot.end_link];
-    let (knob, tip) = (robot.bat.knob, robot.bat.tip);
-    let axis = (tip - knob).normalize();
-    let sweet = tip - axis * SWEET_SPOT_FROM_TIP;
-    (
-        (pose * Point3::from(sweet)).coords,
-        (pose * Point3::from(tip)).coords,
-    )
-}
-
-/// Damped-least-squares IK for both points from `q`, within the joint limits.
-fn solve_ik(
-    model: &RobotModel,
-    robot: &LoadedRobot,
-    mount: &nalgebra::Isometry3<f64>,
-    limits: &[(f64, f64)],
-    q: &mut [f64],
-    targets: (Vector3<f64>, Vector3<f64>),
-    iterations: usize,
-) -> f64 {
-    let n = q.len();
-    let lambda2 = 0.03f64.powi(2);
-    let mut error = f64::INFINITY;
-    for _ in 0..iterations {
-        let (s, t) = bat_points(model, robot, mount, q);
-        let e = DVector::from_iterator(
-            6,
-            (targets.0 - s)
-                .iter()
-                .chain((targets.1 - t).iter())
-                .copied(),
-        );
-        error = (targets.0 - s).norm().max((targets.1 - t).norm());
-        if error < 1e-5 {
-            break;
-        }
-        let mut jac = DMatrix::zeros(6, n);
-        let h = 1e-6;
-        for k in 0..n {
-            let saved = q[k];
-            q[k] = saved + h;
-            let (s2, t2) = bat_points(model, robot, mount, q);
-            q[k] = saved;
-            for r in 0..3 {
-                jac[(r, k)] = (s2[r] - s[r]) / h;
-                jac[(r + 3, k)] = (t2[r] - t[r]) / h;
-            }
-        }
-        let jjt = &jac * jac.transpose() + DMatrix::identity(6, 6) * lambda2;
-        let Some(inv) = jjt.try_inverse() else {
-            break;
-        };
-        let dq = jac.transpose() * inv * e;
-        let scale = (0.2 / dq.amax()).min(1.0);
-        for k in 0..n {
-            q[k] = (q[k] + scale * dq[k]).clamp(limits[k].0, limits[k].1);
-        }
-    }
-    error
 }
 
 /// The joint trajectory of an arc `offset` m outside the ball (negative: inside), and the IK
@@ -130,6 +88,7 @@ fn arc_trajectory(
 ) -> Result<(Demonstration, f64)> {
     let model = &robot.model;
     let mount = scene.mount();
+    let bat = robot.bat_points(&mount, SWEET_SPOT_FROM_TIP);
     let ball = scene.ball_rest();
     let root = mount.translation.vector;
     let centre = Vector3::new(root.x, root.y, ball.z);
@@ -157,51 +116,50 @@ fn arc_trajectory(
         }
     }
     let u_contact = 0.5 * (lo + hi);
-    let joints = model.actuated_joints();
-    let limits: Vec<(f64, f64)> = joints
-        .iter()
-        .map(|&j| (model.joints[j].lower, model.joints[j].upper))
-        .collect();
     let samples = (DEMO_DURATION_S * DEMO_RATE_HZ).round() as usize + 1;
     let at = |phi: f64, r: f64| centre + Vector3::new(r * phi.cos(), r * phi.sin(), 0.0);
-    let mut q: Vec<f64> = limits.iter().map(|(l, u)| 0.0f64.clamp(*l, *u)).collect();
+    let mut q = ik_seed(model);
     let contact_sample = (u_contact * (samples - 1) as f64).round() as usize;
-    let targets: Vec<(Vector3<f64>, Vector3<f64>)> = (0..samples)
+    let targets: Vec<[Vector3<f64>; 2]> = (0..samples)
         .map(|i| {
             let u = i as f64 / (samples - 1) as f64;
             let phi = phi_ball + sign * (min_jerk(u) * total - WIND_UP);
-            (at(phi, radius), at(phi, radius + SWEET_SPOT_FROM_TIP))
+            [at(phi, radius), at(phi, radius + SWEET_SPOT_FROM_TIP)]
         })
         .collect();
     // Contact first (the bat in front of the arm, where the pose is unambiguous), then outwards
     // to the wind-up and the follow-through, each sample warm-started from its neighbour.
     let mut positions = vec![Vec::new(); samples];
-    let contact_error = solve_ik(
-        model,
-        robot,
-        &mount,
-        &limits,
+    let contact_error = bat.solve_with_restarts(
         &mut q,
-        targets[contact_sample],
-        600,
+        &targets[contact_sample],
+        CONTACT_ITERATIONS,
+        CONTACT_RESTARTS,
+        MAX_CONTACT_ERROR,
     );
     positions[contact_sample] = q.clone();
     for i in (0..contact_sample).rev() {
         let mut qi = positions[i + 1].clone();
-        solve_ik(model, robot, &mount, &limits, &mut qi, targets[i], 30);
+        bat.solve(&mut qi, &targets[i], 30);
         positions[i] = qi;
     }
     for i in contact_sample + 1..samples {
         let mut qi = positions[i - 1].clone();
-        solve_ik(model, robot, &mount, &limits, &mut qi, targets[i], 30);
+        bat.solve(&mut qi, &targets[i], 30);
         positions[i] = qi;
     }
-    let time_s: Vec<f64> = (0..samples).map(|i| i as f64 / DEMO_RATE_HZ).collect();
+    // A slow arm (an industrial arm's joints turn at 2–3 rad/s) gets the same path, slower.
+    let stretch = (peak_speed_ratio(model, &positions) / DEMO_MAX_SPEED_RATIO).max(1.0);
+    let duration = DEMO_DURATION_S * stretch;
+    let time_s: Vec<f64> = (0..samples)
+        .map(|i| i as f64 / DEMO_RATE_HZ * stretch)
+        .collect();
     Ok((
         Demonstration {
             description: format!(
-                "Generated by `nac-sim demo` for {}: the sweet spot on a horizontal arc of radius {radius:.3} m about the point below the root at the ball's height, bat radial, minimum-jerk over {DEMO_DURATION_S} s (100° wind-up, 60° follow-through), damped-least-squares IK, {DEMO_RATE_HZ} Hz.",
-                model.name
+                "Generated by `nac-sim demo` for {}: the sweet spot on a horizontal arc of radius {radius:.3} m about the point below the root at the ball's height, bat radial, minimum-jerk over {duration:.3} s (100° wind-up, 60° follow-through), damped-least-squares IK, {:.1} Hz.",
+                model.name,
+                DEMO_RATE_HZ / stretch
             ),
             joint_names: joint_names.to_vec(),
             time_s,
@@ -229,6 +187,7 @@ pub fn generate(config: &SwingConfig) -> Result<GeneratedDemo> {
         let setup = SwingSetup::with_dmp(config.clone(), robot.clone(), joint_names.clone(), dmp)?;
         let result = run_swing(&setup, &setup.dmp.param_vector(), false)?;
         let candidate = GeneratedDemo {
+            duration_s: demo.time_s.last().copied().unwrap_or(0.0),
             demo,
             offset_m: offset,
             contact_error_m: contact_error,
