@@ -8,7 +8,7 @@ use nac_sim::experiment::Experiment;
 use nac_sim::experiment::baseball::BaseballExperiment;
 use nac_sim::rng::{Purpose, Rng, stream, uniform};
 use nac_sim::sim::scene::{BatModel, LoadedRobot, Scene, SceneConfig};
-use nac_sim::sim::srdf::touching_at_rest;
+use nac_sim::sim::srdf::{srdf_pairs, touching_at_rest};
 use nac_sim::sim::swing::{ControlConfig, SwingSim};
 use nac_sim::sim::urdf::RobotModel;
 use rand::RngExt as _;
@@ -233,5 +233,39 @@ fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() 
     assert!(
         accepted > 150 && rejected > 1000,
         "{accepted} accepted, {rejected} rejected"
+    );
+}
+
+#[test]
+fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
+    let path = common::root().join("tests/fixtures/arm7_bat.srdf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("fuzz.srdf");
+    let (mut valid, mut invalid) = (0, 0);
+    for case in 0..1000u64 {
+        let mut rng = stream(2027, Purpose::Fixture, &[case]);
+        let mutated = mutate_urdf(&text, &mut rng);
+        std::fs::write(&file, &mutated).unwrap();
+        match srdf_pairs(&file, &model) {
+            Ok(pairs) => {
+                valid += 1;
+                for p in pairs {
+                    assert!(p.a < p.b && p.b < model.links.len(), "{p:?}");
+                }
+            }
+            Err(e) => {
+                invalid += 1;
+                let message = e.to_string();
+                assert!(message.starts_with("SRDF "), "{message}");
+                assert!(message.contains("fuzz.srdf"), "{message}");
+                assert_eq!(e.exit_code(), 2);
+            }
+        }
+    }
+    assert!(
+        valid > 100 && invalid > 100,
+        "{valid} valid, {invalid} invalid"
     );
 }

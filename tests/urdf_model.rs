@@ -299,3 +299,59 @@ fn another_arm_with_a_differently_named_end_link_swings() {
         serde_json::from_slice(&std::fs::read(dir.path().join("s.json")).unwrap()).unwrap();
     assert_eq!(summary["contact"], true);
 }
+
+#[test]
+fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings_them_together() {
+    use nac_sim::sim::srdf::{Unchecked, srdf_pairs};
+    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let srdf = common::root().join("tests/fixtures/arm7_bat.srdf");
+    let pairs = srdf_pairs(&srdf, &model).unwrap();
+    let names: Vec<(&str, &str)> = pairs
+        .iter()
+        .map(|p| {
+            assert_eq!(p.reason, Unchecked::Srdf);
+            (
+                model.links[p.a].name.as_str(),
+                model.links[p.b].name.as_str(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [
+            ("torso", "shoulder_pitch_link"),
+            ("upper_arm", "wrist_roll_link")
+        ]
+    );
+    // No links of the shipped arm that are checked touch at rest: nothing is left out unasked.
+    let robot = nac_sim::sim::scene::SceneConfig::default()
+        .load_robot()
+        .unwrap();
+    assert_eq!(robot.unchecked_report(), None);
+
+    // Through the command line: listed as not checked, the swing's figures unchanged.
+    let dir = tempfile::tempdir().unwrap();
+    let plain = common::nac_sim(dir.path(), &["swing", "--no-rrd"]);
+    let with = common::nac_sim(
+        dir.path(),
+        &["swing", "--no-rrd", "--srdf", srdf.to_str().unwrap()],
+    );
+    assert!(with.status.success(), "{}", common::stderr(&with));
+    let (plain, with) = (
+        String::from_utf8_lossy(&plain.stdout).into_owned(),
+        String::from_utf8_lossy(&with.stdout).into_owned(),
+    );
+    assert!(
+        with.contains(
+            "not checked      torso–shoulder_pitch_link (SRDF), upper_arm–wrist_roll_link (SRDF)"
+        ),
+        "{with}"
+    );
+    let figures = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.contains("not checked"))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(figures(&plain), figures(&with));
+}
