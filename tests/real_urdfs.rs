@@ -1,8 +1,9 @@
 //! Robot descriptions laid out as ROS packages ship them, built from our arm (the vendors' own
-//! files are in `tests/real_robots.rs`): our arm exported with every link as a mesh file (STL collisions, OBJ
-//! visuals) resolved through a ROS package path, with a two-finger gripper (prismatic + mimic
-//! joints, held at zero) and the `<gazebo>`/`<transmission>` tags xacro output carries, loads,
-//! swings and makes contact; bad meshes and packages get one line naming the culprit.
+//! files are in `tests/real_robots.rs`): our arm exported with every link as a mesh file (STL
+//! collisions, OBJ visuals) resolved through a ROS package path, with a two-finger gripper
+//! (prismatic + mimic joints, held at zero) and the `<gazebo>`/`<transmission>` tags xacro output
+//! carries, loads, swings and makes contact; bad meshes and packages get one line naming the
+//! culprit.
 
 mod common;
 
