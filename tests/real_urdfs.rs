@@ -544,6 +544,34 @@ fn a_generated_demonstration_swings_a_foreign_arm_into_the_ball_and_learning_imp
     );
     assert!(end > start + 2.0, "learning: {start} → {end} m");
 
+    // The same run configured by flags instead of a file: the same effective configuration.
+    let print = |args: &[&str]| {
+        let out = common::nac_sim(p, args);
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        let mut config: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // Paths are absolute in one and as given in the other: compare their targets.
+        let demo = config["swing"]["demonstration"]
+            .as_str()
+            .unwrap()
+            .to_string();
+        config["swing"]["demonstration"] = p.join(demo).canonicalize().unwrap().to_str().into();
+        config
+    };
+    let by_file = print(&["baseball", "--config", "c.json", "--print-config"]);
+    let by_flags = print(&[
+        "baseball",
+        "--urdf",
+        urdf.to_str().unwrap(),
+        "--end-link",
+        "tool0",
+        "--package-path",
+        &pkg,
+        "--demo",
+        "d.json",
+        "--print-config",
+    ]);
+    assert_eq!(by_file, by_flags);
+
     // An arm mounted out of reach of the ball is told so.
     std::fs::write(
         p.join("far.json"),

@@ -12,7 +12,7 @@ use nac_sim::record::BaseballRecorder;
 use nac_sim::train::Observers;
 
 use super::learning::{Command, prepare};
-use super::{ConfigArgs, LearnArgs, RecordArgs, RunArgs};
+use super::{ConfigArgs, LearnArgs, RecordArgs, RobotArgs, RunArgs};
 
 #[derive(Args, Debug)]
 pub struct BaseballArgs {
@@ -24,6 +24,8 @@ pub struct BaseballArgs {
     record: RecordArgs,
     #[command(flatten)]
     run: RunArgs,
+    #[command(flatten)]
+    robot: RobotArgs,
     /// Where exploration enters: action (noise on the forcing term every control period, the
     /// paper's) or parameter (noise on the weights once per swing).
     #[arg(long, value_name = "KIND", value_parser = ExplorationKind::parse, conflicts_with = "resume")]
@@ -46,8 +48,23 @@ pub fn run(args: BaseballArgs) -> Result<()> {
     if let Some(kind) = args.exploration {
         overlay.insert("exploration".into(), kind.name().into());
     }
+    let scene = args.robot.scene_overlay();
+    if args.run.resume.is_some() && !scene.is_null() {
+        return Err(nac_sim::Error::invalid(
+            "--resume",
+            "continues a run with its own arm: --urdf, --end-link, --package-path, --joints and --srdf cannot change it",
+        )
+        .into());
+    }
+    let mut swing = serde_json::Map::new();
     if let Some(demo) = &args.demo {
-        overlay.insert("swing".into(), serde_json::json!({ "demonstration": demo }));
+        swing.insert("demonstration".into(), serde_json::json!(demo));
+    }
+    if !scene.is_null() {
+        swing.insert("scene".into(), scene);
+    }
+    if !swing.is_empty() {
+        overlay.insert("swing".into(), serde_json::Value::Object(swing));
     }
     let overlay = if overlay.is_empty() {
         serde_json::Value::Null
@@ -83,6 +100,18 @@ pub fn run(args: BaseballArgs) -> Result<()> {
             String::new()
         }
     );
+    let scene = &cfg.swing.scene;
+    if *scene != nac_sim::sim::scene::SceneConfig::default() {
+        println!(
+            "  arm               {} (end link {}){}",
+            scene.urdf.display(),
+            scene.end_link,
+            scene
+                .srdf
+                .as_ref()
+                .map_or(String::new(), |s| format!(", SRDF {}", s.display()))
+        );
+    }
     let recorder = prepared.open_recorder("nac-sim baseball")?;
     let mut recording = recorder
         .as_ref()

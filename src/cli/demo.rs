@@ -29,7 +29,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
         file.as_ref(),
         serde_json::Value::Null,
     )?;
-    args.robot.apply(&mut config.scene);
+    args.robot.apply(&mut config.scene)?;
     config.validate()?;
     if print_config(&args.config, &config)? {
         return Ok(());

@@ -128,23 +128,44 @@ pub struct RobotArgs {
 }
 
 impl RobotArgs {
-    /// Writes the given options into `scene`.
-    pub fn apply(&self, scene: &mut nac_sim::sim::scene::SceneConfig) {
+    /// The given options as a JSON overlay of a scene configuration (`null`: none given).
+    pub fn scene_overlay(&self) -> serde_json::Value {
+        let mut scene = serde_json::Map::new();
         if let Some(urdf) = &self.urdf {
-            scene.urdf = urdf.clone();
+            scene.insert("urdf".into(), serde_json::json!(urdf));
         }
         if let Some(end_link) = &self.end_link {
-            scene.end_link = end_link.clone();
+            scene.insert("end_link".into(), serde_json::json!(end_link));
         }
-        for (name, dir) in &self.package_path {
-            scene.package_paths.0.insert(name.clone(), dir.clone());
+        if !self.package_path.is_empty() {
+            let paths: serde_json::Map<String, serde_json::Value> = self
+                .package_path
+                .iter()
+                .map(|(name, dir)| (name.clone(), serde_json::json!(dir)))
+                .collect();
+            scene.insert("package_paths".into(), serde_json::Value::Object(paths));
         }
         if !self.joints.is_empty() {
-            scene.joints = self.joints.clone();
+            scene.insert("joints".into(), serde_json::json!(self.joints));
         }
         if let Some(srdf) = &self.srdf {
-            scene.srdf = Some(srdf.clone());
+            scene.insert("srdf".into(), serde_json::json!(srdf));
         }
+        if scene.is_empty() {
+            serde_json::Value::Null
+        } else {
+            serde_json::Value::Object(scene)
+        }
+    }
+
+    /// Writes the given options into `scene`.
+    pub fn apply(&self, scene: &mut nac_sim::sim::scene::SceneConfig) -> nac_sim::Result<()> {
+        let overlay = self.scene_overlay();
+        if overlay.is_null() {
+            return Ok(());
+        }
+        *scene = config::layered(scene, None, overlay)?;
+        Ok(())
     }
 }
 

@@ -61,7 +61,7 @@ pub fn run(args: SwingArgs) -> Result<()> {
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
     let file = config::load(args.config.config.as_deref())?;
     let mut config: SwingConfig = config::layered(&base, file.as_ref(), serde_json::Value::Null)?;
-    args.robot.apply(&mut config.scene);
+    args.robot.apply(&mut config.scene)?;
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();
     }
