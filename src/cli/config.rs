@@ -52,6 +52,13 @@ pub fn merge(base: &mut Value, over: Value) {
     }
 }
 
+/// `defaults` with the `--config` file of `args` (if any) merged over them: the configuration
+/// of a command that is not a learning run.
+pub fn with_file<T: Serialize + DeserializeOwned>(defaults: &T, args: &ConfigArgs) -> Result<T> {
+    let file = load(args.config.as_deref())?;
+    layered(defaults, file.as_ref(), Value::Null)
+}
+
 /// `defaults` with `file` (if any), then `overlay` (flags as JSON; `null` for none), merged over
 /// them.
 pub fn layered<T: Serialize + DeserializeOwned>(

@@ -23,12 +23,7 @@ pub struct DemoArgs {
 }
 
 pub fn run(args: DemoArgs) -> Result<()> {
-    let file = config::load(args.config.config.as_deref())?;
-    let mut config: SwingConfig = config::layered(
-        &SwingConfig::default(),
-        file.as_ref(),
-        serde_json::Value::Null,
-    )?;
+    let mut config = config::with_file(&SwingConfig::default(), &args.config)?;
     args.robot.apply(&mut config.scene)?;
     config.validate()?;
     if print_config(&args.config, &config)? {
@@ -48,15 +43,11 @@ pub fn run(args: DemoArgs) -> Result<()> {
         generated.offset_m,
         generated.contact_error_m * 1e3
     );
-    let robot = config.scene.load_robot()?;
-    if config.scene.mounts_automatically(&robot) {
-        let m = config.scene.with_mount_for(&robot).mount_position;
+    if generated.auto_mount {
+        let m = generated.mount_position;
         println!(
             "  mount (auto)     [{:.3}, {:.3}, {:.3}] m, reach {:.2} m",
-            m[0],
-            m[1],
-            m[2],
-            robot.reach()
+            m[0], m[1], m[2], generated.reach_m
         );
     }
     println!(

@@ -72,12 +72,7 @@ struct FlightSummary {
 }
 
 pub fn run(args: FlightArgs) -> Result<()> {
-    let file = config::load(args.config.config.as_deref())?;
-    let mut scene: SceneConfig = config::layered(
-        &SceneConfig::default(),
-        file.as_ref(),
-        serde_json::Value::Null,
-    )?;
+    let mut scene = config::with_file(&SceneConfig::default(), &args.config)?;
     if args.no_drag {
         scene.air.drag = false;
     }

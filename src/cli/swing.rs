@@ -59,8 +59,7 @@ pub fn run(args: SwingArgs) -> Result<()> {
     let base = policy
         .as_ref()
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
-    let file = config::load(args.config.config.as_deref())?;
-    let mut config: SwingConfig = config::layered(&base, file.as_ref(), serde_json::Value::Null)?;
+    let mut config = config::with_file(&base, &args.config)?;
     args.robot.apply(&mut config.scene)?;
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();

@@ -61,7 +61,10 @@ impl CompareTask {
             .iter()
             .copied()
             .find(|t| t.name() == name)
-            .ok_or_else(|| format!("unknown task '{name}' (one of baseball, toy, cartpole)"))
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|t| t.name()).collect();
+                format!("unknown task '{name}' (one of {})", names.join(", "))
+            })
     }
 
     /// The algorithms the task can run.

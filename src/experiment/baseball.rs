@@ -42,7 +42,10 @@ impl ExplorationKind {
             .iter()
             .copied()
             .find(|k| k.name() == name)
-            .ok_or_else(|| format!("unknown exploration '{name}' (one of action, parameter)"))
+            .ok_or_else(|| {
+                let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
+                format!("unknown exploration '{name}' (one of {})", names.join(", "))
+            })
     }
 }
 

@@ -369,11 +369,7 @@ pub fn log_swing(
     log_bat_path(rec, &root, setup, trace)?;
     log_spin(rec, &root, setup.config.scene.ball_radius, trace)?;
 
-    let limits: Vec<(f64, f64)> = model
-        .actuated_joints()
-        .iter()
-        .map(|&j| (model.joints[j].lower, model.joints[j].upper))
-        .collect();
+    let limits = model.actuated_limits();
     let span = [
         trace.time.first().copied().unwrap_or(0.0),
         trace.time.last().copied().unwrap_or(0.0),

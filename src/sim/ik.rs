@@ -45,11 +45,7 @@ impl LinkPoints<'_> {
 
     /// The driven joints' limits (rad).
     pub fn limits(&self) -> Vec<(f64, f64)> {
-        self.model
-            .actuated_joints()
-            .iter()
-            .map(|&j| (self.model.joints[j].lower, self.model.joints[j].upper))
-            .collect()
+        self.model.actuated_limits()
     }
 
     /// Moves `q` (rad, within the limits) towards placing every point at its target, for at most
@@ -67,11 +63,7 @@ impl LinkPoints<'_> {
                     .zip(&now)
                     .flat_map(|(t, p)| (t - p).iter().copied().collect::<Vec<_>>()),
             );
-            error = targets
-                .iter()
-                .zip(&now)
-                .map(|(t, p)| (t - p).norm())
-                .fold(0.0, f64::max);
+            error = largest_gap(targets, &now);
             if error < TOLERANCE {
                 break;
             }
@@ -106,11 +98,7 @@ impl LinkPoints<'_> {
 
     /// The largest distance of a point from its target at `q` (m).
     pub fn error(&self, q: &[f64], targets: &[Vector3<f64>]) -> f64 {
-        targets
-            .iter()
-            .zip(&self.at(q))
-            .map(|(t, p)| (t - p).norm())
-            .fold(0.0, f64::max)
+        largest_gap(targets, &self.at(q))
     }
 
     /// [`Self::solve`] from `q`, then, while the error exceeds `good_enough` (m), from up to
@@ -149,15 +137,23 @@ impl LinkPoints<'_> {
     }
 }
 
+/// The largest distance between a target and its point (m).
+fn largest_gap(targets: &[Vector3<f64>], points: &[Vector3<f64>]) -> f64 {
+    targets
+        .iter()
+        .zip(points)
+        .map(|(t, p)| (t - p).norm())
+        .fold(0.0, f64::max)
+}
+
 /// Where inverse kinematics starts: every driven angle 0 where its range holds 0, else the middle
 /// of its range (a Panda's elbow, whose range ends 4° short of straight, starts bent at 90°
 /// rather than at its singular, straight limit).
 pub fn ik_seed(model: &RobotModel) -> Vec<f64> {
     model
-        .actuated_joints()
-        .iter()
-        .map(|&j| {
-            let (lower, upper) = (model.joints[j].lower, model.joints[j].upper);
+        .actuated_limits()
+        .into_iter()
+        .map(|(lower, upper)| {
             if lower <= 0.0 && 0.0 <= upper {
                 0.0
             } else {

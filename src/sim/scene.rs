@@ -26,7 +26,7 @@ use crate::sim::impact::ImpactConfig;
 use crate::sim::mesh::PackagePaths;
 use crate::sim::robot::{BodyGroups, Robot};
 use crate::sim::srdf::{UncheckedPair, srdf_pairs, touching_at_rest};
-use crate::sim::strikes::{Obstacle, StrikeDetector, StrikeKind};
+use crate::sim::strikes::{LinkAdjacency, Obstacle, StrikeDetector, StrikeKind};
 use crate::sim::urdf::RobotModel;
 
 /// The driven joints of the shipped arm (`urdf/arm7_bat.urdf`), root to bat: the arm whose
@@ -329,20 +329,15 @@ impl SceneConfig {
 }
 
 impl LoadedRobot {
-    /// The link pairs not checked for self-collision that would otherwise be (on different
-    /// bodies, not joined directly by a joint), as `a–b (why)`, comma-separated; `None` if there are none.
+    /// The link pairs not checked for self-collision that would otherwise be (not
+    /// [`LinkAdjacency::adjacent`]), as `a–b (why)`, comma-separated; `None` if there are none.
     pub fn unchecked_report(&self) -> Option<String> {
         let model = &self.model;
-        let body = BodyGroups::of(model).link_in_body;
+        let adjacency = LinkAdjacency::of(model);
         let listed: Vec<String> = self
             .unchecked_pairs
             .iter()
-            .filter(|p| {
-                body[p.a].0 != body[p.b].0
-                    && !model.joints.iter().any(|j| {
-                        (j.parent, j.child) == (p.a, p.b) || (j.parent, j.child) == (p.b, p.a)
-                    })
-            })
+            .filter(|p| !adjacency.adjacent(model, p.a, p.b))
             .map(|p| {
                 let why = match p.reason {
                     crate::sim::srdf::Unchecked::Srdf => "SRDF",

@@ -124,8 +124,8 @@ pub fn touching_at_rest(model: &RobotModel) -> Vec<UncheckedPair> {
 /// The rest pose: every driven angle 0, clamped into its limits (rad).
 fn rest_pose(model: &RobotModel) -> Vec<f64> {
     model
-        .actuated_joints()
-        .iter()
-        .map(|&j| 0.0f64.clamp(model.joints[j].lower, model.joints[j].upper))
+        .actuated_limits()
+        .into_iter()
+        .map(|(lower, upper)| 0.0f64.clamp(lower, upper))
         .collect()
 }

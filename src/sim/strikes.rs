@@ -20,9 +20,9 @@ use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::convert::to_pose;
-use crate::sim::robot::RobotShape;
+use crate::sim::robot::{BodyGroups, RobotShape};
 use crate::sim::srdf::UncheckedPair;
-use crate::sim::urdf::RobotModel;
+use crate::sim::urdf::{JointKind, RobotModel};
 
 /// What a swing struck before the ball.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -69,6 +69,51 @@ pub struct Obstacle {
     pub shape: SharedShape,
 }
 
+/// Which links are never tested against each other for self-contact: a link and itself, links
+/// joined directly by a joint, links with shapes on one rigid body; a link on a prismatic joint (a finger)
+/// counts as part of its parent, since fingers touch what the hand holds by design.
+pub struct LinkAdjacency {
+    /// Per link: the link it counts as (itself, or the nearest ancestor not on a prismatic joint).
+    group: Vec<usize>,
+    /// Per link with collision shapes: its rigid body.
+    body: Vec<Option<usize>>,
+}
+
+impl LinkAdjacency {
+    /// The adjacency of `model`'s links.
+    pub fn of(model: &RobotModel) -> Self {
+        let group = (0..model.links.len())
+            .map(|mut l| {
+                while let Some(j) = model.parent_joint(l) {
+                    if model.joints[j].kind != JointKind::Prismatic {
+                        break;
+                    }
+                    l = model.joints[j].parent;
+                }
+                l
+            })
+            .collect();
+        let body = BodyGroups::of(model)
+            .link_in_body
+            .iter()
+            .zip(&model.links)
+            .map(|((b, _), link)| (!link.collisions.is_empty()).then_some(*b))
+            .collect();
+        Self { group, body }
+    }
+
+    /// Whether links `a` and `b` of `model` are never tested against each other.
+    pub fn adjacent(&self, model: &RobotModel, a: usize, b: usize) -> bool {
+        let (a, b) = (self.group[a], self.group[b]);
+        a == b
+            || (self.body[a].is_some() && self.body[a] == self.body[b])
+            || model
+                .joints
+                .iter()
+                .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
+    }
+}
+
 /// Tests a robot's shapes against each other and the scene's obstacles.
 #[derive(Clone)]
 pub struct StrikeDetector {
@@ -90,39 +135,14 @@ impl StrikeDetector {
         obstacles: Vec<Obstacle>,
         unchecked: &[UncheckedPair],
     ) -> Self {
-        // A link on a prismatic joint (a finger) counts as part of its parent for self-contact:
-        // fingers touch what the hand holds by design. Computed once per link, not per pair.
-        let group: Vec<usize> = (0..model.links.len())
-            .map(|mut l| {
-                while let Some(j) = model.parent_joint(l) {
-                    if model.joints[j].kind != crate::sim::urdf::JointKind::Prismatic {
-                        break;
-                    }
-                    l = model.joints[j].parent;
-                }
-                l
-            })
-            .collect();
-        let mut link_body = vec![None; model.links.len()];
-        for s in shapes {
-            link_body[s.link] = Some(s.body);
-        }
-        let adjacent = |a: usize, b: usize| {
-            let (a, b) = (group[a], group[b]);
-            a == b
-                || model
-                    .joints
-                    .iter()
-                    .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
-                || (link_body[a].is_some() && link_body[a] == link_body[b])
-        };
+        let adjacency = LinkAdjacency::of(model);
         let mut self_pairs = Vec::new();
         for i in 0..shapes.len() {
             for k in (i + 1)..shapes.len() {
                 let (a, b) = (&shapes[i], &shapes[k]);
                 let (la, lb) = (a.link.min(b.link), a.link.max(b.link));
                 let skipped = unchecked.iter().any(|p| p.a == la && p.b == lb);
-                if a.body != b.body && !adjacent(a.link, b.link) && !skipped {
+                if a.body != b.body && !adjacency.adjacent(model, a.link, b.link) && !skipped {
                     self_pairs.push((i, k));
                 }
             }

@@ -9,9 +9,9 @@
 //! and COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
 //! colliding as their convex hulls and drawn as triangles. Prismatic joints are simulated within
 //! their limits and held at zero by their motors; joints with `<mimic>` are locked at zero (fixed);
-//! both are listed in [`RobotModel::held`] (a gripper's fingers do not take part in a swing). Floating and planar joints are refused. Tags
-//! that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are SI:
-//! metres, kilograms, radians, N·m, N·m·s/rad.
+//! both are listed in [`RobotModel::held`] (a gripper's fingers do not take part in a swing).
+//! Floating and planar joints are refused. Tags that do not concern the simulation (`<gazebo>`,
+//! `<transmission>`) are ignored. Units are SI: metres, kilograms, radians, N·m, N·m·s/rad.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -298,6 +298,15 @@ impl RobotModel {
         self.actuated_joints()
             .into_iter()
             .map(|j| self.joints[j].name.clone())
+            .collect()
+    }
+
+    /// The (lower, upper) limits of the actuated joints (rad), in [`Self::actuated_joints`]'
+    /// order.
+    pub fn actuated_limits(&self) -> Vec<(f64, f64)> {
+        self.actuated_joints()
+            .into_iter()
+            .map(|j| (self.joints[j].lower, self.joints[j].upper))
             .collect()
     }
 

@@ -5,7 +5,8 @@
 //! turns the path into joint trajectories at 500 Hz.
 //!
 //! The arc sweeps 100° of wind-up and 60° of follow-through with a minimum-jerk profile over
-//! 0.8 s. Candidate arcs a little inside and outside the ball (radius offsets of 0, ±2, ±4 cm)
+//! 0.8 s, slowed down uniformly for an arm whose joints that would drive past half their speed
+//! limits ([`DEMO_MAX_SPEED_RATIO`]). Candidate arcs a little inside and outside the ball (radius offsets of 0, ±2, ±4 cm)
 //! are simulated and the first that makes contact is kept.
 
 use std::f64::consts::PI;
@@ -45,6 +46,12 @@ pub struct GeneratedDemo {
     pub contact: bool,
     /// Its swing's flight distance (m).
     pub distance_m: f64,
+    /// Where the arm's root was mounted for it (m).
+    pub mount_position: [f64; 3],
+    /// Whether [`Self::mount_position`] was placed automatically ([`crate::sim::scene::SceneConfig::auto_mount`]).
+    pub auto_mount: bool,
+    /// The arm's reach bound (m), [`LoadedRobot::reach`].
+    pub reach_m: f64,
 }
 
 /// The largest fraction of any joint's speed limit a generated demonstration asks for: the
@@ -52,8 +59,7 @@ pub struct GeneratedDemo {
 /// limit still has a sixth of its torque. A faster path is slowed down uniformly to it.
 pub const DEMO_MAX_SPEED_RATIO: f64 = 0.5;
 
-/// The largest |q̇|/q̇_max of joint positions sampled at [`DEMO_RATE_HZ`] over
-/// [`DEMO_DURATION_S`] (finite differences).
+/// The largest |q̇|/q̇_max of joint positions sampled at [`DEMO_RATE_HZ`] (finite differences).
 fn peak_speed_ratio(model: &RobotModel, positions: &[Vec<f64>]) -> f64 {
     let limits: Vec<f64> = model
         .actuated_joints()
@@ -173,6 +179,7 @@ fn arc_trajectory(
 /// the candidate arcs whose swing hits the ball, else the one that came closest (contact false).
 pub fn generate(config: &SwingConfig) -> Result<GeneratedDemo> {
     let robot = config.scene.load_robot()?;
+    let auto_mount = config.scene.mounts_automatically(&robot);
     let mut config = config.clone();
     config.scene = config.scene.with_mount_for(&robot);
     let config = &config;
@@ -193,6 +200,9 @@ pub fn generate(config: &SwingConfig) -> Result<GeneratedDemo> {
             contact_error_m: contact_error,
             contact: result.outcome.contact,
             distance_m: result.outcome.flight_distance_m,
+            mount_position: config.scene.mount_position,
+            auto_mount,
+            reach_m: robot.reach(),
         };
         if candidate.contact {
             return Ok(candidate);
