@@ -127,6 +127,30 @@ impl Error {
 /// nac-sim's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// Configuration errors named where the user wrote them: a struct's `validate` names its own
+/// fields (`tee_height`), and each struct that holds it prefixes them with its field's name
+/// (`scene.tee_height`, then `swing.scene.tee_height`).
+pub trait Within<T> {
+    /// The result with the field of an [`Error::Invalid`] prefixed by `prefix.`.
+    fn within(self, prefix: &str) -> Result<T>;
+}
+
+impl<T> Within<T> for Result<T> {
+    fn within(self, prefix: &str) -> Result<T> {
+        self.map_err(|e| match e {
+            Error::Invalid { field, message } => Error::Invalid {
+                field: if field.starts_with('[') {
+                    format!("{prefix}{field}")
+                } else {
+                    format!("{prefix}.{field}")
+                },
+                message,
+            },
+            other => other,
+        })
+    }
+}
+
 /// Checks that `value` is finite and within `[min, max]`, naming `field` otherwise.
 pub fn check_range(field: &str, value: f64, min: f64, max: f64) -> Result<()> {
     if !value.is_finite() {

@@ -39,8 +39,7 @@
 //! prismatic joints are held at zero by their motors, `<mimic>` joints locked, floating and
 //! planar joints rejected; only DMP weights are learned; LSTD-Q's actor steps between batches.
 
-#![warn(missing_docs)]
-
+pub mod assets;
 pub mod compare;
 pub mod dmp;
 pub mod error;

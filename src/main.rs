@@ -9,6 +9,7 @@ fn main() -> ExitCode {
     // Like other Unix tools, end quietly when the reader of our output goes away (`| head`),
     // instead of failing on the next write.
     // SAFETY: restoring a signal's default disposition before any thread starts.
+    #[allow(unsafe_code)]
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }

@@ -174,6 +174,40 @@ pub struct Rollout<O> {
     pub outcome: O,
 }
 
+impl Trajectory {
+    /// An empty trajectory of an episode of `horizon` steps of a task with (features, actions,
+    /// critic features) `dims` under `policy`'s draw `draw`, with room for every step.
+    fn start(
+        policy: &Policy,
+        draw: &crate::policy::EpisodeDraw,
+        horizon: usize,
+        (k, m, c): (usize, usize, usize),
+        action_noise: bool,
+    ) -> Self {
+        let d = policy.dim();
+        Trajectory {
+            dim: d,
+            features: Vec::with_capacity(horizon * k),
+            actions: Vec::with_capacity(horizon * m),
+            rewards: Vec::with_capacity(horizon),
+            step_scores: Vec::with_capacity(if action_noise { horizon * d } else { 0 }),
+            episode_score: draw.score.clone(),
+            perturbation: DVector::from_iterator(
+                d,
+                (0..d).map(|i| {
+                    draw.gains
+                        .get(i)
+                        .zip(policy.gains().get(i))
+                        .map_or(0.0, |(a, b)| a - b)
+                }),
+            ),
+            critic_features: Vec::with_capacity((horizon + 1) * c),
+            critic_dim: c,
+            terminated: false,
+        }
+    }
+}
+
 /// Runs one episode of `task` under `policy`, drawing all noise from `rng`. With `noise` false
 /// the policy acts with its mean (no exploration, zero scores).
 pub fn run_episode<T: Task>(
@@ -212,26 +246,7 @@ pub fn run_episode<T: Task>(
         }
     };
     let action_noise = noise && policy.has_action_noise();
-    let mut tr = Trajectory {
-        dim: d,
-        features: Vec::with_capacity(horizon * k),
-        actions: Vec::with_capacity(horizon * m),
-        rewards: Vec::with_capacity(horizon),
-        step_scores: Vec::with_capacity(if action_noise { horizon * d } else { 0 }),
-        episode_score: draw.score.clone(),
-        perturbation: DVector::from_iterator(
-            d,
-            (0..d).map(|i| {
-                draw.gains
-                    .get(i)
-                    .zip(policy.gains().get(i))
-                    .map_or(0.0, |(a, b)| a - b)
-            }),
-        ),
-        critic_features: Vec::with_capacity((horizon + 1) * c),
-        critic_dim: c,
-        terminated: false,
-    };
+    let mut tr = Trajectory::start(policy, &draw, horizon, (k, m, c), action_noise);
     let mut phi = vec![0.0; k];
     let mut u = vec![0.0; m];
     let mut score = vec![0.0; d];

@@ -6,13 +6,14 @@ use anyhow::Result;
 use clap::Args;
 
 use nac_sim::experiment::Experiment;
-use nac_sim::experiment::baseball::{BaseballExperiment, ExplorationKind};
+use nac_sim::experiment::baseball::{BaseballExperiment, BaseballSummary, ExplorationKind};
 use nac_sim::files;
 use nac_sim::record::BaseballRecorder;
+use nac_sim::sim::scene::SceneConfig;
 use nac_sim::train::Observers;
 
-use super::learning::{Command, prepare};
-use super::{ConfigArgs, LearnArgs, RecordArgs, RobotArgs, RunArgs};
+use super::learning::{Command, Prepared, prepare};
+use super::{ConfigArgs, LearnArgs, RecordArgs, RobotArgs, RunArgs, config};
 
 #[derive(Args, Debug)]
 pub struct BaseballArgs {
@@ -28,7 +29,7 @@ pub struct BaseballArgs {
     robot: RobotArgs,
     /// Where exploration enters: action (noise on the forcing term every control period, the
     /// paper's) or parameter (noise on the weights once per swing).
-    #[arg(long, value_name = "KIND", value_parser = ExplorationKind::parse, conflicts_with = "resume")]
+    #[arg(long, value_name = "KIND", value_enum, conflicts_with = "resume")]
     exploration: Option<ExplorationKind>,
     /// Save the learned policy here (replay it with `swing --policy PATH`) [default:
     /// baseball_policy.json].
@@ -44,46 +45,96 @@ pub struct BaseballArgs {
 }
 
 pub fn run(args: BaseballArgs) -> Result<()> {
-    let mut overlay = serde_json::Map::new();
-    if let Some(kind) = args.exploration {
-        overlay.insert("exploration".into(), kind.name().into());
-    }
-    let scene = args.robot.scene_overlay();
-    if args.run.resume.is_some() && !scene.is_null() {
+    if args.run.resume.is_some() && args.robot.any() {
         return Err(nac_sim::Error::invalid(
             "--resume",
             "continues a run with its own arm: --urdf, --end-link, --package-path, --joints and --srdf cannot change it",
         )
         .into());
     }
-    let mut swing = serde_json::Map::new();
-    if let Some(demo) = &args.demo {
-        swing.insert("demonstration".into(), serde_json::json!(demo));
-    }
-    if !scene.is_null() {
-        swing.insert("scene".into(), scene);
-    }
-    if !swing.is_empty() {
-        overlay.insert("swing".into(), serde_json::Value::Object(swing));
-    }
-    let overlay = if overlay.is_empty() {
-        serde_json::Value::Null
-    } else {
-        serde_json::Value::Object(overlay)
-    };
     let command = Command {
         name: BaseballExperiment::NAME,
         config: &args.config,
         record: &args.record,
         learn: &args.learn,
         run: &args.run,
-        overlay,
         policy_out: Some((args.policy_out.clone(), "baseball_policy.json")),
     };
-    let Some(mut prepared) = prepare::<BaseballExperiment>(&command)? else {
+    let fresh = || configure(&args);
+    let Some(mut prepared) = prepare::<BaseballExperiment>(&command, fresh)? else {
         return Ok(());
     };
     let cfg = prepared.config.clone();
+    print_header(&prepared);
+    let recorder = prepared.open_recorder("nac-sim baseball")?;
+    let mut recording = recorder
+        .as_ref()
+        .map(|r| BaseballRecorder::new(r.stream.clone(), cfg.record_every, cfg.settings_markdown()))
+        .transpose()?;
+    let finished = {
+        let mut observers = Observers::new();
+        if let Some(r) = recording.as_mut() {
+            observers.push(r);
+        }
+        prepared.execute(observers)?
+    };
+    let summary = prepared.conclude(&finished, recorder)?;
+    print_report(&cfg, &summary);
+    if let Some(path) = &prepared.outputs.policy {
+        files::save(path, &cfg.policy_file(&finished))?;
+        println!(
+            "  policy            {} (replay: cargo run --release -- swing --policy {})",
+            path.display(),
+            path.display()
+        );
+    }
+    if let Some(path) = &args.best_out {
+        let best = cfg.best_policy_file(&finished)?;
+        files::save(path, &best)?;
+        println!(
+            "  best policy       {} ({:.2} m, after {} episodes)",
+            path.display(),
+            best.flight_distance_m,
+            best.episodes
+        );
+    }
+    prepared.print_outputs();
+    if let Some(r) = &recording {
+        println!(
+            "  recorded swings   mean swings after updates {:?}",
+            r.recorded
+        );
+    }
+    Ok(())
+}
+
+/// The configuration of a fresh run: the defaults for the algorithm and exploration, the file,
+/// then this command's flags.
+fn configure(args: &BaseballArgs) -> nac_sim::Result<BaseballExperiment> {
+    config::experiment::<BaseballExperiment>(
+        &args.config,
+        &args.learn,
+        |preset| {
+            if args.exploration.is_some() {
+                preset.exploration = args.exploration;
+            }
+        },
+        |cfg| {
+            if let Some(kind) = args.exploration {
+                cfg.exploration = kind;
+            }
+            if let Some(demo) = &args.demo {
+                cfg.swing.demonstration = demo.clone();
+            }
+            args.robot.apply(&mut cfg.swing.scene);
+            Ok(())
+        },
+    )
+}
+
+/// The run's first lines: learner, exploration, size, seed, threads, and a foreign arm.
+fn print_header(prepared: &Prepared<BaseballExperiment>) {
+    let cfg = &prepared.config;
     let start = prepared.start_update();
     println!(
         "baseball: {} with {} exploration (σ = {}), {} updates × {} rollouts, seed {}, {} threads{}",
@@ -101,7 +152,7 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         }
     );
     let scene = &cfg.swing.scene;
-    if *scene != nac_sim::sim::scene::SceneConfig::default() {
+    if *scene != SceneConfig::default() {
         println!(
             "  arm               {} (end link {}){}",
             scene.urdf.display(),
@@ -112,19 +163,10 @@ pub fn run(args: BaseballArgs) -> Result<()> {
                 .map_or(String::new(), |s| format!(", SRDF {}", s.display()))
         );
     }
-    let recorder = prepared.open_recorder("nac-sim baseball")?;
-    let mut recording = recorder
-        .as_ref()
-        .map(|r| BaseballRecorder::new(r.stream.clone(), cfg.record_every, cfg.settings_markdown()))
-        .transpose()?;
-    let finished = {
-        let mut observers = Observers::new();
-        if let Some(r) = recording.as_mut() {
-            observers.push(r);
-        }
-        prepared.execute(observers)?
-    };
-    let s = prepared.conclude(&finished, recorder)?;
+}
+
+/// What the run achieved: distances, strikes, the swing's figures, step halving, wall time.
+fn print_report(cfg: &BaseballExperiment, s: &BaseballSummary) {
     let ratio = s.final_distance_m / s.initial_distance_m;
     println!("  imitation swing   {:.2} m", s.initial_distance_m);
     if ratio.is_finite() {
@@ -168,30 +210,4 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         );
     }
     println!("  wall time         {:.1} s", s.wall_s);
-    if let Some(path) = &prepared.outputs.policy {
-        files::save(path, &cfg.policy_file(&finished))?;
-        println!(
-            "  policy            {} (replay: cargo run --release -- swing --policy {})",
-            path.display(),
-            path.display()
-        );
-    }
-    if let Some(path) = &args.best_out {
-        let best = cfg.best_policy_file(&finished)?;
-        files::save(path, &best)?;
-        println!(
-            "  best policy       {} ({:.2} m, after {} episodes)",
-            path.display(),
-            best.flight_distance_m,
-            best.episodes
-        );
-    }
-    prepared.print_outputs();
-    if let Some(r) = &recording {
-        println!(
-            "  recorded swings   mean swings after updates {:?}",
-            r.recorded
-        );
-    }
-    Ok(())
 }

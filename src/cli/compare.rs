@@ -16,11 +16,11 @@ use super::RecordArgs;
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
-    /// The task: baseball, toy or cartpole.
-    #[arg(long, default_value = "baseball", value_parser = CompareTask::parse)]
+    /// The task.
+    #[arg(long, default_value = "baseball", value_enum)]
     task: CompareTask,
     /// Comma-separated algorithms [default: every one the task runs].
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_parser = parse_algorithm)]
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',', value_enum)]
     algos: Vec<Algorithm>,
     /// Seeds per algorithm: --first-seed, --first-seed + 1, ….
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=10_000))]
@@ -28,7 +28,8 @@ pub struct CompareArgs {
     /// The first seed.
     #[arg(long, default_value_t = 1)]
     first_seed: u64,
-    /// Exploring episodes per run [default: 600 for baseball, the task's default otherwise].
+    /// Exploring episodes per run [default: the longest default run of the algorithms compared:
+    /// 600 for baseball, 3000 for toy, 1000 for cartpole].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=nac_sim::train::MAX_EPISODES as u64))]
     episodes: Option<u64>,
     /// Runs in parallel (0: one per core); results do not depend on it.
@@ -46,10 +47,6 @@ pub struct CompareArgs {
     out: Option<PathBuf>,
     #[command(flatten)]
     record: RecordArgs,
-}
-
-fn parse_algorithm(name: &str) -> std::result::Result<Algorithm, String> {
-    Algorithm::parse_among(name, Algorithm::ALL)
 }
 
 fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
@@ -86,17 +83,18 @@ pub fn run(args: CompareArgs) -> Result<()> {
         );
         return conclude(&spec, &runs, &out, &args.record);
     }
+    let algorithms = if args.algos.is_empty() {
+        args.task.algorithms().to_vec()
+    } else {
+        args.algos.clone()
+    };
     let spec = CompareSpec {
         task: args.task,
-        algorithms: if args.algos.is_empty() {
-            args.task.algorithms().to_vec()
-        } else {
-            args.algos.clone()
-        },
-        seeds: (0..args.seeds).map(|i| args.first_seed + i).collect(),
         episodes: args
             .episodes
-            .map_or(args.task.default_episodes(), |e| e as usize),
+            .map_or_else(|| args.task.default_episodes(&algorithms), |e| e as usize),
+        algorithms,
+        seeds: (0..args.seeds).map(|i| args.first_seed + i).collect(),
     };
     spec.validate()?;
     let pairs = match args.shard {

@@ -1,6 +1,6 @@
 //! Effective configurations: defaults, then a JSON file deep-merged over them (unknown keys
-//! rejected by the structs' `deny_unknown_fields`), then command-line flags. The file is read
-//! once (it may be a pipe).
+//! rejected by the structs' `deny_unknown_fields`), then command-line flags, set on the typed
+//! configuration. The file is read once (it may be a pipe).
 
 use std::path::{Path, PathBuf};
 
@@ -56,15 +56,13 @@ pub fn merge(base: &mut Value, over: Value) {
 /// of a command that is not a learning run.
 pub fn with_file<T: Serialize + DeserializeOwned>(defaults: &T, args: &ConfigArgs) -> Result<T> {
     let file = load(args.config.as_deref())?;
-    layered(defaults, file.as_ref(), Value::Null)
+    layered(defaults, file.as_ref())
 }
 
-/// `defaults` with `file` (if any), then `overlay` (flags as JSON; `null` for none), merged over
-/// them.
+/// `defaults` with `file` (if any) merged over them.
 pub fn layered<T: Serialize + DeserializeOwned>(
     defaults: &T,
     file: Option<&ConfigFile>,
-    overlay: Value,
 ) -> Result<T> {
     let fail = |path: Option<&Path>, e: serde_json::Error| Error::Json {
         path: path.map_or_else(|| "<defaults>".into(), Path::to_path_buf),
@@ -74,40 +72,60 @@ pub fn layered<T: Serialize + DeserializeOwned>(
     if let Some(f) = file {
         merge(&mut base, f.value.clone());
     }
-    merge(&mut base, overlay);
     serde_json::from_value(base).map_err(|e| fail(file.map(|f| f.path.as_path()), e))
 }
 
-/// The effective configuration of a fresh run of `E`: the defaults for the chosen algorithm (and
-/// whatever else `E` presets on, from the file and `overlay`), the file, `overlay` (the command's
-/// own flags as JSON), then the learning flags; validated.
+/// The part of a configuration that names the algorithm, read leniently (other keys ignored).
+#[derive(Default, serde::Deserialize)]
+struct AlgorithmPreset {
+    #[serde(default)]
+    learner: LearnerPreset,
+}
+
+#[derive(Default, serde::Deserialize)]
+struct LearnerPreset {
+    algorithm: Option<String>,
+}
+
+/// A configuration file's value read leniently as `T` (absent: `T`'s default); its path in
+/// errors.
+fn lenient<T: DeserializeOwned + Default>(file: Option<&ConfigFile>) -> Result<T> {
+    match file {
+        None => Ok(T::default()),
+        Some(f) => serde_json::from_value(f.value.clone()).map_err(|e| Error::Json {
+            path: f.path.clone(),
+            message: e.to_string(),
+        }),
+    }
+}
+
+/// The effective configuration of a fresh run of `E`: the defaults for the chosen algorithm and
+/// preset (the file's, then `preset_flags`), the file merged over them, the command's own `flags`,
+/// then the learning flags; validated.
 pub fn experiment<E: Experiment>(
     args: &ConfigArgs,
     learn: &LearnArgs,
-    overlay: Value,
+    preset_flags: impl FnOnce(&mut E::Preset),
+    flags: impl FnOnce(&mut E) -> Result<()>,
 ) -> Result<E> {
     let file = load(args.config.as_deref())?;
-    let mut preset = file
-        .as_ref()
-        .map_or_else(|| Value::Object(Default::default()), |f| f.value.clone());
-    merge(&mut preset, overlay.clone());
+    let mut preset: E::Preset = lenient(file.as_ref())?;
+    preset_flags(&mut preset);
     let algorithm = match learn.algo {
         Some(a) => E::check_algorithm("--algo", a)?,
-        None => match preset.pointer("/learner/algorithm") {
+        None => match lenient::<AlgorithmPreset>(file.as_ref())?.learner.algorithm {
             None => E::DEFAULT_ALGORITHM,
-            Some(v) => {
-                let name = v
-                    .as_str()
-                    .ok_or_else(|| Error::invalid("learner.algorithm", "must be a string"))?;
-                let algorithm = Algorithm::parse_among(name, Algorithm::ALL)
+            Some(name) => {
+                let algorithm = Algorithm::parse_among(&name, Algorithm::ALL)
                     .map_err(|m| Error::invalid("learner.algorithm", m))?;
                 E::check_algorithm("learner.algorithm", algorithm)?
             }
         },
     };
-    let defaults = E::defaults_for(algorithm, &preset)?;
-    let mut cfg: E = layered(&defaults, file.as_ref(), overlay)?;
+    let defaults = E::defaults_for(algorithm, &preset);
+    let mut cfg: E = layered(&defaults, file.as_ref())?;
     cfg.learner_mut().algorithm = algorithm;
+    flags(&mut cfg)?;
     if let Some(x) = learn.step_size {
         let learner = cfg.learner_mut();
         learner.step = match learner.step {

@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::Args;
 
 use nac_sim::files;
-use nac_sim::tasks::baseball::demo::generate;
+use nac_sim::tasks::baseball::demo::load_and_generate;
 use nac_sim::tasks::baseball::swing::SwingConfig;
 
 use super::{ConfigArgs, RobotArgs, config, print_config};
@@ -24,12 +24,12 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs) -> Result<()> {
     let mut config = config::with_file(&SwingConfig::default(), &args.config)?;
-    args.robot.apply(&mut config.scene)?;
+    args.robot.apply(&mut config.scene);
     config.validate()?;
     if print_config(&args.config, &config)? {
         return Ok(());
     }
-    let generated = generate(&config)?;
+    let generated = load_and_generate(&config)?;
     files::write_atomically(
         &args.out,
         serde_json::to_string(&generated.demo)

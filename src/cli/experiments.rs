@@ -9,14 +9,14 @@ use nac_sim::Result as LibResult;
 use nac_sim::experiment::cartpole::CartPoleExperiment;
 use nac_sim::experiment::lqr::{LqrExperiment, field_csv};
 use nac_sim::experiment::toy::ToyExperiment;
-use nac_sim::experiment::{Experiment, ExperimentResult, Finished};
+use nac_sim::experiment::{Experiment, ExperimentResult, Figures, Finished};
 use nac_sim::files::write_atomically;
 use nac_sim::record::{CurveLogger, Recorder, log_gradient_field, send_learning_layout};
 use nac_sim::rollout::NoStats;
 use nac_sim::train::Observers;
 
 use super::learning::{Command, Prepared, prepare};
-use super::{ConfigArgs, LearnArgs, RecordArgs, RunArgs};
+use super::{ConfigArgs, LearnArgs, RecordArgs, RunArgs, config};
 
 #[derive(Args, Debug)]
 pub struct ExperimentArgs {
@@ -39,7 +39,7 @@ pub struct LqrArgs {
     pub field: Option<PathBuf>,
 }
 
-fn report(result: &ExperimentResult) {
+fn report<X: Figures>(result: &ExperimentResult<X>) {
     println!(
         "{} with {} (seed {})",
         result.task, result.algorithm, result.seed
@@ -70,24 +70,23 @@ fn report(result: &ExperimentResult) {
         fmt(&result.initial_parameters),
         fmt(&result.final_parameters)
     );
-    if let serde_json::Value::Object(extra) = &result.extra {
-        for (k, v) in extra {
-            println!("  {:<26}{v}", k.replace('_', " "));
-        }
+    for (label, value) in result.extra.lines() {
+        println!("  {label:<26}{value}");
     }
 }
 
 /// Runs a small experiment: configuration (or checkpoint), recording of its curves, report and
 /// summary; `before_close` may log more into the recording (`with_field`: the LQR's gradient
 /// fields, which get a view). Returns the run and its result, or `None` after `--print-config`.
-fn experiment<E>(
+fn experiment<E, X>(
     args: &ExperimentArgs,
     with_field: bool,
     before_close: impl FnOnce(&E, &Finished<E>, Option<&Recorder>) -> LibResult<()>,
-) -> Result<Option<(Prepared<E>, ExperimentResult)>>
+) -> Result<Option<(Prepared<E>, ExperimentResult<X>)>>
 where
-    E: Experiment<Summary = ExperimentResult>,
+    E: Experiment<Summary = ExperimentResult<X>>,
     E::Task: nac_sim::rollout::Task<Stats = NoStats>,
+    X: Figures,
 {
     let command = Command {
         name: E::NAME,
@@ -95,10 +94,10 @@ where
         record: &args.record,
         learn: &args.learn,
         run: &args.run,
-        overlay: serde_json::Value::Null,
         policy_out: None,
     };
-    let Some(mut prepared) = prepare::<E>(&command)? else {
+    let fresh = || config::experiment::<E>(&args.config, &args.learn, |_| {}, |_| Ok(()));
+    let Some(mut prepared) = prepare::<E>(&command, fresh)? else {
         return Ok(None);
     };
     let recorder = prepared.open_recorder("nac-sim")?;
@@ -139,7 +138,8 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
                 .collect();
             log_gradient_field(&r.stream, &lqr.gradient_field(), &path)
         };
-    let Some((prepared, _)) = experiment::<LqrExperiment>(&args.experiment, with_field, log_field)?
+    let Some((prepared, _)) =
+        experiment::<LqrExperiment, _>(&args.experiment, with_field, log_field)?
     else {
         return Ok(());
     };
@@ -156,9 +156,9 @@ pub fn lqr(args: LqrArgs) -> Result<()> {
 }
 
 pub fn cartpole(args: ExperimentArgs) -> Result<()> {
-    experiment::<CartPoleExperiment>(&args, false, |_, _, _| Ok(())).map(|_| ())
+    experiment::<CartPoleExperiment, _>(&args, false, |_, _, _| Ok(())).map(|_| ())
 }
 
 pub fn toy(args: ExperimentArgs) -> Result<()> {
-    experiment::<ToyExperiment>(&args, false, |_, _, _| Ok(())).map(|_| ())
+    experiment::<ToyExperiment, _>(&args, false, |_, _, _| Ok(())).map(|_| ())
 }

@@ -1,6 +1,6 @@
 //! `flight`: the flight of one batted ball from the tee.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
@@ -8,9 +8,10 @@ use rerun::{Color, LineStrips3D, Points3D};
 
 use nac_sim::files::{self, Summary};
 use nac_sim::record::{
-    Recorder, RecordingTarget, log_field, log_landings, log_track, reach_for, send_flight_layout,
+    Recorder, RecordingTarget, log_field, log_landings, log_track, paths, reach_for,
+    send_flight_layout,
 };
-use nac_sim::sim::flight::{FOOT, Launch, fly_to_ground};
+use nac_sim::sim::flight::{FOOT, Landing, Launch, fly_to_ground};
 use nac_sim::sim::scene::SceneConfig;
 use nac_sim::sim::swing::{FLIGHT_DT, FLIGHT_SAMPLE_EVERY, MAX_FLIGHT_TIME};
 
@@ -90,10 +91,9 @@ pub fn run(args: FlightArgs) -> Result<()> {
         backspin_rpm: args.backspin_rpm,
         sidespin_rpm: args.sidespin_rpm,
     };
-    let ball = scene.projectile();
     let start = launch.state(scene.ball_rest());
     let landing = fly_to_ground(
-        &ball,
+        &scene.projectile(),
         start,
         FLIGHT_DT,
         MAX_FLIGHT_TIME,
@@ -101,14 +101,14 @@ pub fn run(args: FlightArgs) -> Result<()> {
     );
     let (x, y) = (landing.point.x, landing.point.y);
     let carry = x.hypot(y);
+    let density = scene.air.atmosphere.density();
     println!(
-        "flight of {:.2} m/s at {:.1}° (spray {:.1}°), backspin {:.0} rpm, sidespin {:.0} rpm, air {:.3} kg/m³{}{}",
+        "flight of {:.2} m/s at {:.1}° (spray {:.1}°), backspin {:.0} rpm, sidespin {:.0} rpm, air {density:.3} kg/m³{}{}",
         launch.speed_mps,
         launch.launch_angle_deg,
         launch.spray_angle_deg,
         launch.backspin_rpm,
         launch.sidespin_rpm,
-        scene.air.atmosphere.density(),
         if scene.air.drag { "" } else { ", no drag" },
         if scene.air.lift { "" } else { ", no lift" },
     );
@@ -122,7 +122,7 @@ pub fn run(args: FlightArgs) -> Result<()> {
             &Summary(FlightSummary {
                 command: "flight".into(),
                 launch,
-                air_density_kg_m3: scene.air.atmosphere.density(),
+                air_density_kg_m3: density,
                 carry_m: carry,
                 carry_ft: carry / FOOT,
                 hang_time_s: landing.time,
@@ -132,59 +132,63 @@ pub fn run(args: FlightArgs) -> Result<()> {
         )?;
     }
     if let Some(path) = &args.rrd {
-        let recorder = Recorder::open("nac-sim flight", RecordingTarget::File(path.clone()))?;
-        send_flight_layout(&recorder.stream)?;
-        log_field(&recorder.stream, &scene, reach_for(carry))?;
-        let track: Vec<[f64; 2]> = landing
-            .path
-            .iter()
-            .map(|s| [s.position.x, s.position.y])
-            .collect();
-        log_track(&recorder.stream, "flight/track", &track)?;
-        log_landings(
-            &recorder.stream,
-            "flight/landing",
-            &[[x, y]],
-            Some(vec![format!("{carry:.1} m ({:.0} ft)", carry / FOOT)]),
-            true,
-        )?;
-        let strip: Vec<[f32; 3]> = landing
-            .path
-            .iter()
-            .map(|s| {
-                [
-                    s.position.x as f32,
-                    s.position.y as f32,
-                    s.position.z as f32,
-                ]
-            })
-            .collect();
-        recorder
-            .stream
-            .log_static(
-                "world/flight/path",
-                &LineStrips3D::new([strip])
-                    .with_radii([0.05])
-                    .with_colors([Color::from_rgb(255, 200, 40)]),
-            )
-            .map_err(|e| nac_sim::Error::Recording {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })?;
-        recorder
-            .stream
-            .log_static(
-                "world/flight/landing",
-                &Points3D::new([[x as f32, y as f32, 0.02]])
-                    .with_radii([0.5])
-                    .with_labels([format!("{carry:.1} m")]),
-            )
-            .map_err(|e| nac_sim::Error::Recording {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })?;
-        recorder.finish()?;
+        record(path, &scene, &landing)?;
         println!("  recording       {}", path.display());
     }
     Ok(())
+}
+
+/// Writes the flight's recording to `path`: the field, the ground track and landing from above,
+/// the path and landing in 3D.
+fn record(path: &Path, scene: &SceneConfig, landing: &Landing) -> nac_sim::Result<()> {
+    let (x, y) = (landing.point.x, landing.point.y);
+    let carry = x.hypot(y);
+    let recorder = Recorder::open("nac-sim flight", RecordingTarget::File(path.to_path_buf()))?;
+    let rec = &recorder.stream;
+    send_flight_layout(rec)?;
+    log_field(rec, scene, reach_for(carry))?;
+    let track: Vec<[f64; 2]> = landing
+        .path
+        .iter()
+        .map(|s| [s.position.x, s.position.y])
+        .collect();
+    let map = paths::Swing::new("flight");
+    log_track(rec, &map.map_track(), &track)?;
+    log_landings(
+        rec,
+        &map.map_landing(),
+        &[[x, y]],
+        Some(vec![format!("{carry:.1} m ({:.0} ft)", carry / FOOT)]),
+        true,
+    )?;
+    let strip: Vec<[f32; 3]> = landing
+        .path
+        .iter()
+        .map(|s| {
+            [
+                s.position.x as f32,
+                s.position.y as f32,
+                s.position.z as f32,
+            ]
+        })
+        .collect();
+    let fail = |e: rerun::RecordingStreamError| nac_sim::Error::Recording {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    rec.log_static(
+        format!("{}/path", paths::FLIGHT),
+        &LineStrips3D::new([strip])
+            .with_radii([0.05])
+            .with_colors([Color::from_rgb(255, 200, 40)]),
+    )
+    .map_err(fail)?;
+    rec.log_static(
+        format!("{}/landing", paths::FLIGHT),
+        &Points3D::new([[x as f32, y as f32, 0.02]])
+            .with_radii([0.5])
+            .with_labels([format!("{carry:.1} m")]),
+    )
+    .map_err(fail)?;
+    recorder.finish()
 }

@@ -8,10 +8,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::Value;
 
 use nac_sim::experiment::{
-    self, CheckpointOf, CheckpointTarget, Experiment, Finished, RunOptions, load_checkpoint,
+    self, Built, CheckpointOf, CheckpointTarget, Experiment, Finished, RunOptions, load_checkpoint,
 };
 use nac_sim::files::{self, RunOutputs, Summary, checkpoint_path};
 use nac_sim::record::{Recorder, RecordingTarget};
@@ -21,7 +20,7 @@ use nac_sim::train::{
 };
 use nac_sim::{Error, Result};
 
-use super::{ConfigArgs, LearnArgs, RecordArgs, RunArgs, absolute, config};
+use super::{ConfigArgs, LearnArgs, RecordArgs, RunArgs, absolute};
 
 /// The options of a learning command.
 pub struct Command<'a> {
@@ -35,16 +34,17 @@ pub struct Command<'a> {
     pub learn: &'a LearnArgs,
     /// Checkpoints and resume.
     pub run: &'a RunArgs,
-    /// The command's own configuration flags as JSON (`null`: none).
-    pub overlay: Value,
     /// `--policy-out`, for commands that save a policy, and its default.
     pub policy_out: Option<(Option<PathBuf>, &'static str)>,
 }
 
-/// A run ready to start: its configuration, where it resumes from, and its outputs.
+/// A run ready to start: its configuration, its task built once, where it resumes from, and its
+/// outputs.
 pub struct Prepared<E: Experiment> {
     /// The effective configuration.
     pub config: E,
+    /// The task and initial policy (taken by [`Prepared::execute`]).
+    pub built: Option<Built<E>>,
     /// The checkpoint it resumes from.
     pub resume: Option<CheckpointOf<E>>,
     /// The run folder.
@@ -68,15 +68,20 @@ fn resumed_recording(rrd: &Path, update: usize) -> PathBuf {
     rrd.with_file_name(format!("{stem}.from-update-{update}.rrd"))
 }
 
-/// The configuration and outputs of `command`'s run, or `None` after `--print-config`.
-pub fn prepare<E: Experiment>(command: &Command<'_>) -> anyhow::Result<Option<Prepared<E>>> {
+/// The configuration, task and outputs of `command`'s run, or `None` after `--print-config`.
+/// `fresh` gives the configuration of a fresh run (from the flags); a resumed run takes its
+/// checkpoint's. The task is built once, before any output is opened.
+pub fn prepare<E: Experiment>(
+    command: &Command<'_>,
+    fresh: impl FnOnce() -> Result<E>,
+) -> anyhow::Result<Option<Prepared<E>>> {
     let (config, resume, run_dir) = match &command.run.resume {
         Some(dir) => {
             let checkpoint = load_checkpoint::<E>(dir)?;
             (checkpoint.config.clone(), Some(checkpoint), dir.clone())
         }
         None => (
-            config::experiment::<E>(command.config, command.learn, command.overlay.clone())?,
+            fresh()?,
             None,
             command
                 .run
@@ -88,6 +93,7 @@ pub fn prepare<E: Experiment>(command: &Command<'_>) -> anyhow::Result<Option<Pr
     if super::print_config(command.config, &config)? {
         return Ok(None);
     }
+    let built = experiment::build(&config)?;
     let record = command.record;
     let default_rrd = format!("{}.rrd", command.name);
     // A fresh run's outputs come from the flags; a resumed run keeps its original outputs unless
@@ -133,6 +139,7 @@ pub fn prepare<E: Experiment>(command: &Command<'_>) -> anyhow::Result<Option<Pr
     let pool = thread_pool(command.learn.threads)?;
     Ok(Some(Prepared {
         config,
+        built: Some(built),
         resume,
         run_dir,
         outputs,
@@ -177,7 +184,17 @@ impl<E: Experiment> Prepared<E> {
             }),
             resume: self.resume.take(),
         };
-        Ok(experiment::run(&self.config, &self.pool, options, all)?)
+        let built = self
+            .built
+            .take()
+            .ok_or_else(|| Error::Internal("a prepared run executed twice".into()))?;
+        Ok(experiment::run_built(
+            &self.config,
+            built,
+            &self.pool,
+            options,
+            all,
+        )?)
     }
 
     /// Writes the summary and finishes the recording; for an interrupted run, says how to

@@ -2,8 +2,8 @@
 //!
 //! Every command's effective configuration is a serde struct: defaults, then `--config FILE`
 //! (JSON, unknown keys rejected), then command-line flags; `--print-config` prints it as JSON
-//! and exits. The option groups ([`ConfigArgs`], [`RecordArgs`], [`LearnArgs`], [`RunArgs`]) are
-//! declared once here and flattened into every command that takes them.
+//! and exits. The option groups ([`ConfigArgs`], [`RecordArgs`], [`LearnArgs`], [`RunArgs`],
+//! [`RobotArgs`]) are declared once here and flattened into every command that takes them.
 
 mod baseball;
 mod bench;
@@ -23,6 +23,7 @@ use serde::Serialize;
 
 use nac_sim::learn::Algorithm;
 use nac_sim::record::{DEFAULT_VIEWER, RecordingTarget};
+use nac_sim::sim::scene::SceneConfig;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -106,7 +107,7 @@ impl RecordArgs {
     }
 }
 
-/// Which robot and how it is read: the options `swing` and `demo` share.
+/// Which robot and how it is read: the options `baseball`, `swing` and `demo` share.
 #[derive(Args, Debug, Clone)]
 pub struct RobotArgs {
     /// Another robot's URDF file (its bat/end link is named by --end-link or the configuration).
@@ -128,44 +129,32 @@ pub struct RobotArgs {
 }
 
 impl RobotArgs {
-    /// The given options as a JSON overlay of a scene configuration (`null`: none given).
-    pub fn scene_overlay(&self) -> serde_json::Value {
-        let mut scene = serde_json::Map::new();
-        if let Some(urdf) = &self.urdf {
-            scene.insert("urdf".into(), serde_json::json!(urdf));
-        }
-        if let Some(end_link) = &self.end_link {
-            scene.insert("end_link".into(), serde_json::json!(end_link));
-        }
-        if !self.package_path.is_empty() {
-            let paths: serde_json::Map<String, serde_json::Value> = self
-                .package_path
-                .iter()
-                .map(|(name, dir)| (name.clone(), serde_json::json!(dir)))
-                .collect();
-            scene.insert("package_paths".into(), serde_json::Value::Object(paths));
-        }
-        if !self.joints.is_empty() {
-            scene.insert("joints".into(), serde_json::json!(self.joints));
-        }
-        if let Some(srdf) = &self.srdf {
-            scene.insert("srdf".into(), serde_json::json!(srdf));
-        }
-        if scene.is_empty() {
-            serde_json::Value::Null
-        } else {
-            serde_json::Value::Object(scene)
-        }
+    /// Whether any robot option was given.
+    pub fn any(&self) -> bool {
+        self.urdf.is_some()
+            || self.end_link.is_some()
+            || !self.package_path.is_empty()
+            || !self.joints.is_empty()
+            || self.srdf.is_some()
     }
 
-    /// Writes the given options into `scene`.
-    pub fn apply(&self, scene: &mut nac_sim::sim::scene::SceneConfig) -> nac_sim::Result<()> {
-        let overlay = self.scene_overlay();
-        if overlay.is_null() {
-            return Ok(());
+    /// Sets the given options on `scene` (package paths are added to the configured ones).
+    pub fn apply(&self, scene: &mut SceneConfig) {
+        if let Some(urdf) = &self.urdf {
+            scene.urdf = urdf.clone();
         }
-        *scene = config::layered(scene, None, overlay)?;
-        Ok(())
+        if let Some(end_link) = &self.end_link {
+            scene.end_link = end_link.clone();
+        }
+        for (name, dir) in &self.package_path {
+            scene.package_paths.0.insert(name.clone(), dir.clone());
+        }
+        if !self.joints.is_empty() {
+            scene.joints = self.joints.clone();
+        }
+        if let Some(srdf) = &self.srdf {
+            scene.srdf = Some(srdf.clone());
+        }
     }
 }
 
@@ -183,7 +172,7 @@ pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), 
 #[derive(Args, Debug, Clone)]
 pub struct LearnArgs {
     /// Learning algorithm [default: the task's own: lstdq for cartpole, enac otherwise].
-    #[arg(long, value_name = "NAME", value_parser = parse_algorithm)]
+    #[arg(long, value_name = "NAME", value_enum)]
     pub algo: Option<Algorithm>,
     /// Master seed of all random streams.
     #[arg(long)]
@@ -212,10 +201,6 @@ pub struct RunArgs {
     /// outputs (the rest of its recording goes to <rrd>.from-update-N.rrd).
     #[arg(long, value_name = "DIR", conflicts_with_all = ["algo", "seed", "episodes", "rollouts", "step_size", "config", "run_dir"])]
     pub resume: Option<PathBuf>,
-}
-
-fn parse_algorithm(name: &str) -> std::result::Result<Algorithm, String> {
-    Algorithm::parse_among(name, Algorithm::ALL)
 }
 
 /// A finite number in [`low`, `high`].

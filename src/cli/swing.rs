@@ -6,8 +6,9 @@ use anyhow::Result;
 use clap::Args;
 
 use nac_sim::Error;
+use nac_sim::error::Within;
 use nac_sim::files::{self, PolicyFile, Summary};
-use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, send_swing_layout};
+use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, paths, send_swing_layout};
 use nac_sim::sim::swing::SwingOutcome;
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, mean_swing, run_swing};
 
@@ -60,7 +61,7 @@ pub fn run(args: SwingArgs) -> Result<()> {
         .as_ref()
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
     let mut config = config::with_file(&base, &args.config)?;
-    args.robot.apply(&mut config.scene)?;
+    args.robot.apply(&mut config.scene);
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();
     }
@@ -99,27 +100,13 @@ pub fn run(args: SwingArgs) -> Result<()> {
         Some(file) => mean_swing(&setup, &file.policy, record)?,
         None => run_swing(&setup, &setup.dmp.param_vector(), record)?,
     };
-    let o = &result.outcome;
-    println!(
-        "swing of {} ({} joints), {source}",
-        setup.urdf_path().display(),
-        setup.dof()
-    );
-    if !setup.robot.model.held.is_empty() {
-        println!("  held at zero     {}", setup.robot.model.held.join(", "));
-    }
-    if let Some(pairs) = setup.robot.unchecked_report() {
-        println!("  not checked      {pairs}");
-    }
-    for (label, value) in o.report() {
-        println!("  {label:<16} {value}");
-    }
+    print_report(&setup, &source, &result.outcome);
     if let (Some(path), Some(trace)) = (&args.joints_csv, &result.trace) {
         files::write_atomically(path, trace.joints_csv(&setup.joint_names).as_bytes())?;
         println!("  joint angles     {}", path.display());
     }
     if let Some(recorder) = recorder {
-        send_swing_layout(&recorder.stream, "swing", &setup.joint_names)?;
+        send_swing_layout(&recorder.stream, paths::SINGLE_SWING, &setup.joint_names)?;
         log_single_swing(&recorder.stream, &setup, &result)?;
         recorder.finish()?;
         if let Some(RecordingTarget::File(path)) = &target {
@@ -133,11 +120,31 @@ pub fn run(args: SwingArgs) -> Result<()> {
                 command: "swing".into(),
                 urdf: setup.urdf_path().to_path_buf(),
                 effort: result.effort,
-                outcome: o.clone(),
+                outcome: result.outcome.clone(),
             }),
         )?;
     }
     Ok(())
+}
+
+/// The swing's report: the arm, what is held and not checked, and the outcome's lines.
+fn print_report(setup: &SwingSetup, source: &str, outcome: &SwingOutcome) {
+    println!(
+        "swing of {} ({} joints), {source}",
+        setup.urdf_path().display(),
+        setup.dof()
+    );
+    let held = setup.robot.model.held();
+    if !held.is_empty() {
+        let held: Vec<String> = held.iter().map(ToString::to_string).collect();
+        println!("  held at zero     {}", held.join(", "));
+    }
+    if let Some(pairs) = setup.robot.unchecked_report() {
+        println!("  not checked      {pairs}");
+    }
+    for (label, value) in outcome.report() {
+        println!("  {label:<16} {value}");
+    }
 }
 
 /// The setup for replaying `file`: its primitive on the configured robot, whose joints must be
@@ -147,7 +154,7 @@ fn policy_setup(
     file: &PolicyFile,
     path: &std::path::Path,
 ) -> nac_sim::Result<std::sync::Arc<SwingSetup>> {
-    let robot = config.scene.load_robot()?;
+    let robot = config.scene.load_robot().within("scene")?;
     let names = robot.model.actuated_joint_names();
     if names != file.joint_names {
         return Err(Error::Json {
@@ -155,7 +162,7 @@ fn policy_setup(
             message: format!(
                 "was learned for joints [{}] but the robot {} has [{}]",
                 file.joint_names.join(", "),
-                robot.model.source.display(),
+                robot.model.source().display(),
                 names.join(", ")
             ),
         });

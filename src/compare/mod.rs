@@ -26,71 +26,63 @@ use crate::train::{MAX_EPISODES, Observers, thread_pool};
 
 pub use table::{AlgorithmRow, Band, CompareTable, summarize};
 
-/// The tasks a comparison can run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The tasks a comparison can run; every fact of a task (name, algorithms, score, default
+/// length, how a run goes) is its experiment's (`with_experiment!`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum CompareTask {
-    /// The T-ball swing: the mean swing's flight distance (m).
+    /// The T-ball swing ([`BaseballExperiment`]).
     Baseball,
-    /// The paper's motor-primitive toy: the mean policy's return (−cost).
+    /// The paper's motor-primitive toy ([`ToyExperiment`]).
     Toy,
-    /// The paper's cart-pole: the mean policy's return (−cost).
+    /// The paper's cart-pole ([`CartPoleExperiment`]).
     Cartpole,
 }
 
-impl CompareTask {
-    /// Every task.
-    pub const ALL: &'static [CompareTask] = &[
-        CompareTask::Baseball,
-        CompareTask::Toy,
-        CompareTask::Cartpole,
-    ];
-
-    /// Its name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            CompareTask::Baseball => "baseball",
-            CompareTask::Toy => "toy",
-            CompareTask::Cartpole => "cartpole",
+/// Evaluates `$body` with `$e` the experiment type of the [`CompareTask`] `$task`.
+macro_rules! with_experiment {
+    ($task:expr, $e:ident => $body:expr) => {
+        match $task {
+            CompareTask::Baseball => {
+                type $e = BaseballExperiment;
+                $body
+            }
+            CompareTask::Toy => {
+                type $e = ToyExperiment;
+                $body
+            }
+            CompareTask::Cartpole => {
+                type $e = CartPoleExperiment;
+                $body
+            }
         }
-    }
+    };
+}
 
-    /// Parses a name; the error lists the tasks.
-    pub fn parse(name: &str) -> std::result::Result<Self, String> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|t| t.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Self::ALL.iter().map(|t| t.name()).collect();
-                format!("unknown task '{name}' (one of {})", names.join(", "))
-            })
+impl CompareTask {
+    /// Its name on the command line: its experiment's.
+    pub fn name(self) -> &'static str {
+        with_experiment!(self, E => E::NAME)
     }
 
     /// The algorithms the task can run.
     pub fn algorithms(self) -> &'static [Algorithm] {
-        match self {
-            CompareTask::Baseball => BaseballExperiment::ALGORITHMS,
-            CompareTask::Toy => ToyExperiment::ALGORITHMS,
-            CompareTask::Cartpole => CartPoleExperiment::ALGORITHMS,
-        }
+        with_experiment!(self, E => E::ALGORITHMS)
     }
 
     /// What the score is, with its unit.
     pub fn score_label(self) -> &'static str {
-        match self {
-            CompareTask::Baseball => "flight distance (m)",
-            CompareTask::Toy | CompareTask::Cartpole => "return",
-        }
+        with_experiment!(self, E => E::SCORE_LABEL)
     }
 
-    /// The task's default length of a run (exploring episodes).
-    pub fn default_episodes(self) -> usize {
-        match self {
-            CompareTask::Baseball => 600,
-            CompareTask::Toy => ToyExperiment::default().train.episodes,
-            CompareTask::Cartpole => 1000,
-        }
+    /// The default length of a comparison of `algorithms` (exploring episodes): the longest of
+    /// their default runs, so that each learner gets at least its own default budget.
+    pub fn default_episodes(self, algorithms: &[Algorithm]) -> usize {
+        with_experiment!(self, E => algorithms
+            .iter()
+            .map(|&a| E::defaults_for(a, &Default::default()).train().episodes)
+            .max()
+            .unwrap_or(0))
     }
 }
 
@@ -163,11 +155,7 @@ impl CompareSpec {
 
     /// The algorithms' names, comma-separated.
     pub fn algorithm_names(&self) -> String {
-        self.algorithms
-            .iter()
-            .map(|a| a.name())
-            .collect::<Vec<_>>()
-            .join(", ")
+        Algorithm::names(&self.algorithms)
     }
 
     /// Every pair, algorithm-major.
@@ -239,7 +227,7 @@ pub fn pair_path(dir: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
 }
 
 fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
-    let mut config = E::defaults_for(pair.algorithm, &serde_json::Value::Null)?;
+    let mut config = E::defaults_for(pair.algorithm, &Default::default());
     config.train_mut().episodes = spec.episodes;
     config.train_mut().seed = pair.seed;
     let pool = thread_pool(1)?;
@@ -268,11 +256,7 @@ fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
 
 /// Runs `pair` of `spec`.
 pub fn run_pair(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
-    match spec.task {
-        CompareTask::Baseball => run_one::<BaseballExperiment>(spec, pair),
-        CompareTask::Toy => run_one::<ToyExperiment>(spec, pair),
-        CompareTask::Cartpole => run_one::<CartPoleExperiment>(spec, pair),
-    }
+    with_experiment!(spec.task, E => run_one::<E>(spec, pair))
 }
 
 /// Runs `pairs` of `spec` in parallel on `threads` workers (one run per worker), writing each

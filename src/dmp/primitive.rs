@@ -39,14 +39,14 @@ impl DmpConfig {
     pub fn validate(&self) -> Result<()> {
         if !(1..=200).contains(&self.basis_count) {
             return Err(Error::invalid(
-                "dmp.basis_count",
+                "basis_count",
                 format!("must be in [1, 200], got {}", self.basis_count),
             ));
         }
-        check_range("dmp.alpha_z", self.alpha_z, 1e-3, 1e3)?;
-        check_range("dmp.beta_z", self.beta_z, 1e-3, 1e3)?;
-        check_range("dmp.alpha_x", self.alpha_x, 1e-3, 50.0)?;
-        check_range("dmp.ridge", self.ridge, 0.0, 1.0)
+        check_range("alpha_z", self.alpha_z, 1e-3, 1e3)?;
+        check_range("beta_z", self.beta_z, 1e-3, 1e3)?;
+        check_range("alpha_x", self.alpha_x, 1e-3, 50.0)?;
+        check_range("ridge", self.ridge, 0.0, 1.0)
     }
 }
 

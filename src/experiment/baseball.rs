@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_range};
-use crate::experiment::{Experiment, Finished, StatsOf};
+use crate::error::{Error, Result, Within, check_range};
+use crate::experiment::{Experiment, Finished, StatsOf, validate_learning};
 use crate::files::{PolicyFile, PrimitiveFile};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
@@ -14,20 +14,16 @@ use crate::tasks::baseball::{Baseball, BaseballStats, SwingConfig, SwingSetup, m
 use crate::train::{CurvePoint, TrainConfig};
 
 /// Where the exploration noise enters.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum ExplorationKind {
-    /// Gaussian noise on the weights, drawn once per swing.
-    Parameter,
     /// Gaussian noise on the forcing term every control period (the paper's).
     Action,
+    /// Gaussian noise on the weights, drawn once per swing.
+    Parameter,
 }
 
 impl ExplorationKind {
-    /// Every kind.
-    pub const ALL: &'static [ExplorationKind] =
-        &[ExplorationKind::Action, ExplorationKind::Parameter];
-
     /// Its name on the command line and in configurations.
     pub fn name(self) -> &'static str {
         match self {
@@ -35,18 +31,15 @@ impl ExplorationKind {
             ExplorationKind::Action => "action",
         }
     }
+}
 
-    /// Parses a name; the error lists the kinds.
-    pub fn parse(name: &str) -> std::result::Result<Self, String> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|k| k.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Self::ALL.iter().map(|k| k.name()).collect();
-                format!("unknown exploration '{name}' (one of {})", names.join(", "))
-            })
-    }
+/// What a baseball configuration says that its defaults depend on: the exploration (σ's default
+/// is per kind).
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+pub struct BaseballPreset {
+    /// The exploration asked for; `None`: the algorithm's (parameter for PoWER and CMA-ES, action
+    /// otherwise).
+    pub exploration: Option<ExplorationKind>,
 }
 
 /// A baseball learning run.
@@ -201,18 +194,18 @@ impl Experiment for BaseballExperiment {
     const ALGORITHMS: &'static [Algorithm] = Algorithm::EPISODIC;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
-    fn defaults_for(algorithm: Algorithm, preset: &serde_json::Value) -> Result<Self> {
-        let exploration = match preset.pointer("/exploration") {
-            None if algorithm.needs_parameter_exploration() => ExplorationKind::Parameter,
-            None => ExplorationKind::Action,
-            Some(v) => v
-                .as_str()
-                .ok_or_else(|| Error::invalid("exploration", "must be a string"))
-                .and_then(|s| {
-                    ExplorationKind::parse(s).map_err(|m| Error::invalid("exploration", m))
-                })?,
-        };
-        Ok(Self::preset(algorithm, exploration))
+    const SCORE_LABEL: &'static str = "flight distance (m)";
+    type Preset = BaseballPreset;
+
+    fn defaults_for(algorithm: Algorithm, preset: &BaseballPreset) -> Self {
+        let exploration = preset.exploration.unwrap_or({
+            if algorithm.needs_parameter_exploration() {
+                ExplorationKind::Parameter
+            } else {
+                ExplorationKind::Action
+            }
+        });
+        Self::preset(algorithm, exploration)
     }
     fn learner(&self) -> &LearnerConfig {
         &self.learner
@@ -227,9 +220,9 @@ impl Experiment for BaseballExperiment {
         &mut self.train
     }
 
-    fn build(&self) -> Result<(Baseball, Policy)> {
-        self.swing.validate()?;
-        self.learner.validate()?;
+    fn validate(&self) -> Result<()> {
+        validate_learning(self)?;
+        self.swing.validate().within("swing")?;
         check_range("sigma", self.sigma, 1e-9, 1e6)?;
         if self.learner.algorithm.needs_parameter_exploration()
             && self.exploration != ExplorationKind::Parameter
@@ -245,7 +238,11 @@ impl Experiment for BaseballExperiment {
         if self.record_every == 0 {
             return Err(Error::invalid("record_every", "must be at least 1"));
         }
-        let setup = SwingSetup::load(self.swing.clone())?;
+        Ok(())
+    }
+
+    fn build(&self) -> Result<(Baseball, Policy)> {
+        let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
         Ok((Baseball::new(setup, false), policy))
     }

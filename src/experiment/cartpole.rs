@@ -3,14 +3,39 @@
 use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, check_range};
-use crate::experiment::{Experiment, ExperimentResult, Finished, learner_and_train_accessors};
+use crate::error::{Result, Within, check_range};
+use crate::experiment::{
+    Experiment, ExperimentResult, Figures, Finished, NoPreset, learner_and_train_accessors,
+    validate_learning,
+};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
 use crate::rng::{Purpose, stream, uniform};
 use crate::tasks::Task;
 use crate::tasks::cartpole::{CartPole, CartPoleConfig};
 use crate::train::TrainConfig;
+
+/// The optimal gain K the paper reports (Sec. 4.1, Fig. 3).
+pub const PAPER_GAIN: [f64; 4] = [5.71, 11.3, -82.1, -21.6];
+
+/// What a cart-pole run reports besides the curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CartPoleFigures {
+    /// Simulated time (s) after which the gain first came within the tolerance of K*; null if
+    /// never.
+    pub converged_at_simulated_s: Option<f64>,
+    /// ‖K − K*‖ / ‖K*‖ of the final policy.
+    #[serde(with = "crate::json::nan_as_null")]
+    pub final_gain_error: f64,
+    /// The final policy's σ (N).
+    pub final_sigma: Option<f64>,
+    /// K*, the discrete Riccati gain of the task.
+    pub optimal_gain: [f64; 4],
+    /// The gain the paper reports, [`PAPER_GAIN`].
+    pub paper_gain: [f64; 4],
+}
+
+impl Figures for CartPoleFigures {}
 
 /// The cart-pole experiment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,30 +103,37 @@ impl CartPoleExperiment {
 
 impl Experiment for CartPoleExperiment {
     type Task = CartPole;
-    type Summary = ExperimentResult;
+    type Summary = ExperimentResult<CartPoleFigures>;
     const NAME: &'static str = "cartpole";
     const ALGORITHMS: &'static [Algorithm] = Algorithm::GRADIENTS;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Lstdq;
 
-    fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {
-        Ok(Self::preset(algorithm))
+    type Preset = NoPreset;
+
+    fn defaults_for(algorithm: Algorithm, _preset: &NoPreset) -> Self {
+        Self::preset(algorithm)
     }
     learner_and_train_accessors!();
 
-    fn build(&self) -> Result<(CartPole, Policy)> {
-        let task = CartPole::new(self.cartpole.clone())?;
-        let optimum = task.optimal_gain()?;
+    fn validate(&self) -> Result<()> {
+        validate_learning(self)?;
+        self.cartpole.validate().within("cartpole")?;
         let [lo, hi] = self.initial_scale;
         check_range("initial_scale[0]", lo, -10.0, 10.0)?;
         check_range("initial_scale[1]", hi, lo, 10.0)?;
         check_range("tolerance", self.tolerance, 1e-6, 10.0)?;
+        for (i, v) in self.initial_gain.iter().flatten().enumerate() {
+            check_range(&format!("initial_gain[{i}]"), *v, -1e4, 1e4)?;
+        }
+        Ok(())
+    }
+
+    fn build(&self) -> Result<(CartPole, Policy)> {
+        let task = CartPole::new(self.cartpole.clone()).within("cartpole")?;
+        let optimum = task.optimal_gain()?;
+        let [lo, hi] = self.initial_scale;
         let gain = match self.initial_gain {
-            Some(k) => {
-                for (i, v) in k.iter().enumerate() {
-                    check_range(&format!("initial_gain[{i}]"), *v, -1e4, 1e4)?;
-                }
-                k
-            }
+            Some(k) => k,
             None => {
                 let mut rng = stream(self.train.seed, Purpose::Init, &[]);
                 optimum.map(|k| k * uniform(&mut rng, lo, hi))
@@ -121,7 +153,7 @@ impl Experiment for CartPoleExperiment {
 
     /// Extras: K*, the paper's K, the final gain error, σ, and the simulated time (s) after which
     /// the gain first came within [`CartPoleExperiment::tolerance`] of K* (null if never).
-    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult> {
+    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult<CartPoleFigures>> {
         let optimum = finished.task.optimal_gain()?;
         let dt = finished.task.dt();
         // Point u + 1 holds the policy after update u and the experience it took.
@@ -136,13 +168,13 @@ impl Experiment for CartPoleExperiment {
             })
             .map(|p| p.steps as f64 * dt);
         let run = &finished.run;
-        let extra = serde_json::json!({
-            "optimal_gain": optimum,
-            "paper_gain": [5.71, 11.3, -82.1, -21.6],
-            "final_gain_error": Self::gain_error(&run.policy.theta, &optimum),
-            "converged_at_simulated_s": converged_at_s,
-            "final_sigma": run.policy.sigma().map(|s| s.0),
-        });
+        let extra = CartPoleFigures {
+            converged_at_simulated_s: converged_at_s,
+            final_gain_error: Self::gain_error(&run.policy.theta, &optimum),
+            final_sigma: run.policy.sigma().map(|s| s.0),
+            optimal_gain: optimum,
+            paper_gain: PAPER_GAIN,
+        };
         Ok(ExperimentResult::of(self, finished, extra))
     }
 }

@@ -3,8 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_range};
-use crate::experiment::{Experiment, ExperimentResult, Finished, learner_and_train_accessors};
+use crate::error::{Error, Result, Within, check_range};
+use crate::experiment::{
+    Experiment, ExperimentResult, Figures, Finished, NoPreset, learner_and_train_accessors,
+    validate_learning,
+};
 use crate::learn::analytic_lqr::{FieldPoint, ScalarLqr, discrete_riccati};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
@@ -95,27 +98,43 @@ pub fn field_csv(field: &[FieldPoint]) -> String {
     csv
 }
 
+/// What an LQR run reports besides the curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LqrFigures {
+    /// The discounted infinite-horizon optimal gain k* (discrete Riccati); null if none.
+    pub infinite_horizon_optimal_gain: Option<f64>,
+}
+
+impl Figures for LqrFigures {}
+
 impl Experiment for LqrExperiment {
     type Task = Lqr;
-    type Summary = ExperimentResult;
+    type Summary = ExperimentResult<LqrFigures>;
     const NAME: &'static str = "lqr";
     const ALGORITHMS: &'static [Algorithm] = Algorithm::GRADIENTS;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
-    fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {
-        Ok(Self::preset(algorithm))
+    type Preset = NoPreset;
+
+    fn defaults_for(algorithm: Algorithm, _preset: &NoPreset) -> Self {
+        Self::preset(algorithm)
     }
     learner_and_train_accessors!();
 
-    fn build(&self) -> Result<(Lqr, Policy)> {
+    fn validate(&self) -> Result<()> {
+        validate_learning(self)?;
+        self.lqr.validate().within("lqr")?;
         if self.lqr.states != 1 || self.lqr.actions != 1 {
             return Err(Error::invalid(
                 "lqr.states",
                 "the lqr experiment is scalar (states = actions = 1)",
             ));
         }
-        check_range("initial_gain", self.initial_gain, -100.0, 100.0)?;
-        let task = Lqr::new(self.lqr.clone())?;
+        check_range("initial_gain", self.initial_gain, -100.0, 100.0)
+    }
+
+    fn build(&self) -> Result<(Lqr, Policy)> {
+        let task = Lqr::new(self.lqr.clone()).within("lqr")?;
         let policy = Policy::new(
             1,
             1,
@@ -130,7 +149,7 @@ impl Experiment for LqrExperiment {
         Ok((task, policy))
     }
 
-    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult> {
+    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult<LqrFigures>> {
         let (a, b) = (self.lqr.a[0], self.lqr.b[0]);
         let one = |v: f64| nalgebra::DMatrix::from_element(1, 1, v);
         let riccati = discrete_riccati(
@@ -142,7 +161,9 @@ impl Experiment for LqrExperiment {
         )
         .map(|(k, _)| k[(0, 0)])
         .ok();
-        let extra = serde_json::json!({ "infinite_horizon_optimal_gain": riccati });
+        let extra = LqrFigures {
+            infinite_horizon_optimal_gain: riccati,
+        };
         Ok(ExperimentResult::of(self, finished, extra))
     }
 }

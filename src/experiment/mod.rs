@@ -18,7 +18,7 @@ use std::time::Instant;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, Within};
 use crate::files::{self, Checkpoint, RunOutputs, checkpoint_path};
 use crate::learn::{Algorithm, LearnerConfig};
 use crate::policy::Policy;
@@ -44,10 +44,15 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     /// The algorithm it uses unless told otherwise.
     const DEFAULT_ALGORITHM: Algorithm;
 
-    /// Defaults with the learner tuned for `algorithm`. `preset` is the user's configuration
-    /// (file and flags) as JSON, for experiments whose defaults depend on another choice too
-    /// (baseball's exploration); unknown keys are rejected later, when it is merged.
-    fn defaults_for(algorithm: Algorithm, preset: &serde_json::Value) -> Result<Self>;
+    /// What the user's configuration says that the defaults depend on besides the algorithm
+    /// (baseball: the exploration), read leniently from the configuration (other keys are
+    /// ignored here and checked when the configuration is merged).
+    type Preset: DeserializeOwned + Default;
+    /// What the summary's curve reports as the score, with its unit, e.g. `flight distance (m)`.
+    const SCORE_LABEL: &'static str = "return";
+
+    /// Defaults with the learner tuned for `algorithm` and `preset`.
+    fn defaults_for(algorithm: Algorithm, preset: &Self::Preset) -> Self;
     /// The learner's configuration.
     fn learner(&self) -> &LearnerConfig;
     /// The learner's configuration, to change.
@@ -74,14 +79,9 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
             ),
         ))
     }
-    /// Checks the whole configuration: builds the task and the learner and checks the run against
-    /// the learner's needs, naming the bad field.
-    fn validate(&self) -> Result<()> {
-        Self::check_algorithm("learner.algorithm", self.learner().algorithm)?;
-        let (_, policy) = self.build()?;
-        self.train()
-            .validate(self.learner().build()?.as_ref(), policy.dim())
-    }
+    /// Checks every field of the configuration (without building the task), naming the bad one
+    /// as the user wrote it (`swing.scene.tee_height`).
+    fn validate(&self) -> Result<()>;
     /// The summary of a finished (or interrupted) run.
     fn summarize(&self, finished: &Finished<Self>) -> Result<Self::Summary>;
     /// The figure progress reports for a curve point: (label, value, unit), e.g.
@@ -89,6 +89,21 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     fn score(point: &CurvePoint<StatsOf<Self>>) -> (&'static str, f64, &'static str) {
         ("return", point.evaluation_return, "")
     }
+}
+
+/// The preset of an experiment whose defaults depend on the algorithm alone.
+#[derive(Clone, Copy, Debug, Default, serde::Deserialize)]
+pub struct NoPreset {}
+
+/// Checks an experiment's learner and run: the algorithm is one it runs, and the `learner` and
+/// `train` fields (named `learner.…`, `train.…`).
+pub fn validate_learning<E: Experiment>(experiment: &E) -> Result<()> {
+    E::check_algorithm("learner.algorithm", experiment.learner().algorithm)?;
+    let learner = experiment.learner().build()?;
+    experiment
+        .train()
+        .validate(learner.as_ref())
+        .within("train")
 }
 
 /// A run that ended, complete or interrupted.
@@ -179,17 +194,43 @@ pub fn load_checkpoint<E: Experiment>(dir: &std::path::Path) -> Result<Checkpoin
     Ok(checkpoint)
 }
 
-/// Runs `experiment` on `pool`: afresh, or from `options.resume`; with a checkpoint after every
-/// update when `options.checkpoints` names a folder. `observers` see the run after the driver's
-/// own; one asking to stop ends the run after the current update, incomplete.
+/// An experiment's task and initial policy, built once from its configuration.
+pub struct Built<E: Experiment> {
+    /// The task.
+    pub task: E::Task,
+    /// The policy the run starts from.
+    pub initial: Policy,
+}
+
+/// Validates `experiment`'s fields and builds its task and initial policy (the one load of a
+/// run: a robot, its mount and demonstration).
+pub fn build<E: Experiment>(experiment: &E) -> Result<Built<E>> {
+    experiment.validate()?;
+    let (task, initial) = experiment.build()?;
+    Ok(Built { task, initial })
+}
+
+/// Runs `experiment` on `pool`: builds it, then [`run_built`].
 pub fn run<'a, E: Experiment>(
     experiment: &'a E,
     pool: &rayon::ThreadPool,
     options: RunOptions<E>,
     observers: Observers<'a, E::Task>,
 ) -> Result<Finished<E>> {
-    experiment.validate()?;
-    let (task, initial) = experiment.build()?;
+    run_built(experiment, build(experiment)?, pool, options, observers)
+}
+
+/// Runs the `built` `experiment` on `pool`: afresh, or from `options.resume`; with a checkpoint
+/// after every update when `options.checkpoints` names a folder. `observers` see the run after
+/// the driver's own; one asking to stop ends the run after the current update, incomplete.
+pub fn run_built<'a, E: Experiment>(
+    experiment: &'a E,
+    built: Built<E>,
+    pool: &rayon::ThreadPool,
+    options: RunOptions<E>,
+    observers: Observers<'a, E::Task>,
+) -> Result<Finished<E>> {
+    let Built { task, initial } = built;
     let learner = experiment.learner().build()?;
     let (mut run, wall_before) = match options.resume {
         Some(c) => (Run::resume(c.run, learner)?, c.wall_s),
@@ -223,9 +264,26 @@ pub fn run<'a, E: Experiment>(
     })
 }
 
+/// The task-specific figures of a small experiment's result (its optimum, errors, thresholds):
+/// a struct whose fields are in alphabetical order (as the summary writes them).
+pub trait Figures: Clone + std::fmt::Debug + Serialize + DeserializeOwned {
+    /// The figures as (label, JSON value) lines for the command's report: each field, its name
+    /// with spaces.
+    fn lines(&self) -> Vec<(String, String)> {
+        match serde_json::to_value(self) {
+            Ok(serde_json::Value::Object(fields)) => fields
+                .iter()
+                .map(|(k, v)| (k.replace('_', " "), v.to_string()))
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+}
+
 /// What a finished small experiment (lqr, cartpole, toy) reports.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
-pub struct ExperimentResult {
+#[serde(bound = "X: Figures")]
+pub struct ExperimentResult<X> {
     /// Task name.
     pub task: String,
     /// Algorithm name.
@@ -250,15 +308,15 @@ pub struct ExperimentResult {
     /// Whether all updates ran (false for the summary of an interrupted run).
     pub complete: bool,
     /// Task-specific figures (optimum, errors).
-    pub extra: serde_json::Value,
+    pub extra: X,
 }
 
-impl ExperimentResult {
+impl<X: Figures> ExperimentResult<X> {
     /// The common part of a small experiment's result; `extra` holds its own figures.
     pub fn of<E: Experiment<Task = T>, T: Task<Stats = crate::rollout::NoStats>>(
         experiment: &E,
         finished: &Finished<E>,
-        extra: serde_json::Value,
+        extra: X,
     ) -> Self {
         let run = &finished.run;
         ExperimentResult {

@@ -2,8 +2,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, check_range};
-use crate::experiment::{Experiment, ExperimentResult, Finished, learner_and_train_accessors};
+use crate::error::{Result, Within, check_range};
+use crate::experiment::{
+    Experiment, ExperimentResult, Figures, Finished, NoPreset, learner_and_train_accessors,
+    validate_learning,
+};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
 use crate::tasks::motor_toy::{MotorToy, MotorToyConfig};
@@ -60,21 +63,46 @@ impl ToyExperiment {
     }
 }
 
+/// What a toy run reports besides the curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ToyFigures {
+    /// The cost the run must reach: J* + threshold · (J₀ − J*).
+    pub cost_threshold: f64,
+    /// Exploring episodes after which the mean policy's cost first fell to the threshold; null
+    /// if never.
+    pub episodes_to_threshold: Option<usize>,
+    /// The final mean policy's cost.
+    pub final_cost: Option<f64>,
+    /// J₀, the initial policy's cost.
+    pub initial_cost: f64,
+    /// J*, the optimum's cost.
+    pub optimal_cost: f64,
+}
+
+impl Figures for ToyFigures {}
+
 impl Experiment for ToyExperiment {
     type Task = MotorToy;
-    type Summary = ExperimentResult;
+    type Summary = ExperimentResult<ToyFigures>;
     const NAME: &'static str = "toy";
     const ALGORITHMS: &'static [Algorithm] = Algorithm::EPISODIC;
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
-    fn defaults_for(algorithm: Algorithm, _preset: &serde_json::Value) -> Result<Self> {
-        Ok(Self::preset(algorithm))
+    type Preset = NoPreset;
+
+    fn defaults_for(algorithm: Algorithm, _preset: &NoPreset) -> Self {
+        Self::preset(algorithm)
     }
     learner_and_train_accessors!();
 
+    fn validate(&self) -> Result<()> {
+        validate_learning(self)?;
+        self.toy.validate().within("toy")?;
+        check_range("threshold", self.threshold, 0.0, 1.0)
+    }
+
     fn build(&self) -> Result<(MotorToy, Policy)> {
-        let task = MotorToy::new(self.toy.clone())?;
-        check_range("threshold", self.threshold, 0.0, 1.0)?;
+        let task = MotorToy::new(self.toy.clone()).within("toy")?;
         let n = self.toy.dmp.basis_count;
         let policy = Policy::new(
             1,
@@ -96,7 +124,7 @@ impl Experiment for ToyExperiment {
 
     /// Extras: J₀, J*, the threshold and the episodes at which the mean policy's cost first fell
     /// to it (null if never).
-    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult> {
+    fn summarize(&self, finished: &Finished<Self>) -> Result<ExperimentResult<ToyFigures>> {
         let task = &finished.task;
         let j0 = task.cost(&finished.initial.theta);
         let (_, j_star) = task.optimum();
@@ -106,13 +134,13 @@ impl Experiment for ToyExperiment {
             .iter()
             .find(|p| -p.evaluation_return <= threshold)
             .map(|p| p.episodes);
-        let extra = serde_json::json!({
-            "initial_cost": j0,
-            "optimal_cost": j_star,
-            "cost_threshold": threshold,
-            "episodes_to_threshold": reached,
-            "final_cost": curve.last().map(|p| -p.evaluation_return),
-        });
+        let extra = ToyFigures {
+            cost_threshold: threshold,
+            episodes_to_threshold: reached,
+            final_cost: curve.last().map(|p| -p.evaluation_return),
+            initial_cost: j0,
+            optimal_cost: j_star,
+        };
         Ok(ExperimentResult::of(self, finished, extra))
     }
 }

@@ -20,12 +20,13 @@ pub mod reinforce;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_positive, check_range};
+use crate::error::{Error, Result, Within, check_positive, check_range};
 use crate::rollout::Trajectory;
 
 /// The algorithms.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
+#[value(rename_all = "lower")]
 pub enum Algorithm {
     /// Episodic Natural Actor-Critic.
     Enac,
@@ -134,13 +135,11 @@ pub enum StepRule {
 }
 
 impl StepRule {
-    /// Checks the rule's number, naming it under `field`.
-    pub fn validate(&self, field: &str) -> Result<()> {
+    /// Checks the rule's number, naming it `alpha` or `epsilon`.
+    pub fn validate(&self) -> Result<()> {
         match self {
-            StepRule::Fixed { alpha } => check_positive(&format!("{field}.alpha"), *alpha),
-            StepRule::Normalized { epsilon } => {
-                check_positive(&format!("{field}.epsilon"), *epsilon)
-            }
+            StepRule::Fixed { alpha } => check_positive("alpha", *alpha),
+            StepRule::Normalized { epsilon } => check_positive("epsilon", *epsilon),
         }
     }
 
@@ -195,22 +194,23 @@ impl Default for LearnerConfig {
 }
 
 impl LearnerConfig {
-    /// Checks the fields, naming the bad one as `learner.<field>`.
+    /// Checks the fields, naming the bad one relative to the learner's configuration
+    /// (`step.epsilon`).
     pub fn validate(&self) -> Result<()> {
-        self.step.validate("learner.step")?;
+        self.step.validate().within("step")?;
         if let Some(a) = self.convergence_angle_deg {
-            check_range("learner.convergence_angle_deg", a, 0.0, 180.0)?;
+            check_range("convergence_angle_deg", a, 0.0, 180.0)?;
         }
         if self.convergence_lag == 0 {
-            return Err(Error::invalid("learner.convergence_lag", "must be >= 1"));
+            return Err(Error::invalid("convergence_lag", "must be >= 1"));
         }
-        check_range("learner.forgetting", self.forgetting, 0.0, 1.0)?;
-        check_range("learner.lambda", self.lambda, 0.0, 1.0)
+        check_range("forgetting", self.forgetting, 0.0, 1.0)?;
+        check_range("lambda", self.lambda, 0.0, 1.0)
     }
 
-    /// The learner this configures.
+    /// The learner this configures (its fields checked, named as `learner.…`).
     pub fn build(&self) -> Result<Box<dyn Learner>> {
-        self.validate()?;
+        self.validate().within("learner")?;
         Ok(match self.algorithm {
             Algorithm::Enac => Box::new(enac::Enac::new(
                 self.step,

@@ -13,7 +13,8 @@ use crate::policy::Policy;
 use crate::record::chart::{Series, log_chart};
 use crate::record::curves::CurveLogger;
 use crate::record::field_map::log_landings;
-use crate::record::layouts::{send_baseball_layout, update_swing};
+use crate::record::layouts::send_baseball_layout;
+use crate::record::paths;
 use crate::record::recorder::recording_error;
 use crate::record::swing_log::{log_field, log_swing};
 use crate::tasks::baseball::{Baseball, BaseballStats, SwingSetup, mean_swing};
@@ -62,7 +63,7 @@ impl BaseballRecorder {
             ("batch_median_m", "exploring swings: median (m)"),
             ("batch_p75_m", "exploring swings: 75 % (m)"),
         ] {
-            let entity = format!("learning/baseball/{name}");
+            let entity = format!("{}/{name}", paths::learning("baseball"));
             stream
                 .log_static(entity.as_str(), &SeriesLines::new().with_names([title]))
                 .map_err(|e| recording_error(&entity, e))?;
@@ -93,7 +94,7 @@ impl BaseballRecorder {
         if !value.is_finite() {
             return Ok(());
         }
-        let entity = format!("learning/baseball/{name}");
+        let entity = format!("{}/{name}", paths::learning("baseball"));
         self.stream
             .log(entity.as_str(), &Scalars::single(value))
             .map_err(|e| recording_error(&entity, e))
@@ -179,7 +180,13 @@ impl BaseballRecorder {
             // Only the first and the last landing are labelled: the others crowd them.
             let label = (update == 0 || last)
                 .then(|| format!("update {update}: {:.1} m", result.outcome.flight_distance_m));
-            log_swing(&self.stream, &update_swing(update), &setup, &result, label)?;
+            log_swing(
+                &self.stream,
+                &paths::update_swing(update),
+                &setup,
+                &result,
+                label,
+            )?;
             self.recorded.push(update);
         }
         Ok(())
@@ -192,8 +199,8 @@ impl BaseballRecorder {
             text.push_str(&r);
         }
         self.stream
-            .log_static("run/summary", &TextDocument::from_markdown(text))
-            .map_err(|e| recording_error("run/summary", e))
+            .log_static(paths::RUN_SUMMARY, &TextDocument::from_markdown(text))
+            .map_err(|e| recording_error(paths::RUN_SUMMARY, e))
     }
 }
 
@@ -227,7 +234,7 @@ impl Observer<Baseball> for BaseballRecorder {
             .collect();
         log_landings(
             &self.stream,
-            &format!("exploring/{}", update_swing(p.update)),
+            &paths::map_exploring(p.update),
             &points,
             None,
             false,

@@ -7,8 +7,7 @@ use rerun::{Color, LineStrips2D, Points2D, RecordingStream};
 use crate::error::Result;
 use crate::record::recorder::recording_error;
 
-/// Root of the chart's entities.
-pub const CHART: &str = "chart";
+use crate::record::paths::CHART;
 const WIDTH: f64 = 100.0;
 const HEIGHT: f64 = 60.0;
 

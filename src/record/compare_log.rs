@@ -8,6 +8,7 @@ use crate::compare::CompareTable;
 use crate::error::Result;
 use crate::record::chart::{Series, log_chart};
 use crate::record::layouts::send_compare_layout;
+use crate::record::paths;
 use crate::record::recorder::recording_error;
 
 /// Distinct colours for up to eight algorithms (Okabe & Ito's colour-blind-safe palette).
@@ -39,7 +40,7 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
             ("median", &row.band.median, 2.5, 255),
             ("p75", &row.band.p75, 1.0, 110),
         ] {
-            let entity = format!("compare/{name}/{part}");
+            let entity = format!("{}/{name}/{part}", paths::COMPARE);
             rec.log_static(
                 entity.as_str(),
                 &SeriesLines::new()
@@ -108,6 +109,6 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
         table.spec.episodes,
         table.markdown()
     );
-    rec.log_static("compare/table", &TextDocument::from_markdown(text))
-        .map_err(|e| recording_error("compare/table", e))
+    rec.log_static(paths::COMPARE_TABLE, &TextDocument::from_markdown(text))
+        .map_err(|e| recording_error(paths::COMPARE_TABLE, e))
 }

@@ -6,6 +6,7 @@ use rerun::{RecordingStream, Scalars, SeriesLines};
 
 use crate::error::Result;
 use crate::policy::Policy;
+use crate::record::paths;
 use crate::record::recorder::recording_error;
 use crate::rollout::Task;
 use crate::train::{CurvePoint, FinishContext, Observer, UpdateContext};
@@ -19,7 +20,7 @@ pub struct CurveLogger {
 impl CurveLogger {
     /// A logger writing to `stream` under `learning/<label>/`.
     pub fn new(stream: RecordingStream, label: &str) -> Result<Self> {
-        let prefix = format!("learning/{label}");
+        let prefix = paths::learning(label);
         for (name, title) in [
             ("return", "mean-policy return"),
             ("batch_return", "exploring batch return"),

@@ -7,8 +7,7 @@ use rerun::{Color, LineStrips2D, Points2D, RecordingStream};
 use crate::error::Result;
 use crate::record::recorder::recording_error;
 
-/// Root of the map's entities.
-pub const FIELD_MAP: &str = "field";
+use crate::record::paths::FIELD_MAP;
 
 /// A map reach that shows a ball landing `distance_m` from the tee with room around it (m).
 pub fn reach_for(distance_m: f64) -> f64 {

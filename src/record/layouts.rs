@@ -12,8 +12,7 @@ use rerun::external::re_sdk_types::blueprint::archetypes::{EyeControls3D, PlotLe
 use rerun::{AsComponents, EntityPath, RecordingStream, RecordingStreamBuilder};
 
 use crate::error::Result;
-use crate::record::chart::CHART;
-use crate::record::field_map::FIELD_MAP;
+use crate::record::paths::{self, CHART, FIELD_MAP, Swing, absolute};
 use crate::record::recorder::recording_error;
 use crate::record::swing_log::SIM_TIME;
 
@@ -97,16 +96,17 @@ fn swing_time() -> TimePanel {
 /// path, the ball with its spin and the first metres of its path, the tee; not the field, whose
 /// size would shrink the arm.
 fn batter_view(title: &str, swing: &str, props: &mut Properties) -> ContainerLike {
+    let swing = Swing::new(swing);
     let view: ContainerLike = Spatial3DView::new(title)
-        .with_origin("/world")
+        .with_origin(absolute(paths::WORLD))
         .with_contents([
-            "+ /world/home".to_string(),
-            "+ /world/tee".to_string(),
-            format!("+ /world/{swing}/robot/**"),
-            format!("+ /world/{swing}/ball_near"),
-            format!("+ /world/{swing}/ball_path_near"),
-            format!("+ /world/{swing}/bat_path"),
-            format!("+ /world/{swing}/spin/**"),
+            format!("+ {}", absolute(paths::HOME)),
+            format!("+ {}", absolute(paths::TEE)),
+            format!("+ {}/**", absolute(&swing.robot())),
+            format!("+ {}", absolute(&swing.ball_near())),
+            format!("+ {}", absolute(&swing.ball_path_near())),
+            format!("+ {}", absolute(&swing.bat_path())),
+            format!("+ {}/**", absolute(&swing.spin())),
         ])
         .into();
     props.set(
@@ -130,9 +130,10 @@ fn joint_grid(
     columns: u32,
     props: &mut Properties,
 ) -> ContainerLike {
+    let swing = Swing::new(swing);
     Grid::new(joints.iter().map(|j| {
         let view: ContainerLike = TimeSeriesView::new(format!("{j} (rad)"))
-            .with_origin(format!("/world/{swing}/joints/{j}"))
+            .with_origin(absolute(&swing.joint(j)))
             .into();
         props.set(&view, "PlotLegend", PlotLegend::new().with_visible(false));
         view
@@ -144,7 +145,7 @@ fn joint_grid(
 
 fn field_view(title: &str) -> ContainerLike {
     Spatial2DView::new(title)
-        .with_origin(format!("/{FIELD_MAP}"))
+        .with_origin(absolute(FIELD_MAP))
         .into()
 }
 
@@ -164,7 +165,7 @@ pub fn send_swing_layout(rec: &RecordingStream, swing: &str, joints: &[String]) 
         .into(),
         Vertical::new([
             joint_grid(JOINTS_TITLE, swing, joints, 2, &mut props),
-            text_view("Swing", &format!("/world/{swing}/summary")),
+            text_view("Swing", &absolute(&Swing::new(swing).summary())),
         ])
         .with_row_shares([3.0, 1.2])
         .into(),
@@ -175,11 +176,6 @@ pub fn send_swing_layout(rec: &RecordingStream, swing: &str, joints: &[String]) 
 
 /// The joint grid's title, which names the series' colours.
 const JOINTS_TITLE: &str = "Joints: desired (orange), actual (blue), limits (grey)";
-
-/// The entity of the recorded mean swing after update `u`.
-pub fn update_swing(u: usize) -> String {
-    format!("update_{u:04}")
-}
 
 /// `baseball.rrd`: the mean swings after the `recorded` updates side by side, the landings from
 /// above, the learning curve, the curves on the `update` timeline and the final swing's joints
@@ -193,22 +189,29 @@ pub fn send_baseball_layout(
     let swings = Grid::new(
         recorded
             .iter()
-            .map(|&u| batter_view(&format!("after update {u}"), &update_swing(u), &mut props))
+            .map(|&u| {
+                batter_view(
+                    &format!("after update {u}"),
+                    &paths::update_swing(u),
+                    &mut props,
+                )
+            })
             .collect::<Vec<_>>(),
     )
     .with_name("Mean swing after each recorded update")
     .with_grid_columns(recorded.len().clamp(1, 4) as u32);
     let last = recorded.last().copied().unwrap_or(0);
+    let learning = absolute(&paths::learning("baseball"));
     let series = |title: &str, names: &[&str]| -> ContainerLike {
         TimeSeriesView::new(title)
-            .with_origin("/learning/baseball")
-            .with_contents(names.iter().map(|n| format!("+ /learning/baseball/{n}")))
+            .with_origin(learning.clone())
+            .with_contents(names.iter().map(|n| format!("+ {learning}/{n}")))
             .into()
     };
     let curves = Tabs::new([
         joint_grid(
             &format!("Joints after update {last}: desired (orange), actual (blue), limits (grey)"),
-            &update_swing(last),
+            &paths::update_swing(last),
             joints,
             4,
             &mut props,
@@ -234,7 +237,7 @@ pub fn send_baseball_layout(
             swings.into(),
             Vertical::new([
                 field_view("Landings from above (faint: exploring swings)"),
-                text_view("Run", "/run/summary"),
+                text_view("Run", &absolute(paths::RUN_SUMMARY)),
             ])
             .with_row_shares([3.0, 2.0])
             .into(),
@@ -243,7 +246,7 @@ pub fn send_baseball_layout(
         .into(),
         Horizontal::new([
             Spatial2DView::new("Learning curve")
-                .with_origin(format!("/{CHART}"))
+                .with_origin(absolute(CHART))
                 .into(),
             curves.into(),
         ])
@@ -257,10 +260,11 @@ pub fn send_baseball_layout(
 /// `lqr.rrd`, `cartpole.rrd`, `toy.rrd`: the learning curves of `label` on the `update`
 /// timeline, and for the LQR its gradient fields.
 pub fn send_learning_layout(rec: &RecordingStream, label: &str, with_field: bool) -> Result<()> {
+    let learning = absolute(&paths::learning(label));
     let series = |title: &str, names: &[&str]| -> ContainerLike {
         TimeSeriesView::new(title)
-            .with_origin(format!("/learning/{label}"))
-            .with_contents(names.iter().map(|n| format!("+ /learning/{label}/{n}")))
+            .with_origin(learning.clone())
+            .with_contents(names.iter().map(|n| format!("+ {learning}/{n}")))
             .into()
     };
     let mut views = vec![
@@ -273,7 +277,7 @@ pub fn send_learning_layout(rec: &RecordingStream, label: &str, with_field: bool
     if with_field {
         views.push(
             Spatial2DView::new("Gradient fields over (k, σ): vanilla red, natural blue")
-                .with_origin("/lqr_field")
+                .with_origin(absolute(paths::LQR_FIELD))
                 .into(),
         );
     }
@@ -292,8 +296,12 @@ pub fn send_learning_layout(rec: &RecordingStream, label: &str, with_field: bool
 pub fn send_flight_layout(rec: &RecordingStream) -> Result<()> {
     let root = Horizontal::new([
         Spatial3DView::new("Flight")
-            .with_origin("/world")
-            .with_contents(["+ /world/field/**", "+ /world/tee", "+ /world/flight/**"])
+            .with_origin(absolute(paths::WORLD))
+            .with_contents([
+                format!("+ {}/**", absolute(paths::FIELD_3D)),
+                format!("+ {}", absolute(paths::TEE)),
+                format!("+ {}/**", absolute(paths::FLIGHT)),
+            ])
             .into(),
         field_view("From above"),
     ]);
@@ -312,8 +320,12 @@ pub fn send_compare_layout(
         "Median and quartiles over seeds (timeline: episodes): {}",
         algorithms.join(", ")
     ))
-    .with_origin("/compare")
-    .with_contents(algorithms.iter().map(|a| format!("+ /compare/{a}/**")))
+    .with_origin(absolute(paths::COMPARE))
+    .with_contents(
+        algorithms
+            .iter()
+            .map(|a| format!("+ {}/{a}/**", absolute(paths::COMPARE))),
+    )
     .into();
     // Three series per algorithm would bury the plot under its legend; the chart names them.
     props.set(&curves, "PlotLegend", PlotLegend::new().with_visible(false));
@@ -321,13 +333,13 @@ pub fn send_compare_layout(
     if with_chart {
         top.push(
             Spatial2DView::new("Learning curves")
-                .with_origin(format!("/{CHART}"))
+                .with_origin(absolute(CHART))
                 .into(),
         );
     }
     let root = Vertical::new([
         Horizontal::new(top).into(),
-        text_view("Table", "/compare/table"),
+        text_view("Table", &absolute(paths::COMPARE_TABLE)),
     ])
     .with_row_shares([3.0, 2.0]);
     send(

@@ -5,6 +5,7 @@ use rerun::{Arrows2D, Color, LineStrips2D, Points2D, RecordingStream};
 
 use crate::error::Result;
 use crate::learn::analytic_lqr::FieldPoint;
+use crate::record::paths::LQR_FIELD;
 use crate::record::recorder::recording_error;
 
 /// Logs the fields under `lqr_field/` and the learning path through `path` ((k, σ) per update).
@@ -13,7 +14,7 @@ pub fn log_gradient_field(
     field: &[FieldPoint],
     path: &[[f64; 2]],
 ) -> Result<()> {
-    let err = |e| recording_error("lqr_field", e);
+    let err = |e| recording_error(LQR_FIELD, e);
     let unit = |v: [f64; 2]| {
         let n = v[0].hypot(v[1]);
         if n > 0.0 {
@@ -33,7 +34,7 @@ pub fn log_gradient_field(
             .collect();
         stream
             .log_static(
-                format!("lqr_field/{name}_gradient"),
+                format!("{LQR_FIELD}/{name}_gradient"),
                 &Arrows2D::from_vectors(vectors)
                     .with_origins(origins.clone())
                     .with_colors([color]),
@@ -49,12 +50,12 @@ pub fn log_gradient_field(
         .collect();
     stream
         .log_static(
-            "lqr_field/start_and_end",
+            format!("{LQR_FIELD}/start_and_end"),
             &Points2D::new(ends).with_radii([0.02]),
         )
         .map_err(err)?;
     stream
-        .log_static("lqr_field/learned", &LineStrips2D::new([path]))
+        .log_static(format!("{LQR_FIELD}/learned"), &LineStrips2D::new([path]))
         .map_err(err)?;
     Ok(())
 }

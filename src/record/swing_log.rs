@@ -9,10 +9,12 @@ use rerun::{
 
 use crate::error::Result;
 use crate::record::field_map::{log_field_map, log_landings, log_track};
+use crate::record::paths;
 use crate::record::recorder::recording_error;
 use crate::sim::convert::to_rerun;
 use crate::sim::robot::BodyGroups;
 use crate::sim::scene::SceneConfig;
+use crate::sim::swing::{SwingOutcome, SwingTrace};
 use crate::sim::urdf::{Geometry, Shape};
 use crate::tasks::baseball::{SwingResult, SwingSetup};
 
@@ -25,18 +27,18 @@ const NEAR_M: f64 = 3.0;
 /// a patch of ground under the batter (`world/home`), and the field seen from above out to
 /// `reach_m` (drawn by the field-map module).
 pub fn log_field(rec: &RecordingStream, scene: &SceneConfig, reach_m: f64) -> Result<()> {
-    let err = |e| recording_error("world", e);
-    rec.log_static("world", &ViewCoordinates::RIGHT_HAND_Z_UP())
+    let err = |e| recording_error(paths::WORLD, e);
+    rec.log_static(paths::WORLD, &ViewCoordinates::RIGHT_HAND_Z_UP())
         .map_err(err)?;
     log_field_map(rec, reach_m)?;
     rec.log_static(
-        "world/home",
+        paths::HOME,
         &Boxes3D::from_centers_and_half_sizes([[0.0, 0.5, -0.005]], [[1.2, 1.2, 0.005]])
             .with_colors([Color::from_rgb(176, 140, 100)]),
     )
     .map_err(err)?;
     rec.log_static(
-        "world/field/ground",
+        format!("{}/ground", paths::FIELD_3D),
         &Boxes3D::from_centers_and_half_sizes([[60.0, 0.0, -0.005]], [[65.0, 65.0, 0.005]])
             .with_colors([Color::from_rgb(70, 120, 60)]),
     )
@@ -54,7 +56,7 @@ pub fn log_field(rec: &RecordingStream, scene: &SceneConfig, reach_m: f64) -> Re
         ],
     ];
     rec.log_static(
-        "world/field/foul_lines",
+        format!("{}/foul_lines", paths::FIELD_3D),
         &LineStrips3D::new(foul)
             .with_colors([Color::from_rgb(240, 240, 240)])
             .with_radii([0.05]),
@@ -72,14 +74,14 @@ pub fn log_field(rec: &RecordingStream, scene: &SceneConfig, reach_m: f64) -> Re
         })
         .collect();
     rec.log_static(
-        "world/field/distance_arcs_10m",
+        format!("{}/distance_arcs_10m", paths::FIELD_3D),
         &LineStrips3D::new(arcs)
             .with_colors([Color::from_rgb(200, 200, 160)])
             .with_radii([0.03]),
     )
     .map_err(err)?;
     rec.log_static(
-        "world/tee",
+        paths::TEE,
         &Cylinders3D::from_lengths_and_radii([scene.tee_height as f32], [scene.tee_radius as f32])
             .with_centers([[0.0, 0.0, (scene.tee_height / 2.0) as f32]])
             .with_colors([Color::from_rgb(30, 30, 30)])
@@ -168,18 +170,18 @@ pub fn log_single_swing(
     )?;
     log_swing(
         rec,
-        "swing",
+        paths::SINGLE_SWING,
         setup,
         result,
         Some(format!("{distance:.1} m")),
     )
 }
 
-/// Logs a whole swing under `world/<name>`: the robot's shapes (static) and body poses, the ball
-/// (and `ball_near`, only while near the batter), its path and landing point, the bat's path, the
-/// ball's spin, measured and desired joint angles with the limits, and a text summary; on the
-/// field map its ground track, and its landing labelled `label` (none: unlabelled). The result
-/// must carry a trace.
+/// Logs a whole swing under `world/<name>` ([`paths::Swing`]): the robot's shapes (static) and
+/// body poses, the ball (and `ball_near`, only while near the batter), its path and landing
+/// point, the bat's path, the ball's spin, measured and desired joint angles with the limits, and
+/// a text summary; on the field map its ground track, and its landing labelled `label` (none:
+/// unlabelled). A result without a trace logs nothing.
 pub fn log_swing(
     rec: &RecordingStream,
     name: &str,
@@ -190,15 +192,46 @@ pub fn log_swing(
     let Some(trace) = &result.trace else {
         return Ok(());
     };
-    let root = format!("world/{name}");
+    let swing = paths::Swing::new(name);
+    log_robot(rec, &swing, setup, trace)?;
+    let ball = BallTrack::of(trace);
+    log_ball(rec, &swing, setup.config.scene.ball_radius as f32, &ball)?;
+    log_ball_paths(rec, &swing, trace, &ball)?;
+    log_landing(rec, &swing, trace, &result.outcome, label)?;
+    log_bat_path(rec, &swing, setup, trace)?;
+    log_spin(rec, &swing, setup.config.scene.ball_radius, trace)?;
+    log_joints(rec, &swing, setup, trace)?;
+    let summary = std::iter::once(format!("**{}**\n", paths::swing_title(name)))
+        .chain(
+            result
+                .outcome
+                .report()
+                .into_iter()
+                .map(|(label, value)| format!("- {label}: {value}")),
+        )
+        .collect::<Vec<_>>()
+        .join("\n");
+    let entity = swing.summary();
+    rec.log_static(entity.as_str(), &TextDocument::from_markdown(summary))
+        .map_err(|e| recording_error(&entity, e))
+}
+
+/// Each body's shapes (its links' visuals, or their collision shapes where a link has none),
+/// static, and its pose at every row of the trace.
+fn log_robot(
+    rec: &RecordingStream,
+    swing: &paths::Swing,
+    setup: &SwingSetup,
+    trace: &SwingTrace,
+) -> Result<()> {
     let model = &setup.robot.model;
+    let links = model.links();
     let groups = BodyGroups::of(model);
     let times = || TimeColumn::new_duration_secs(SIM_TIME, trace.time.iter().copied());
-
-    for (b, links) in groups.body_links.iter().enumerate() {
-        let body_path = format!("{root}/robot/{}", model.links[links[0]].name);
-        for &l in links {
-            let link = &model.links[l];
+    for (b, body_links) in groups.body_links.iter().enumerate() {
+        let body_path = swing.body(&links[body_links[0]].name);
+        for &l in body_links {
+            let link = &links[l];
             let in_body = groups.link_in_body[l].1;
             let shapes: Vec<(Shape, [f32; 4])> = if link.visuals.is_empty() {
                 link.collisions
@@ -232,104 +265,119 @@ pub fn log_swing(
         rec.send_columns(body_path.as_str(), [times()], columns)
             .map_err(|e| recording_error(&body_path, e))?;
     }
+    Ok(())
+}
 
-    let ball_path = format!("{root}/ball");
-    let r = setup.config.scene.ball_radius as f32;
-    rec.log_static(
-        ball_path.as_str(),
-        &Points3D::update_fields()
-            .with_radii([r])
-            .with_colors([Color::from_rgb(250, 250, 245)]),
-    )
-    .map_err(|e| recording_error(&ball_path, e))?;
-    let mut ball_times: Vec<f64> = trace.time.clone();
-    let mut ball_points: Vec<[f32; 3]> = trace
-        .ball
-        .iter()
-        .map(|p| [p.x as f32, p.y as f32, p.z as f32])
-        .collect();
-    for s in &trace.flight {
-        if ball_times.last().is_none_or(|last| s.time > *last) {
-            ball_times.push(s.time);
-            ball_points.push([
-                s.position.x as f32,
-                s.position.y as f32,
-                s.position.z as f32,
-            ]);
+/// The ball's centre at every row of the swing, then along its flight after the swing's rows.
+struct BallTrack {
+    times: Vec<f64>,
+    points: Vec<[f32; 3]>,
+}
+
+impl BallTrack {
+    fn of(trace: &SwingTrace) -> Self {
+        let mut times = trace.time.clone();
+        let mut points: Vec<[f32; 3]> = trace.ball.iter().map(point).collect();
+        for s in &trace.flight {
+            if times.last().is_none_or(|last| s.time > *last) {
+                times.push(s.time);
+                points.push(point(&s.position));
+            }
         }
+        Self { times, points }
     }
+
+    /// The first point (the ball at rest).
+    fn rest(&self) -> [f32; 3] {
+        self.points.first().copied().unwrap_or([0.0; 3])
+    }
+}
+
+fn point(p: &Vector3<f64>) -> [f32; 3] {
+    [p.x as f32, p.y as f32, p.z as f32]
+}
+
+fn distance(a: &[f32; 3], b: &[f32; 3]) -> f32 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The ball on `sim_time`, and `ball_near`: the same positions while within [`NEAR_M`] of the
+/// tee, then nothing (for views framed on the batter).
+fn log_ball(
+    rec: &RecordingStream,
+    swing: &paths::Swing,
+    radius: f32,
+    ball: &BallTrack,
+) -> Result<()> {
+    let style = || {
+        Points3D::update_fields()
+            .with_radii([radius])
+            .with_colors([Color::from_rgb(250, 250, 245)])
+    };
+    let entity = swing.ball();
+    rec.log_static(entity.as_str(), &style())
+        .map_err(|e| recording_error(&entity, e))?;
     let columns = Points3D::update_fields()
-        .with_positions(ball_points.clone())
+        .with_positions(ball.points.clone())
         .columns_of_unit_batches()
-        .map_err(|e| recording_error(&ball_path, e))?;
+        .map_err(|e| recording_error(&entity, e))?;
     rec.send_columns(
-        ball_path.as_str(),
-        [TimeColumn::new_duration_secs(SIM_TIME, ball_times.clone())],
+        entity.as_str(),
+        [TimeColumn::new_duration_secs(SIM_TIME, ball.times.clone())],
         columns,
     )
-    .map_err(|e| recording_error(&ball_path, e))?;
-
-    // The ball near the batter (within 3 m of the tee), for views framed on the batter: the same
-    // positions, then nothing once it is farther.
-    let near_entity = format!("{root}/ball_near");
-    rec.log_static(
-        near_entity.as_str(),
-        &Points3D::update_fields()
-            .with_radii([r])
-            .with_colors([Color::from_rgb(250, 250, 245)]),
-    )
-    .map_err(|e| recording_error(&near_entity, e))?;
-    let rest = ball_points.first().copied().unwrap_or([0.0; 3]);
-    let (near_times, near_rows): (Vec<f64>, Vec<Vec<[f32; 3]>>) = ball_times
+    .map_err(|e| recording_error(&entity, e))?;
+    let entity = swing.ball_near();
+    rec.log_static(entity.as_str(), &style())
+        .map_err(|e| recording_error(&entity, e))?;
+    let rest = ball.rest();
+    let rows: Vec<Vec<[f32; 3]>> = ball
+        .points
         .iter()
-        .zip(&ball_points)
-        .map(|(t, p)| {
-            let d =
-                ((p[0] - rest[0]).powi(2) + (p[1] - rest[1]).powi(2) + (p[2] - rest[2]).powi(2))
-                    .sqrt();
-            (
-                *t,
-                if d < NEAR_M as f32 {
-                    vec![*p]
-                } else {
-                    Vec::new()
-                },
-            )
+        .map(|p| {
+            if distance(p, &rest) < NEAR_M as f32 {
+                vec![*p]
+            } else {
+                Vec::new()
+            }
         })
-        .unzip();
-    let lengths: Vec<usize> = near_rows.iter().map(Vec::len).collect();
+        .collect();
+    let lengths: Vec<usize> = rows.iter().map(Vec::len).collect();
     let columns = Points3D::update_fields()
-        .with_positions(near_rows.into_iter().flatten())
+        .with_positions(rows.into_iter().flatten())
         .columns(lengths)
-        .map_err(|e| recording_error(&near_entity, e))?;
+        .map_err(|e| recording_error(&entity, e))?;
     rec.send_columns(
-        near_entity.as_str(),
-        [TimeColumn::new_duration_secs(SIM_TIME, near_times)],
+        entity.as_str(),
+        [TimeColumn::new_duration_secs(SIM_TIME, ball.times.clone())],
         columns,
     )
-    .map_err(|e| recording_error(&near_entity, e))?;
+    .map_err(|e| recording_error(&entity, e))
+}
 
-    let outcome = &result.outcome;
-    // The ball's path from the first contact on, as one strip; near the batter a second strip
-    // (the first 3 m), for views framed on the batter.
+/// The ball's path from the first contact on, as one static strip, and its first [`NEAR_M`] as a
+/// second one, for views framed on the batter.
+fn log_ball_paths(
+    rec: &RecordingStream,
+    swing: &paths::Swing,
+    trace: &SwingTrace,
+    ball: &BallTrack,
+) -> Result<()> {
     let first_moving = trace
         .ball
         .iter()
         .position(|p| (p - trace.ball[0]).norm() > 1e-3)
         .unwrap_or(trace.ball.len());
-    let strip: Vec<[f32; 3]> = ball_points[first_moving.saturating_sub(1)..].to_vec();
-    let start = ball_points.first().copied().unwrap_or([0.0; 3]);
+    let strip: Vec<[f32; 3]> = ball.points[first_moving.saturating_sub(1)..].to_vec();
+    let start = ball.rest();
     let near: Vec<[f32; 3]> = strip
         .iter()
         .copied()
-        .take_while(|p| {
-            let d = [p[0] - start[0], p[1] - start[1], p[2] - start[2]];
-            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() < NEAR_M as f32
-        })
+        .take_while(|p| distance(p, &start) < NEAR_M as f32)
         .collect();
     for (entity, points, radius) in [
-        (format!("{root}/ball_path"), strip.clone(), 0.02),
-        (format!("{root}/ball_path_near"), near, 0.008),
+        (swing.ball_path(), strip, 0.02),
+        (swing.ball_path_near(), near, 0.008),
     ] {
         rec.log_static(
             entity.as_str(),
@@ -339,47 +387,65 @@ pub fn log_swing(
         )
         .map_err(|e| recording_error(&entity, e))?;
     }
-    let landing_entity = format!("{root}/landing");
+    Ok(())
+}
+
+/// The landing point in 3D (labelled with the distance) and, after a hit, the ground track and
+/// the landing on the field map (labelled `label`).
+fn log_landing(
+    rec: &RecordingStream,
+    swing: &paths::Swing,
+    trace: &SwingTrace,
+    outcome: &SwingOutcome,
+    label: Option<String>,
+) -> Result<()> {
+    let entity = swing.landing();
     let [lx, ly] = outcome.landing_point_m;
     rec.log_static(
-        landing_entity.as_str(),
+        entity.as_str(),
         &Points3D::new([[lx as f32, ly as f32, 0.02]])
             .with_radii([0.3])
             .with_colors([Color::from_rgb(230, 40, 40)])
             .with_labels([format!("{:.1} m", outcome.flight_distance_m)]),
     )
-    .map_err(|e| recording_error(&landing_entity, e))?;
-    if outcome.contact {
-        let track: Vec<[f64; 2]> = trace
-            .flight
-            .iter()
-            .map(|s| [s.position.x, s.position.y])
-            .collect();
-        log_track(rec, &format!("{name}/track"), &track)?;
+    .map_err(|e| recording_error(&entity, e))?;
+    if !outcome.contact {
+        return Ok(());
     }
-    if outcome.contact {
-        log_landings(
-            rec,
-            &format!("{name}/landing"),
-            &[outcome.landing_point_m],
-            label.map(|l| vec![l]),
-            true,
-        )?;
-    }
-    log_bat_path(rec, &root, setup, trace)?;
-    log_spin(rec, &root, setup.config.scene.ball_radius, trace)?;
+    let track: Vec<[f64; 2]> = trace
+        .flight
+        .iter()
+        .map(|s| [s.position.x, s.position.y])
+        .collect();
+    log_track(rec, &swing.map_track(), &track)?;
+    log_landings(
+        rec,
+        &swing.map_landing(),
+        &[outcome.landing_point_m],
+        label.map(|l| vec![l]),
+        true,
+    )
+}
 
-    let limits = model.actuated_limits();
+/// One plot per joint on `sim_time`: the measured and desired angles and the joint's limits.
+fn log_joints(
+    rec: &RecordingStream,
+    swing: &paths::Swing,
+    setup: &SwingSetup,
+    trace: &SwingTrace,
+) -> Result<()> {
+    let limits = setup.robot.model.actuated_limits();
     let span = [
         trace.time.first().copied().unwrap_or(0.0),
         trace.time.last().copied().unwrap_or(0.0),
     ];
     for (j, joint) in setup.joint_names.iter().enumerate() {
+        let plot = swing.joint(joint);
         for (series, rows, color) in [
             ("actual", &trace.q, Color::from_rgb(40, 90, 200)),
             ("desired", &trace.q_des, Color::from_rgb(240, 140, 0)),
         ] {
-            let entity = format!("{root}/joints/{joint}/{series}");
+            let entity = format!("{plot}/{series}");
             rec.log_static(
                 entity.as_str(),
                 &SeriesLines::new().with_names([series]).with_colors([color]),
@@ -401,7 +467,7 @@ pub fn log_swing(
             if !value.is_finite() {
                 continue;
             }
-            let entity = format!("{root}/joints/{joint}/{series}");
+            let entity = format!("{plot}/{series}");
             rec.log_static(
                 entity.as_str(),
                 &SeriesLines::new()
@@ -413,31 +479,7 @@ pub fn log_swing(
             send_scalars(rec, &entity, span.to_vec(), vec![value; 2])?;
         }
     }
-
-    let summary = std::iter::once(format!("**{}**\n", swing_title(name)))
-        .chain(
-            outcome
-                .report()
-                .into_iter()
-                .map(|(label, value)| format!("- {label}: {value}")),
-        )
-        .collect::<Vec<_>>()
-        .join("\n");
-    let entity = format!("{root}/summary");
-    rec.log_static(entity.as_str(), &TextDocument::from_markdown(summary))
-        .map_err(|e| recording_error(&entity, e))?;
     Ok(())
-}
-
-/// "update 5" for `update_0005`, the name itself otherwise.
-pub fn swing_title(name: &str) -> String {
-    match name
-        .strip_prefix("update_")
-        .and_then(|n| n.parse::<usize>().ok())
-    {
-        Some(u) => format!("update {u}"),
-        None => name.to_string(),
-    }
 }
 
 /// Sends one scalar series on the `sim_time` timeline.
@@ -453,21 +495,20 @@ fn send_scalars(rec: &RecordingStream, entity: &str, t: Vec<f64>, v: Vec<f64>) -
     .map_err(|e| recording_error(entity, e))
 }
 
-/// The paths of the bat's tip and of its sweet spot (0.15 m from the tip) over the swing, as
-/// static strips under `<root>/bat_path`.
+/// The paths of the bat's tip and of its sweet spot (the impact model's) over the swing, as
+/// static strips.
 fn log_bat_path(
     rec: &RecordingStream,
-    root: &str,
+    swing: &paths::Swing,
     setup: &SwingSetup,
-    trace: &crate::sim::swing::SwingTrace,
+    trace: &SwingTrace,
 ) -> Result<()> {
     let robot = &setup.robot;
     let groups = BodyGroups::of(&robot.model);
     let (body, in_body) = groups.link_in_body[robot.end_link];
-    let tip = in_body * Point3::from(robot.bat.tip);
-    let knob = in_body * Point3::from(robot.bat.knob);
-    let axis = (tip - knob).normalize();
-    let sweet = tip - axis * 0.15;
+    let bat = robot.bat.placed(&in_body);
+    let tip = Point3::from(bat.tip);
+    let sweet = Point3::from(bat.point_from_tip(setup.config.scene.impact.sweet_spot_from_tip));
     let along = |p: &Point3<f64>| -> Vec<[f32; 3]> {
         trace
             .bodies
@@ -478,7 +519,7 @@ fn log_bat_path(
             })
             .collect()
     };
-    let entity = format!("{root}/bat_path");
+    let entity = swing.bat_path();
     rec.log_static(
         entity.as_str(),
         &LineStrips3D::new([along(&tip), along(&sweet)])
@@ -491,13 +532,13 @@ fn log_bat_path(
     .map_err(|e| recording_error(&entity, e))
 }
 
-/// The ball's spin in flight under `<root>/spin` on `sim_time`: a marker on the ball's surface
-/// turning with the integrated spin, and the spin axis as an arrow labelled in rpm.
+/// The ball's spin in flight on `sim_time`: a marker on the ball's surface turning with the
+/// integrated spin, and the spin axis as an arrow labelled in rpm.
 fn log_spin(
     rec: &RecordingStream,
-    root: &str,
+    swing: &paths::Swing,
     radius: f64,
-    trace: &crate::sim::swing::SwingTrace,
+    trace: &SwingTrace,
 ) -> Result<()> {
     let Some(first) = trace.flight.first() else {
         return Ok(());
@@ -539,7 +580,7 @@ fn log_spin(
     }
     let lengths: Vec<usize> = markers.iter().map(|m| usize::from(m.is_some())).collect();
     let rpm = launch_spin.norm() * 60.0 / std::f64::consts::TAU;
-    let entity = format!("{root}/spin/marker");
+    let entity = format!("{}/marker", swing.spin());
     rec.log_static(
         entity.as_str(),
         &Points3D::update_fields()
@@ -557,7 +598,7 @@ fn log_spin(
         columns,
     )
     .map_err(|e| recording_error(&entity, e))?;
-    let entity = format!("{root}/spin/axis");
+    let entity = format!("{}/axis", swing.spin());
     rec.log_static(
         entity.as_str(),
         &Arrows3D::update_fields()

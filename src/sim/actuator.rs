@@ -66,22 +66,12 @@ impl Default for ActuatorConfig {
 }
 
 impl ActuatorConfig {
-    /// Checks the fields, naming the bad one under `prefix`.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
+    /// Checks the fields, naming the bad one relative to this struct.
+    pub fn validate(&self) -> Result<()> {
         if let TorqueVelocity::Hill { curvature } = self.torque_velocity {
-            check_range(
-                &format!("{prefix}.torque_velocity.curvature"),
-                curvature,
-                0.01,
-                100.0,
-            )?;
+            check_range("torque_velocity.curvature", curvature, 0.01, 100.0)?;
         }
-        check_range(
-            &format!("{prefix}.braking_factor"),
-            self.braking_factor,
-            0.1,
-            10.0,
-        )
+        check_range("braking_factor", self.braking_factor, 0.1, 10.0)
     }
 
     /// The largest torque (N·m) a joint of isometric torque `effort` and unloaded speed `speed`

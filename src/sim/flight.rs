@@ -29,7 +29,7 @@
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Result, check_range};
+use crate::error::{Result, Within, check_range};
 
 /// Standard gravity (m/s²), along −Z.
 pub const GRAVITY: f64 = 9.81;
@@ -64,32 +64,12 @@ impl Default for Atmosphere {
 }
 
 impl Atmosphere {
-    /// Checks the fields, naming the bad one under `prefix`.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
-        check_range(
-            &format!("{prefix}.temperature_c"),
-            self.temperature_c,
-            -50.0,
-            60.0,
-        )?;
-        check_range(
-            &format!("{prefix}.pressure_hpa"),
-            self.pressure_hpa,
-            500.0,
-            1100.0,
-        )?;
-        check_range(
-            &format!("{prefix}.relative_humidity"),
-            self.relative_humidity,
-            0.0,
-            100.0,
-        )?;
-        check_range(
-            &format!("{prefix}.elevation_m"),
-            self.elevation_m,
-            -500.0,
-            5000.0,
-        )
+    /// Checks the fields, naming the bad one relative to this struct.
+    pub fn validate(&self) -> Result<()> {
+        check_range("temperature_c", self.temperature_c, -50.0, 60.0)?;
+        check_range("pressure_hpa", self.pressure_hpa, 500.0, 1100.0)?;
+        check_range("relative_humidity", self.relative_humidity, 0.0, 100.0)?;
+        check_range("elevation_m", self.elevation_m, -500.0, 5000.0)
     }
 
     /// Air density (kg/m³), by the trajectory calculator's formula: the dry-air density at the
@@ -152,17 +132,16 @@ impl Default for Aerodynamics {
 }
 
 impl Aerodynamics {
-    /// Checks the fields, naming the bad one under `prefix`.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
-        self.atmosphere.validate(&format!("{prefix}.atmosphere"))?;
-        let f = |n: &str| format!("{prefix}.{n}");
-        check_range(&f("cd0"), self.cd0, 0.0, 2.0)?;
-        check_range(&f("cd_spin"), self.cd_spin, 0.0, 1.0)?;
-        check_range(&f("cl0"), self.cl0, 1e-3, 10.0)?;
-        check_range(&f("cl1"), self.cl1, 0.0, 100.0)?;
-        check_range(&f("cl2"), self.cl2, 0.0, 10.0)?;
-        check_range(&f("spin_decay_time"), self.spin_decay_time, 0.01, 1e6)?;
-        check_range(&f("spin_decay_speed"), self.spin_decay_speed, 0.1, 1e3)
+    /// Checks the fields, naming the bad one relative to this struct.
+    pub fn validate(&self) -> Result<()> {
+        self.atmosphere.validate().within("atmosphere")?;
+        check_range("cd0", self.cd0, 0.0, 2.0)?;
+        check_range("cd_spin", self.cd_spin, 0.0, 1.0)?;
+        check_range("cl0", self.cl0, 1e-3, 10.0)?;
+        check_range("cl1", self.cl1, 0.0, 100.0)?;
+        check_range("cl2", self.cl2, 0.0, 10.0)?;
+        check_range("spin_decay_time", self.spin_decay_time, 0.01, 1e6)?;
+        check_range("spin_decay_speed", self.spin_decay_speed, 0.1, 1e3)
     }
 }
 

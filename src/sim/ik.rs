@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
 
 use crate::rng::{Purpose, stream, uniform};
-use crate::sim::urdf::RobotModel;
+use crate::sim::model::RobotModel;
 
 /// Damping λ of the least-squares step (m).
 const DAMPING: f64 = 0.03;

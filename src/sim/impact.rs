@@ -74,33 +74,17 @@ impl Default for ImpactConfig {
 }
 
 impl ImpactConfig {
-    /// Checks the fields, naming the bad one under `prefix`.
-    pub fn validate(&self, prefix: &str) -> Result<()> {
-        let f = |name: &str| format!("{prefix}.{name}");
-        check_range(&f("cor_reference"), self.cor_reference, 0.0, 1.0)?;
-        check_range(
-            &f("cor_reference_speed"),
-            self.cor_reference_speed,
-            0.0,
-            200.0,
-        )?;
-        check_range(&f("cor_slope"), self.cor_slope, 0.0, 0.1)?;
-        check_range(
-            &f("sweet_spot_from_tip"),
-            self.sweet_spot_from_tip,
-            0.0,
-            2.0,
-        )?;
-        check_range(&f("cor_width"), self.cor_width, 1e-3, 10.0)?;
-        check_range(&f("cor_floor"), self.cor_floor, 0.0, 1.0)?;
-        check_range(&f("tangential_cor"), self.tangential_cor, 0.0, 1.0)?;
-        check_range(&f("friction"), self.friction, 0.0, 5.0)?;
-        check_range(
-            &f("ball_inertia_factor"),
-            self.ball_inertia_factor,
-            0.1,
-            1.0,
-        )
+    /// Checks the fields, naming the bad one relative to this struct.
+    pub fn validate(&self) -> Result<()> {
+        check_range("cor_reference", self.cor_reference, 0.0, 1.0)?;
+        check_range("cor_reference_speed", self.cor_reference_speed, 0.0, 200.0)?;
+        check_range("cor_slope", self.cor_slope, 0.0, 0.1)?;
+        check_range("sweet_spot_from_tip", self.sweet_spot_from_tip, 0.0, 2.0)?;
+        check_range("cor_width", self.cor_width, 1e-3, 10.0)?;
+        check_range("cor_floor", self.cor_floor, 0.0, 1.0)?;
+        check_range("tangential_cor", self.tangential_cor, 0.0, 1.0)?;
+        check_range("friction", self.friction, 0.0, 5.0)?;
+        check_range("ball_inertia_factor", self.ball_inertia_factor, 0.1, 1.0)
     }
 
     /// The normal COR at normal relative speed `speed` (m/s) and `from_tip` metres from the tip.

@@ -1,12 +1,19 @@
-//! The physical world: the robot from URDF with its actuators, the T-ball scene in Rapier, the
-//! bat–ball impact, strikes (with the link pairs not checked), and the ball's flight. Knows nothing of learning.
+//! The physical world, knowing nothing of learning: the robot read from URDF ([`urdf`], its
+//! meshes [`mesh`]) and compiled for a swing ([`model`]), loaded with its bat ([`loader`],
+//! [`bat`], [`srdf`]); the Rapier multibody with its actuators ([`robot`], [`actuator`]); the
+//! T-ball scene ([`scene`]) and one swing through it ([`swing`]) with the bat–ball impact
+//! ([`impact`], [`motion`]), strikes ([`strikes`]) and the ball's flight ([`flight`]); inverse
+//! kinematics ([`ik`]).
 
 pub mod actuator;
+pub mod bat;
 pub mod convert;
 pub mod flight;
 pub mod ik;
 pub mod impact;
+pub mod loader;
 pub mod mesh;
+pub mod model;
 pub mod motion;
 pub mod robot;
 pub mod scene;

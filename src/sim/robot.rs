@@ -18,7 +18,8 @@ use rapier3d::prelude::*;
 use crate::error::{Error, Result};
 use crate::sim::actuator::MotorCommand;
 use crate::sim::convert::{from_pose, to_pose, to_vec};
-use crate::sim::urdf::{Geometry, JointKind, RobotModel, Shape};
+use crate::sim::model::RobotModel;
+use crate::sim::urdf::{Geometry, Joint, JointKind, Shape};
 
 /// One collision shape of the robot, placed in its body.
 #[derive(Clone)]
@@ -46,9 +47,9 @@ pub struct BodyGroups {
 impl BodyGroups {
     /// The grouping of `model`'s links; body 0 holds the root.
     pub fn of(model: &RobotModel) -> Self {
-        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links.len()];
+        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links().len()];
         let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
-        for joint in &model.joints {
+        for joint in model.joints() {
             let (parent_body, parent_pose) = link_in_body[joint.parent];
             if joint.kind == JointKind::Fixed {
                 link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
@@ -103,183 +104,51 @@ impl Robot {
         q0: &[f64],
         end_link: usize,
     ) -> Result<Robot> {
-        let dof = model.dof();
-        if q0.len() != dof {
-            return Err(Error::invalid(
-                "start pose",
-                format!("has {} angles but the robot has {dof} joints", q0.len()),
-            ));
+        if q0.len() != model.dof() {
+            return Err(Error::Internal(format!(
+                "a start pose of {} angles for a robot of {} joints",
+                q0.len(),
+                model.dof()
+            )));
         }
-        let BodyGroups {
-            link_in_body,
-            body_links,
-        } = BodyGroups::of(model);
-        let world_poses: Vec<Isometry3<f64>> =
-            model.link_poses(q0).iter().map(|p| mount * p).collect();
-        let end_body = link_in_body[end_link].0;
-
-        let mut bodies = Vec::with_capacity(body_links.len());
-        for (b, links) in body_links.iter().enumerate() {
-            let reference = links[0];
-            let mut mprops = MassProperties::default();
-            for &l in links {
-                if let Some(inertial) = &model.links[l].inertial {
-                    let frame = link_in_body[l].1 * inertial.origin;
-                    let m = &inertial.inertia;
-                    let inertia = rapier3d::math::Matrix::from_cols_array(&[
-                        m[(0, 0)] as f32,
-                        m[(1, 0)] as f32,
-                        m[(2, 0)] as f32,
-                        m[(0, 1)] as f32,
-                        m[(1, 1)] as f32,
-                        m[(2, 1)] as f32,
-                        m[(0, 2)] as f32,
-                        m[(1, 2)] as f32,
-                        m[(2, 2)] as f32,
-                    ]);
-                    let local = MassProperties::with_inertia_matrix(
-                        Vector::ZERO,
-                        inertial.mass as f32,
-                        inertia,
-                    );
-                    mprops += local.transform_by(&to_pose(&frame));
-                }
-            }
-            let pose = to_pose(&world_poses[reference]);
-            let builder = if b == 0 {
-                RigidBodyBuilder::fixed()
-            } else {
-                RigidBodyBuilder::dynamic()
-                    .additional_mass_properties(mprops)
-                    .can_sleep(false)
-            };
-            let handle = world.insert_body(builder.pose(pose));
-            bodies.push(handle);
-        }
-
-        let mut shapes = Vec::new();
-        let mut end_shapes = Vec::new();
-        for (l, link) in model.links.iter().enumerate() {
-            let (b, in_body) = link_in_body[l];
-            for shape in &link.collisions {
-                if l == end_link {
-                    end_shapes.push(shapes.len());
-                }
-                let (pose, shape) = shape_for(shape, &in_body);
-                shapes.push(RobotShape {
-                    link: l,
-                    body: b,
-                    in_body: pose,
-                    shape,
-                });
-            }
-        }
-
-        let mut effort = Vec::with_capacity(dof);
-        let mut velocity = Vec::with_capacity(dof);
-        let mut limits = Vec::with_capacity(dof);
-        for joint in model.joints.iter().filter(|j| j.is_actuated()) {
-            let (parent_body, parent_in_body) = link_in_body[joint.parent];
-            let child_body = link_in_body[joint.child].0;
-            let align = axis_frame(&joint.axis);
-            let mut builder = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
-                .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
-                .local_frame2(to_pose(&align))
-                .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-                .motor_max_force(JointAxis::AngX, joint.effort as f32)
-                .contacts_enabled(false);
-            if joint.kind == JointKind::Revolute {
-                builder = builder.limits(JointAxis::AngX, [joint.lower as f32, joint.upper as f32]);
-            }
-            let inserted = world.insert_multibody_joint(
-                bodies[parent_body],
-                bodies[child_body],
-                builder.build(),
-            );
-            inserted.ok_or_else(|| not_inserted(&joint.name))?;
-            effort.push(joint.effort);
-            velocity.push(joint.velocity);
-            limits.push((joint.lower, joint.upper));
-        }
-
-        // Prismatic joints (a gripper's fingers): sliders within their limits, held at zero by a
-        // stiff motor capped at their effort (N). 1 mm of deflection asks for the full effort.
-        for joint in model
-            .joints
+        let groups = BodyGroups::of(model);
+        let bodies = insert_bodies(world, model, &groups, mount, q0);
+        let (shapes, end_shapes) = collision_shapes(model, &groups, end_link);
+        // The hinges first, then the sliders (their order sets the multibody's coordinates).
+        let hinges = model.joints().iter().filter(|j| j.is_actuated());
+        let sliders = model
+            .joints()
             .iter()
-            .filter(|j| j.kind == JointKind::Prismatic)
-        {
-            let (parent_body, parent_in_body) = link_in_body[joint.parent];
-            let child_body = link_in_body[joint.child].0;
-            let align = axis_frame(&joint.axis);
-            let stiffness = (joint.effort / 1e-3) as f32;
-            let builder = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
-                .local_frame1(to_pose(&(parent_in_body * joint.origin * align)))
-                .local_frame2(to_pose(&align))
-                .limits(JointAxis::LinX, [joint.lower as f32, joint.upper as f32])
-                .motor_model(JointAxis::LinX, MotorModel::ForceBased)
-                .motor_position(JointAxis::LinX, 0.0, stiffness, (stiffness * 0.05).sqrt())
-                .motor_max_force(JointAxis::LinX, joint.effort as f32)
-                .contacts_enabled(false);
-            let inserted = world.insert_multibody_joint(
-                bodies[parent_body],
-                bodies[child_body],
-                builder.build(),
-            );
-            inserted.ok_or_else(|| not_inserted(&joint.name))?;
+            .filter(|j| j.kind == JointKind::Prismatic);
+        for joint in hinges.chain(sliders) {
+            let (parent_body, parent_in_body) = groups.link_in_body[joint.parent];
+            let child_body = groups.link_in_body[joint.child].0;
+            let frame = parent_in_body * joint.origin;
+            world
+                .insert_multibody_joint(
+                    bodies[parent_body],
+                    bodies[child_body],
+                    joint_for(joint, &frame).build(),
+                )
+                .ok_or_else(|| {
+                    Error::Internal(format!("joint '{}' could not be inserted", joint.name))
+                })?;
         }
-
-        let link_id = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();
-        let Some(root_link) = link_id(bodies[0]) else {
-            return Err(Error::invalid("robot", "the robot has no moving joint"));
-        };
-        let mut joint_links = Vec::with_capacity(dof);
-        for joint in model.joints.iter().filter(|j| j.is_actuated()) {
-            let body = bodies[link_in_body[joint.child].0];
-            let id = link_id(body)
-                .ok_or_else(|| Error::invalid("robot", format!("joint '{}' lost", joint.name)))?;
-            joint_links.push(id.id);
-        }
-        let multibody = root_link.multibody;
-
-        // Start pose, damping and friction. The root must be fixed before generalized coordinates
-        // are addressed (see TECH_NOTES: a fresh multibody still counts six root DoFs).
-        let PhysicsWorld {
-            bodies: rb_set,
-            multibody_joints,
-            ..
-        } = world;
-        let mb = multibody_joints
-            .get_multibody_mut(multibody)
-            .ok_or_else(|| Error::invalid("robot", "multibody missing after insertion"))?;
-        mb.set_self_contacts_enabled(false);
-        mb.forward_kinematics(rb_set, true);
-        let ndofs = mb.ndofs();
-        let mut disp = vec![0.0f32; ndofs];
-        let actuated: Vec<_> = model.joints.iter().filter(|j| j.is_actuated()).collect();
-        for (k, &link) in joint_links.iter().enumerate() {
-            let Some(l) = mb.link(link) else { continue };
-            let a = l.assembly_id();
-            disp[a] = q0[k] as f32;
-            mb.damping_mut()[a] = actuated[k].damping as f32;
-            mb.frictions_mut()[a] = actuated[k].friction as f32;
-        }
-        mb.apply_displacements(&disp);
-        mb.forward_kinematics(rb_set, true);
-        mb.update_rigid_bodies(rb_set, true);
-
+        let (multibody, joint_links) = locate_joints(world, model, &bodies, &groups)?;
+        let actuated: Vec<&Joint> = model.joints().iter().filter(|j| j.is_actuated()).collect();
+        set_start_state(world, multibody, &joint_links, &actuated, q0)?;
         Ok(Robot {
             base: bodies[0],
+            end_body: groups.link_in_body[end_link].0,
             bodies,
-            link_in_body,
+            link_in_body: groups.link_in_body,
             joint_links,
-            effort,
-            velocity,
-            limits,
+            effort: actuated.iter().map(|j| j.effort).collect(),
+            velocity: actuated.iter().map(|j| j.velocity).collect(),
+            limits: actuated.iter().map(|j| (j.lower, j.upper)).collect(),
             multibody,
             shapes,
             end_shapes,
-            end_body,
         })
     }
 
@@ -371,6 +240,175 @@ impl Robot {
     }
 }
 
+/// One rigid body per link group at its pose for joint angles `q0`: the base fixed, the others
+/// dynamic with the summed mass properties of their links; body 0 is the base.
+fn insert_bodies(
+    world: &mut PhysicsWorld,
+    model: &RobotModel,
+    groups: &BodyGroups,
+    mount: &Isometry3<f64>,
+    q0: &[f64],
+) -> Vec<RigidBodyHandle> {
+    let world_poses: Vec<Isometry3<f64>> = model.link_poses(q0).iter().map(|p| mount * p).collect();
+    groups
+        .body_links
+        .iter()
+        .enumerate()
+        .map(|(b, links)| {
+            let pose = to_pose(&world_poses[links[0]]);
+            let builder = if b == 0 {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::dynamic()
+                    .additional_mass_properties(body_mass(model, groups, links))
+                    .can_sleep(false)
+            };
+            world.insert_body(builder.pose(pose))
+        })
+        .collect()
+}
+
+/// The mass properties of the links `links` (of one body), in the body's frame.
+fn body_mass(model: &RobotModel, groups: &BodyGroups, links: &[usize]) -> MassProperties {
+    let mut mprops = MassProperties::default();
+    for &l in links {
+        if let Some(inertial) = &model.links()[l].inertial {
+            let frame = groups.link_in_body[l].1 * inertial.origin;
+            let m = &inertial.inertia;
+            let inertia = rapier3d::math::Matrix::from_cols_array(&[
+                m[(0, 0)] as f32,
+                m[(1, 0)] as f32,
+                m[(2, 0)] as f32,
+                m[(0, 1)] as f32,
+                m[(1, 1)] as f32,
+                m[(2, 1)] as f32,
+                m[(0, 2)] as f32,
+                m[(1, 2)] as f32,
+                m[(2, 2)] as f32,
+            ]);
+            let local =
+                MassProperties::with_inertia_matrix(Vector::ZERO, inertial.mass as f32, inertia);
+            mprops += local.transform_by(&to_pose(&frame));
+        }
+    }
+    mprops
+}
+
+/// Every collision shape placed in its body, and the indices of those of link `end_link`.
+fn collision_shapes(
+    model: &RobotModel,
+    groups: &BodyGroups,
+    end_link: usize,
+) -> (Vec<RobotShape>, Vec<usize>) {
+    let mut shapes = Vec::new();
+    let mut end_shapes = Vec::new();
+    for (l, link) in model.links().iter().enumerate() {
+        let (b, in_body) = groups.link_in_body[l];
+        for shape in &link.collisions {
+            if l == end_link {
+                end_shapes.push(shapes.len());
+            }
+            let (pose, shape) = shape_for(shape, &in_body);
+            shapes.push(RobotShape {
+                link: l,
+                body: b,
+                in_body: pose,
+                shape,
+            });
+        }
+    }
+    (shapes, end_shapes)
+}
+
+/// The multibody joint of a moving URDF joint whose frame in its parent body is `frame`: a hinge
+/// (within its limits if revolute) with a force-based motor capped at its effort, or a slider
+/// within its limits held at zero by a stiff motor capped at its effort (N; 1 mm of deflection
+/// asks for the full effort: a gripper's finger).
+fn joint_for(joint: &Joint, frame: &Isometry3<f64>) -> GenericJointBuilder {
+    let align = axis_frame(&joint.axis);
+    let (lower, upper) = (joint.lower as f32, joint.upper as f32);
+    let builder = |axes| {
+        GenericJointBuilder::new(axes)
+            .local_frame1(to_pose(&(frame * align)))
+            .local_frame2(to_pose(&align))
+            .contacts_enabled(false)
+    };
+    if joint.kind == JointKind::Prismatic {
+        let stiffness = (joint.effort / 1e-3) as f32;
+        return builder(JointAxesMask::LOCKED_PRISMATIC_AXES)
+            .limits(JointAxis::LinX, [lower, upper])
+            .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+            .motor_position(JointAxis::LinX, 0.0, stiffness, (stiffness * 0.05).sqrt())
+            .motor_max_force(JointAxis::LinX, joint.effort as f32);
+    }
+    let hinge = builder(JointAxesMask::LOCKED_REVOLUTE_AXES)
+        .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+        .motor_max_force(JointAxis::AngX, joint.effort as f32);
+    if joint.kind == JointKind::Revolute {
+        hinge.limits(JointAxis::AngX, [lower, upper])
+    } else {
+        hinge
+    }
+}
+
+/// The multibody of the robot and, per actuated joint, the multibody link id of the body it moves.
+fn locate_joints(
+    world: &PhysicsWorld,
+    model: &RobotModel,
+    bodies: &[RigidBodyHandle],
+    groups: &BodyGroups,
+) -> Result<(MultibodyIndex, Vec<usize>)> {
+    let link_id = |h: RigidBodyHandle| world.multibody_joints.rigid_body_link(h).copied();
+    let root = link_id(bodies[0])
+        .ok_or_else(|| Error::Internal("the robot has no moving joint".into()))?;
+    let joint_links = model
+        .joints()
+        .iter()
+        .filter(|j| j.is_actuated())
+        .map(|joint| {
+            link_id(bodies[groups.link_in_body[joint.child].0])
+                .map(|id| id.id)
+                .ok_or_else(|| Error::Internal(format!("joint '{}' lost", joint.name)))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((root.multibody, joint_links))
+}
+
+/// The start pose `q0` (rad) and each actuated joint's URDF damping and friction. Forward
+/// kinematics runs first: before it, a fresh multibody still counts six free root coordinates
+/// (its root is fixed only then), so displacements indexed by assembly id would land on the wrong
+/// coordinates (Rapier 0.36 panics on them).
+fn set_start_state(
+    world: &mut PhysicsWorld,
+    multibody: MultibodyIndex,
+    joint_links: &[usize],
+    actuated: &[&Joint],
+    q0: &[f64],
+) -> Result<()> {
+    let PhysicsWorld {
+        bodies: rb_set,
+        multibody_joints,
+        ..
+    } = world;
+    let mb = multibody_joints
+        .get_multibody_mut(multibody)
+        .ok_or_else(|| Error::Internal("multibody missing after insertion".into()))?;
+    mb.set_self_contacts_enabled(false);
+    mb.forward_kinematics(rb_set, true);
+    let mut disp = vec![0.0f32; mb.ndofs()];
+    for (k, &link) in joint_links.iter().enumerate() {
+        let Some(l) = mb.link(link) else { continue };
+        let a = l.assembly_id();
+        disp[a] = q0[k] as f32;
+        mb.damping_mut()[a] = actuated[k].damping as f32;
+        mb.frictions_mut()[a] = actuated[k].friction as f32;
+    }
+    mb.apply_displacements(&disp);
+    mb.forward_kinematics(rb_set, true);
+    mb.update_rigid_bodies(rb_set, true);
+    Ok(())
+}
+
 /// The rotation that turns Rapier's joint X axis onto the URDF joint `axis` (a half turn about Z
 /// for −X).
 fn axis_frame(axis: &nalgebra::Unit<Vector3<f64>>) -> Isometry3<f64> {
@@ -443,9 +481,4 @@ pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder 
             .unwrap_or_else(|| ColliderBuilder::ball(mesh.bounding_radius() as f32))
             .position(to_pose(&pose)),
     }
-}
-
-/// The error of a joint Rapier would not insert (it would close a loop).
-fn not_inserted(joint: &str) -> Error {
-    Error::invalid("robot", format!("joint '{joint}' could not be inserted"))
 }

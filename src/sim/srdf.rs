@@ -11,8 +11,8 @@ use parry3d::query;
 
 use crate::error::{Error, Result};
 use crate::sim::convert::to_pose;
+use crate::sim::model::RobotModel;
 use crate::sim::robot::shape_for;
-use crate::sim::urdf::RobotModel;
 
 /// Why a link pair is not checked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -66,7 +66,7 @@ pub fn srdf_pairs(path: &Path, model: &RobotModel) -> Result<Vec<UncheckedPair>>
             model.link_index(name).ok_or_else(|| {
                 fail(format!(
                     "disables collisions of link '{name}', which {} does not have",
-                    model.source.display()
+                    model.source().display()
                 ))
             })
         };
@@ -85,7 +85,7 @@ pub fn srdf_pairs(path: &Path, model: &RobotModel) -> Result<Vec<UncheckedPair>>
 pub fn touching_at_rest(model: &RobotModel) -> Vec<UncheckedPair> {
     let poses = model.link_poses(&rest_pose(model));
     let shapes: Vec<(usize, _, _)> = model
-        .links
+        .links()
         .iter()
         .enumerate()
         .flat_map(|(l, link)| {

@@ -20,9 +20,10 @@ use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::convert::to_pose;
+use crate::sim::model::RobotModel;
 use crate::sim::robot::{BodyGroups, RobotShape};
 use crate::sim::srdf::UncheckedPair;
-use crate::sim::urdf::{JointKind, RobotModel};
+use crate::sim::urdf::JointKind;
 
 /// What a swing struck before the ball.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -82,13 +83,13 @@ pub struct LinkAdjacency {
 impl LinkAdjacency {
     /// The adjacency of `model`'s links.
     pub fn of(model: &RobotModel) -> Self {
-        let group = (0..model.links.len())
+        let group = (0..model.links().len())
             .map(|mut l| {
                 while let Some(j) = model.parent_joint(l) {
-                    if model.joints[j].kind != JointKind::Prismatic {
+                    if model.joints()[j].kind != JointKind::Prismatic {
                         break;
                     }
-                    l = model.joints[j].parent;
+                    l = model.joints()[j].parent;
                 }
                 l
             })
@@ -96,7 +97,7 @@ impl LinkAdjacency {
         let body = BodyGroups::of(model)
             .link_in_body
             .iter()
-            .zip(&model.links)
+            .zip(model.links())
             .map(|((b, _), link)| (!link.collisions.is_empty()).then_some(*b))
             .collect();
         Self { group, body }
@@ -108,7 +109,7 @@ impl LinkAdjacency {
         a == b
             || (self.body[a].is_some() && self.body[a] == self.body[b])
             || model
-                .joints
+                .joints()
                 .iter()
                 .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
     }
@@ -186,7 +187,7 @@ impl StrikeDetector {
                 .map(|i| i.intersecting)
                 .unwrap_or(false)
         };
-        let name = |i: usize| model.links[shapes[i].link].name.clone();
+        let name = |i: usize| model.links()[shapes[i].link].name.clone();
         for &(i, k) in &self.self_pairs {
             if boxes[i].intersects(&boxes[k])
                 && touching(placed[i], &shapes[i].shape, placed[k], &shapes[k].shape)

@@ -66,18 +66,13 @@ impl Default for ControlConfig {
 impl ControlConfig {
     /// Checks the fields and that the control period is a whole number of physics steps of `dt`.
     pub fn validate(&self, dt: f64) -> Result<()> {
-        check_range("control.rate_hz", self.rate_hz, 1.0, 100_000.0)?;
-        check_range(
-            "control.stiffness_per_effort",
-            self.stiffness_per_effort,
-            1e-3,
-            1e6,
-        )?;
-        check_range("control.damping_time", self.damping_time, 0.0, 10.0)?;
+        check_range("rate_hz", self.rate_hz, 1.0, 100_000.0)?;
+        check_range("stiffness_per_effort", self.stiffness_per_effort, 1e-3, 1e6)?;
+        check_range("damping_time", self.damping_time, 0.0, 10.0)?;
         let ratio = 1.0 / (self.rate_hz * dt);
         if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
             return Err(Error::invalid(
-                "control.rate_hz",
+                "rate_hz",
                 format!(
                     "the control period 1/{} s must be a whole multiple of the physics step scene.dt = {dt} s",
                     self.rate_hz
@@ -87,8 +82,8 @@ impl ControlConfig {
         Ok(())
     }
 
-    /// Physics steps per control period.
-    pub fn substeps(&self, dt: f64) -> usize {
+    /// Physics steps per control period (each of `dt` s).
+    pub fn physics_steps_per_period(&self, dt: f64) -> usize {
         (1.0 / (self.rate_hz * dt)).round().max(1.0) as usize
     }
 }
@@ -347,8 +342,10 @@ pub struct SwingSim {
     impact: ImpactConfig,
     field: Field,
     dt: f64,
-    substeps: usize,
-    model: ActuatorConfig,
+    /// Physics steps per control period.
+    steps_per_period: usize,
+    /// The actuators' torque–speed model.
+    actuation: ActuatorConfig,
     actuators: Vec<Actuator>,
     commands: Vec<MotorCommand>,
     joints: Vec<JointUse>,
@@ -398,8 +395,8 @@ impl SwingSim {
             impact: config.impact,
             field: config.field(),
             dt: config.dt,
-            substeps: control.substeps(config.dt),
-            model: config.actuators,
+            steps_per_period: control.physics_steps_per_period(config.dt),
+            actuation: config.actuators,
             commands: Vec::with_capacity(dof),
             joints: vec![JointUse::default(); dof],
             on_limit: vec![false; dof],
@@ -461,7 +458,7 @@ impl SwingSim {
 
     /// The control period (s).
     pub fn control_period(&self) -> f64 {
-        self.dt * self.substeps as f64
+        self.dt * self.steps_per_period as f64
     }
 
     /// Physics steps so far.
@@ -547,7 +544,7 @@ impl SwingSim {
         if self.ball_resolved() && self.trace.is_none() {
             return Ok(());
         }
-        for _ in 0..self.substeps {
+        for _ in 0..self.steps_per_period {
             self.physics_step(q_des, qd_des)?;
             self.snapshot(q_des);
         }
@@ -561,7 +558,7 @@ impl SwingSim {
             // the last step's start speed here).
             let mid = self.qd[k] + 0.5 * (self.qd[k] - self.qd0[k]);
             let c = a.command(
-                &self.model,
+                &self.actuation,
                 q_des[k],
                 qd_des[k],
                 self.q[k],
@@ -628,18 +625,9 @@ impl SwingSim {
     /// After a step with the ball on the tee: the impact (at its exact time in the step), or a
     /// strike, or the closest approach so far.
     fn meet_the_ball(&mut self) {
-        let robot = &self.scene.robot;
-        let model = &self.scene.model;
-        let e = robot.end_body;
+        let e = self.scene.robot.end_body;
         let bat_motion =
             Interpolated::between(&self.before[e], &self.after[e], self.scene.bat.com, self.dt);
-        let ball_shape = Sphere::new(self.projectile.radius as f32);
-        let ball_pose = Isometry3::translation(
-            self.scene.ball_rest.x,
-            self.scene.ball_rest.y,
-            self.scene.ball_rest.z,
-        );
-        let ball_motion = NonlinearRigidMotion::constant_position(to_pose(&ball_pose));
         // Every bat point stays within `bat_reach` of its centre of mass, which moves along a
         // segment over the step: beyond that the ball cannot be touched, and the closest gap can
         // only shrink where this bound is below it.
@@ -647,25 +635,12 @@ impl SwingSim {
         let bound = segment_distance(&self.scene.ball_rest, &c0, &c1)
             - self.bat_reach
             - self.projectile.radius;
-        let mut first: Option<(f64, usize)> = None;
-        for &i in robot.end_shapes.iter().filter(|_| bound <= 0.0) {
-            let shape = &robot.shapes[i];
-            let hit = query::cast_shapes_nonlinear(
-                &bat_motion.parry(&shape.in_body),
-                shape.shape.as_ref(),
-                &ball_motion,
-                &ball_shape,
-                0.0,
-                self.dt as f32,
-                true,
-            );
-            if let Ok(Some(hit)) = hit {
-                let t = (hit.time_of_impact as f64).clamp(0.0, self.dt);
-                if first.is_none_or(|(best, _)| t < best) {
-                    first = Some((t, i));
-                }
-            }
-        }
+        let first = if bound <= 0.0 {
+            self.first_contact(&bat_motion)
+        } else {
+            None
+        };
+        let (robot, model) = (&self.scene.robot, &self.scene.model);
         let Some((tau, shape_index)) = first else {
             if let Some(strike) = self.scene.strikes.check(model, &robot.shapes, &self.after) {
                 self.ball = Ball::Struck(strike);
@@ -685,8 +660,69 @@ impl SwingSim {
             self.ball = Ball::Struck(strike);
             return;
         }
+        let Some((result, from_knob)) = self.impact(&bat_motion, tau, shape_index) else {
+            // Touching but not approaching (a graze moving apart): no impulse.
+            return;
+        };
+        let landing = self.fly(FlightState {
+            position: self.scene.ball_rest,
+            velocity: result.ball.velocity,
+            spin: result.ball.spin,
+        });
+        self.set_hit(Hit {
+            time: self.time() - self.dt + tau,
+            launch: Launch::of(&result.ball.velocity, &result.ball.spin),
+            result,
+            from_knob,
+            landing,
+        });
+    }
+
+    /// The earliest time in the step (s from its start) at which a bat shape moving by
+    /// `bat_motion` touches the resting ball, and that shape's index.
+    fn first_contact(&self, bat_motion: &Interpolated) -> Option<(f64, usize)> {
+        let robot = &self.scene.robot;
+        let ball_shape = Sphere::new(self.projectile.radius as f32);
+        let ball_pose = Isometry3::translation(
+            self.scene.ball_rest.x,
+            self.scene.ball_rest.y,
+            self.scene.ball_rest.z,
+        );
+        let ball_motion = NonlinearRigidMotion::constant_position(to_pose(&ball_pose));
+        let mut first: Option<(f64, usize)> = None;
+        for &i in &robot.end_shapes {
+            let shape = &robot.shapes[i];
+            let hit = query::cast_shapes_nonlinear(
+                &bat_motion.parry(&shape.in_body),
+                shape.shape.as_ref(),
+                &ball_motion,
+                &ball_shape,
+                0.0,
+                self.dt as f32,
+                true,
+            );
+            if let Ok(Some(hit)) = hit {
+                let t = (hit.time_of_impact as f64).clamp(0.0, self.dt);
+                if first.is_none_or(|(best, _)| t < best) {
+                    first = Some((t, i));
+                }
+            }
+        }
+        first
+    }
+
+    /// The impulse of bat shape `shape_index` meeting the resting ball `tau` s into the step,
+    /// with the bat's velocities interpolated linearly between the step's two states (so that
+    /// they are continuous across step boundaries), and the impact point's distance from the
+    /// knob (m); `None` for a touch that is not approaching.
+    fn impact(
+        &self,
+        bat_motion: &Interpolated,
+        tau: f64,
+        shape_index: usize,
+    ) -> Option<(impact::ImpactResult, f64)> {
         let pose = bat_motion.at(tau);
-        let shape = &robot.shapes[shape_index];
+        let shape = &self.scene.robot.shapes[shape_index];
         let centre = self.scene.ball_rest;
         let projected =
             shape
@@ -706,8 +742,6 @@ impl SwingSim {
         let axis = tip - knob;
         let from_knob = (point - knob).dot(&axis) / axis.norm();
         let r = pose.rotation.to_rotation_matrix();
-        // The bat's velocities at the impact, linear in time between the step's two states, so
-        // that they are continuous across step boundaries.
         let f = tau / self.dt;
         let (v0, w0) = self.bat_velocity_before;
         let (v1, w1) = self.bat_velocity_after;
@@ -728,29 +762,15 @@ impl SwingSim {
             normal,
             from_tip: axis.norm() - from_knob,
         };
-        let Some(result) = impact::resolve(
+        impact::resolve(
             &self.impact,
             self.projectile.mass,
             self.projectile.radius,
             &ball,
             &bat_state,
             &contact,
-        ) else {
-            // Touching but not approaching (a graze moving apart): no impulse.
-            return;
-        };
-        let landing = self.fly(FlightState {
-            position: centre,
-            velocity: result.ball.velocity,
-            spin: result.ball.spin,
-        });
-        self.set_hit(Hit {
-            time: self.time() - self.dt + tau,
-            launch: Launch::of(&result.ball.velocity, &result.ball.spin),
-            result,
-            from_knob,
-            landing,
-        });
+        )
+        .map(|result| (result, from_knob))
     }
 
     /// The batted ball's flight from `start` to the ground (integrated at once).

@@ -1,17 +1,18 @@
-//! Loading and validating a URDF robot into a [`RobotModel`].
+//! Reading a URDF file into a [`RobotSpec`]: what the file says, checked for what a simulation
+//! needs. The spec is compiled into the simulated [`crate::sim::model::RobotModel`] (which
+//! joints are driven, what is held, what is attached) by [`crate::sim::model`].
 //!
-//! urdf-rs parses the XML; this module checks what a simulation needs and keeps what Rapier's own
-//! URDF importer drops: joint limits, effort and velocity limits, `<dynamics>` damping and friction.
-//! Every problem is reported as [`Error::Urdf`] naming the file and the culprit link or joint.
+//! urdf-rs parses the XML; this module checks it and keeps what Rapier's own URDF importer drops:
+//! joint limits, effort and velocity limits, `<dynamics>` damping and friction, `<mimic>`. Every
+//! problem is reported as [`Error::Urdf`] naming the file and the culprit link or joint.
 //!
-//! Supported: `revolute`, `continuous` and `fixed` joints in a tree with one root; box, cylinder,
-//! capsule and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ
-//! and COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
-//! colliding as their convex hulls and drawn as triangles. Prismatic joints are simulated within
-//! their limits and held at zero by their motors; joints with `<mimic>` are locked at zero (fixed);
-//! both are listed in [`RobotModel::held`] (a gripper's fingers do not take part in a swing).
-//! Floating and planar joints are refused. Tags that do not concern the simulation (`<gazebo>`,
-//! `<transmission>`) are ignored. Units are SI: metres, kilograms, radians, N·m, N·m·s/rad.
+//! Supported: `revolute`, `continuous`, `prismatic` and `fixed` joints in a tree with one root
+//! (prismatic and `<mimic>` joints are read here and held by the model); box, cylinder, capsule
+//! and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ and
+//! COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
+//! colliding as their convex hulls and drawn as triangles. Floating and planar joints are refused.
+//! Tags that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are
+//! SI: metres, kilograms, radians, N·m, N·m·s/rad.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -106,7 +107,7 @@ pub struct Link {
     pub inertial: Option<Inertial>,
     /// Collision shapes.
     pub collisions: Vec<Shape>,
-    /// Visual shapes (meshes skipped).
+    /// Visual shapes (primitives and meshes), drawn in recordings.
     pub visuals: Vec<VisualShape>,
 }
 
@@ -119,8 +120,8 @@ pub enum JointKind {
     Continuous,
     /// A rigid attachment.
     Fixed,
-    /// A slider with position limits (m), simulated and held at zero by its motor (a gripper's
-    /// finger); not driven by the swing.
+    /// A slider with position limits (m): simulated and held at zero by its motor (a gripper's
+    /// finger), never driven by the swing.
     Prismatic,
 }
 
@@ -129,23 +130,26 @@ pub enum JointKind {
 pub struct Joint {
     /// The URDF name.
     pub name: String,
-    /// Revolute, continuous or fixed.
+    /// How it moves.
     pub kind: JointKind,
-    /// Index of the parent link in [`RobotModel::links`].
+    /// The joint it `<mimic>`s, if any (a mimic joint is held, see [`crate::sim::model`]).
+    pub mimic: Option<String>,
+    /// Index of the parent link in the links of the spec (or model) that holds it.
     pub parent: usize,
-    /// Index of the child link in [`RobotModel::links`].
+    /// Index of the child link in the same links.
     pub child: usize,
     /// Pose of the joint frame in the parent link frame.
     pub origin: Isometry3<f64>,
     /// Rotation axis in the joint frame (unit).
     pub axis: Unit<Vector3<f64>>,
-    /// Position limits (rad); infinite for continuous joints.
+    /// Lower position limit (rad, or m for a prismatic joint); −∞ for continuous and fixed joints.
     pub lower: f64,
-    /// Upper position limit (rad).
+    /// Upper position limit (rad, or m); +∞ for continuous and fixed joints.
     pub upper: f64,
-    /// Largest torque the joint's actuator gives (N·m); infinite when the URDF says 0 for a fixed joint.
+    /// Largest torque (N·m; force in N for a prismatic joint) its actuator gives; +∞ for a fixed
+    /// joint.
     pub effort: f64,
-    /// Largest speed (rad/s).
+    /// Largest speed (rad/s, or m/s); +∞ for a fixed joint.
     pub velocity: f64,
     /// Viscous damping (N·m·s/rad).
     pub damping: f64,
@@ -160,45 +164,29 @@ impl Joint {
     }
 }
 
-/// A validated robot: a tree of links joined by revolute, continuous and fixed joints.
+/// A robot as its URDF file describes it, validated: a tree of links joined by joints, links in
+/// breadth-first order from the root (index 0), each joint's parent the root or an earlier
+/// joint's child. Read-only: [`crate::sim::model::RobotModel::compile`] makes the simulated
+/// robot of it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RobotModel {
-    /// The robot's name.
-    pub name: String,
-    /// Where the model was read from.
-    pub source: PathBuf,
-    /// Links; index 0 is the root.
-    pub links: Vec<Link>,
-    /// Joints in topological order: each joint's parent link is the root or the child of an
-    /// earlier joint.
-    pub joints: Vec<Joint>,
-    /// Joints the URDF moves but the swing does not drive, as "name (reason)": prismatic joints
-    /// (simulated within their limits, held at zero by a motor capped at their effort), and
-    /// joints locked at zero (`<mimic>`, or off the driven chain).
-    pub held: Vec<String>,
+pub struct RobotSpec {
+    name: String,
+    source: PathBuf,
+    links: Vec<Link>,
+    joints: Vec<Joint>,
 }
 
-impl RobotModel {
-    /// Reads and validates the URDF file at `path` (packages only through `ROS_PACKAGE_PATH`).
-    pub fn load(path: &Path) -> Result<Self> {
-        Self::load_with(path, &PackagePaths::default())
-    }
-
+impl RobotSpec {
     /// Reads and validates the URDF file at `path`, resolving `package://` mesh URIs through
     /// `packages` (then `ROS_PACKAGE_PATH`).
-    pub fn load_with(path: &Path, packages: &PackagePaths) -> Result<Self> {
+    pub fn load(path: &Path, packages: &PackagePaths) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::from_urdf_str_with(&text, path, packages)
+        Self::parse(&text, path, packages)
     }
 
     /// Parses and validates URDF `text`; `source` names it in errors and its folder anchors
     /// relative mesh paths.
-    pub fn from_urdf_str(text: &str, source: &Path) -> Result<Self> {
-        Self::from_urdf_str_with(text, source, &PackagePaths::default())
-    }
-
-    /// [`Self::from_urdf_str`] with package paths for `package://` meshes.
-    pub fn from_urdf_str_with(text: &str, source: &Path, packages: &PackagePaths) -> Result<Self> {
+    pub fn parse(text: &str, source: &Path, packages: &PackagePaths) -> Result<Self> {
         let fail = |message: String| Error::Urdf {
             path: source.to_path_buf(),
             message,
@@ -209,138 +197,27 @@ impl RobotModel {
             dir: source.parent().unwrap_or(Path::new(".")).to_path_buf(),
             packages,
         };
-        build_model(&robot, source, &meshes).map_err(fail)
+        spec_of(&robot, source, &meshes).map_err(fail)
     }
 
-    /// Holds every movable joint but those named in `driven` (empty: those on the chain from the
-    /// root to link `end`) at zero, listing them in [`Self::held`]. The message names a joint in
-    /// `driven` that does not exist or cannot move.
-    pub fn drive_only(&mut self, driven: &[String], end: usize) -> std::result::Result<(), String> {
-        for name in driven {
-            match self.joints.iter().find(|j| &j.name == name) {
-                None => return Err(format!("has no joint '{name}' (scene.joints)")),
-                Some(j) if !j.is_actuated() => {
-                    return Err(format!(
-                        "joint '{name}' (scene.joints) is fixed or held and cannot be driven"
-                    ));
-                }
-                Some(_) => {}
-            }
-        }
-        let mut chain = Vec::new();
-        let mut link = end;
-        while let Some(j) = self.parent_joint(link) {
-            chain.push(j);
-            link = self.joints[j].parent;
-        }
-        for (k, joint) in self.joints.iter_mut().enumerate() {
-            let keep = if driven.is_empty() {
-                chain.contains(&k)
-            } else {
-                driven.contains(&joint.name)
-            };
-            if joint.is_actuated() && !keep {
-                self.held.push(format!(
-                    "{} ({})",
-                    joint.name,
-                    if driven.is_empty() {
-                        "off the chain to the end link"
-                    } else {
-                        "not in scene.joints"
-                    }
-                ));
-                joint.kind = JointKind::Fixed;
-            }
-        }
-        Ok(())
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
-    /// Adds `link` to the tree, fixed to link `parent` at pose `origin` by a joint called
-    /// `joint_name` (a link name already taken gets a suffix); returns the new link's index.
-    pub fn attach_fixed(
-        &mut self,
-        parent: usize,
-        mut link: Link,
-        origin: Isometry3<f64>,
-        joint_name: &str,
-    ) -> usize {
-        while self.link_index(&link.name).is_some() {
-            link.name.push('_');
-        }
-        self.links.push(link);
-        let child = self.links.len() - 1;
-        self.joints.push(Joint {
-            name: joint_name.to_string(),
-            kind: JointKind::Fixed,
-            parent,
-            child,
-            origin,
-            axis: Unit::new_normalize(Vector3::x()),
-            lower: 0.0,
-            upper: 0.0,
-            effort: f64::INFINITY,
-            velocity: f64::INFINITY,
-            damping: 0.0,
-            friction: 0.0,
-        });
-        child
+    /// Where it was read from.
+    pub fn source(&self) -> &Path {
+        &self.source
     }
 
-    /// Indices into [`Self::joints`] of the joints with a degree of freedom, in order.
-    pub fn actuated_joints(&self) -> Vec<usize> {
-        (0..self.joints.len())
-            .filter(|&j| self.joints[j].is_actuated())
-            .collect()
+    /// The links; index 0 is the root.
+    pub fn links(&self) -> &[Link] {
+        &self.links
     }
 
-    /// The names of the actuated joints, in [`Self::actuated_joints`]' order.
-    pub fn actuated_joint_names(&self) -> Vec<String> {
-        self.actuated_joints()
-            .into_iter()
-            .map(|j| self.joints[j].name.clone())
-            .collect()
-    }
-
-    /// The (lower, upper) limits of the actuated joints (rad), in [`Self::actuated_joints`]'
-    /// order.
-    pub fn actuated_limits(&self) -> Vec<(f64, f64)> {
-        self.actuated_joints()
-            .into_iter()
-            .map(|j| (self.joints[j].lower, self.joints[j].upper))
-            .collect()
-    }
-
-    /// Number of degrees of freedom.
-    pub fn dof(&self) -> usize {
-        self.joints.iter().filter(|j| j.is_actuated()).count()
-    }
-
-    /// Index of the link called `name`.
-    pub fn link_index(&self, name: &str) -> Option<usize> {
-        self.links.iter().position(|l| l.name == name)
-    }
-
-    /// The joint whose child is `link`, if any (none for the root).
-    pub fn parent_joint(&self, link: usize) -> Option<usize> {
-        self.joints.iter().position(|j| j.child == link)
-    }
-
-    /// Poses of all links in the root frame for joint angles `q` (one per actuated joint, rad),
-    /// by the chain product of joint origins and axis rotations.
-    pub fn link_poses(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
-        let mut poses = vec![Isometry3::identity(); self.links.len()];
-        let mut dof = 0;
-        for joint in &self.joints {
-            let angle = if joint.is_actuated() {
-                dof += 1;
-                q.get(dof - 1).copied().unwrap_or(0.0)
-            } else {
-                0.0
-            };
-            let motion = UnitQuaternion::from_axis_angle(&joint.axis, angle);
-            poses[joint.child] = poses[joint.parent] * joint.origin * motion;
-        }
-        poses
+    /// The joints, in topological order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
     }
 }
 
@@ -498,20 +375,105 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, St
     }))
 }
 
-fn build_model(
+/// The spec of a parsed URDF: the tree ordered from its root, then every link and joint checked.
+fn spec_of(
     robot: &urdf_rs::Robot,
     source: &Path,
     meshes: &MeshContext<'_>,
-) -> std::result::Result<RobotModel, String> {
-    if robot.links.is_empty() {
-        return Err("the robot has no links".into());
+) -> std::result::Result<RobotSpec, String> {
+    let tree = Tree::of(robot)?;
+    let links = tree
+        .order
+        .iter()
+        .map(|&o| link_of(&robot.links[o], &robot.materials, meshes))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    let joints = tree
+        .joint_order
+        .iter()
+        .map(|&j| joint_of(&robot.joints[j], &tree))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    Ok(RobotSpec {
+        name: robot.name.clone(),
+        source: source.to_path_buf(),
+        links,
+        joints,
+    })
+}
+
+/// The kinematic tree of a URDF: its links in breadth-first order from the one root, its joints
+/// in the order they are reached, and the map from the file's link indices to that order.
+struct Tree<'a> {
+    /// Link index in the file by name.
+    index: HashMap<&'a str, usize>,
+    /// File link indices, breadth-first from the root.
+    order: Vec<usize>,
+    /// File joint indices, each after its parent link's joint.
+    joint_order: Vec<usize>,
+    /// File link index → position in `order`.
+    position: HashMap<usize, usize>,
+}
+
+impl<'a> Tree<'a> {
+    fn of(robot: &'a urdf_rs::Robot) -> std::result::Result<Self, String> {
+        if robot.links.is_empty() {
+            return Err("the robot has no links".into());
+        }
+        let index = link_index(robot)?;
+        let parent_of = parent_joints(robot, &index)?;
+        let root = single_root(robot, &parent_of)?;
+        // Breadth-first from the root gives a topological order and detects cycles off the root.
+        let mut order = vec![root];
+        let mut joint_order = Vec::new();
+        let mut head = 0;
+        while head < order.len() {
+            let link = order[head];
+            head += 1;
+            for (j, joint) in robot.joints.iter().enumerate() {
+                if index[joint.parent.link.as_str()] == link {
+                    joint_order.push(j);
+                    order.push(index[joint.child.link.as_str()]);
+                }
+            }
+        }
+        if order.len() != robot.links.len() {
+            let stray = (0..robot.links.len())
+                .find(|l| !order.contains(l))
+                .map(|l| robot.links[l].name.clone())
+                .unwrap_or_default();
+            return Err(format!("the joints form a cycle through link '{stray}'"));
+        }
+        let position = order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
+        Ok(Tree {
+            index,
+            order,
+            joint_order,
+            position,
+        })
     }
-    let mut index: HashMap<&str, usize> = HashMap::new();
+
+    /// The position in the tree's order of the link called `name` (which exists).
+    fn position_of(&self, name: &str) -> usize {
+        self.position[&self.index[name]]
+    }
+}
+
+/// Link index by name; a name defined twice is an error.
+fn link_index(robot: &urdf_rs::Robot) -> std::result::Result<HashMap<&str, usize>, String> {
+    let mut index = HashMap::new();
     for (i, l) in robot.links.iter().enumerate() {
         if index.insert(l.name.as_str(), i).is_some() {
             return Err(format!("link '{}' is defined twice", l.name));
         }
     }
+    Ok(index)
+}
+
+/// For each link, the joint whose child it is; joints naming missing links, joining a link to
+/// itself, or giving a link two parents are errors, as are joint names used twice.
+fn parent_joints(
+    robot: &urdf_rs::Robot,
+    index: &HashMap<&str, usize>,
+) -> std::result::Result<Vec<Option<usize>>, String> {
     let mut joint_names = HashMap::new();
     let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
     for (j, joint) in robot.joints.iter().enumerate() {
@@ -542,240 +504,228 @@ fn build_model(
         }
         parent_of[child] = Some(j);
     }
+    Ok(parent_of)
+}
+
+/// The one link without a parent joint.
+fn single_root(
+    robot: &urdf_rs::Robot,
+    parent_of: &[Option<usize>],
+) -> std::result::Result<usize, String> {
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&l| parent_of[l].is_none())
         .collect();
-    let root = match roots.as_slice() {
-        [] => {
-            return Err(format!(
-                "the joints form a cycle through link '{}'",
-                robot.links[0].name
-            ));
-        }
-        [r] => *r,
+    match roots.as_slice() {
+        [] => Err(format!(
+            "the joints form a cycle through link '{}'",
+            robot.links[0].name
+        )),
+        [r] => Ok(*r),
         many => {
             let names: Vec<&str> = many.iter().map(|&l| robot.links[l].name.as_str()).collect();
-            return Err(format!(
+            Err(format!(
                 "the links do not form one tree: {} links have no parent ({})",
                 names.len(),
                 names.join(", ")
+            ))
+        }
+    }
+}
+
+/// A link: its collision shapes (meshes must span a volume), visuals and inertial.
+fn link_of(
+    l: &urdf_rs::Link,
+    materials: &[urdf_rs::Material],
+    meshes: &MeshContext<'_>,
+) -> std::result::Result<Link, String> {
+    let mut collisions = Vec::new();
+    for (k, c) in l.collision.iter().enumerate() {
+        let what = format!("link '{}' collision {k}", l.name);
+        let geometry = geometry_of(&c.geometry, &what, meshes)?;
+        if let Geometry::Mesh { mesh } = &geometry
+            && mesh.hull.is_empty()
+        {
+            return Err(format!(
+                "{what}: mesh {} spans no volume (convex hull under {} m³) and cannot collide",
+                mesh.source.display(),
+                mesh::MIN_HULL_VOLUME
+            ));
+        }
+        collisions.push(Shape {
+            origin: pose_of(&c.origin, &what)?,
+            geometry,
+        });
+    }
+    let mut visuals = Vec::new();
+    for (k, v) in l.visual.iter().enumerate() {
+        let what = format!("link '{}' visual {k}", l.name);
+        visuals.push(VisualShape {
+            shape: Shape {
+                origin: pose_of(&v.origin, &what)?,
+                geometry: geometry_of(&v.geometry, &what, meshes)?,
+            },
+            rgba: material_color(v.material.as_ref(), materials),
+        });
+    }
+    Ok(Link {
+        name: l.name.clone(),
+        inertial: inertial_of(l)?,
+        collisions,
+        visuals,
+    })
+}
+
+/// A joint with its kind, frame, axis, limits and dynamics checked.
+fn joint_of(joint: &urdf_rs::Joint, tree: &Tree<'_>) -> std::result::Result<Joint, String> {
+    let name = &joint.name;
+    let kind = match joint.joint_type {
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        ref other => {
+            return Err(format!(
+                "joint '{name}' has type '{}', but nac-sim supports only revolute, continuous, prismatic and fixed joints",
+                format!("{other:?}").to_lowercase()
             ));
         }
     };
-
-    // Breadth-first from the root gives a topological order and detects cycles off the root.
-    let mut order = vec![root];
-    let mut joint_order = Vec::new();
-    let mut head = 0;
-    while head < order.len() {
-        let link = order[head];
-        head += 1;
-        for (j, joint) in robot.joints.iter().enumerate() {
-            if index[joint.parent.link.as_str()] == link {
-                joint_order.push(j);
-                order.push(index[joint.child.link.as_str()]);
-            }
-        }
-    }
-    if order.len() != robot.links.len() {
-        let stray = (0..robot.links.len())
-            .find(|l| !order.contains(l))
-            .map(|l| robot.links[l].name.clone())
-            .unwrap_or_default();
-        return Err(format!("the joints form a cycle through link '{stray}'"));
-    }
-    let new_index: HashMap<usize, usize> = order.iter().enumerate().map(|(n, &o)| (o, n)).collect();
-
-    let mut links = Vec::with_capacity(order.len());
-    for &o in &order {
-        let l = &robot.links[o];
-        let mut collisions = Vec::new();
-        for (k, c) in l.collision.iter().enumerate() {
-            let what = format!("link '{}' collision {k}", l.name);
-            let geometry = geometry_of(&c.geometry, &what, meshes)?;
-            if let Geometry::Mesh { mesh } = &geometry
-                && mesh.hull.is_empty()
-            {
-                return Err(format!(
-                    "{what}: mesh {} spans no volume (convex hull under {} m³) and cannot collide",
-                    mesh.source.display(),
-                    mesh::MIN_HULL_VOLUME
-                ));
-            }
-            collisions.push(Shape {
-                origin: pose_of(&c.origin, &what)?,
-                geometry,
-            });
-        }
-        let mut visuals = Vec::new();
-        for (k, v) in l.visual.iter().enumerate() {
-            let what = format!("link '{}' visual {k}", l.name);
-            {
-                let geometry = geometry_of(&v.geometry, &what, meshes)?;
-                let rgba = material_color(v.material.as_ref(), &robot.materials);
-                visuals.push(VisualShape {
-                    shape: Shape {
-                        origin: pose_of(&v.origin, &what)?,
-                        geometry,
-                    },
-                    rgba,
-                });
-            }
-        }
-        links.push(Link {
-            name: l.name.clone(),
-            inertial: inertial_of(l)?,
-            collisions,
-            visuals,
-        });
-    }
-
-    let mut joints = Vec::with_capacity(joint_order.len());
-    let mut held = Vec::new();
-    for &j in &joint_order {
-        let joint = &robot.joints[j];
-        let name = &joint.name;
-        let kind = match joint.joint_type {
-            urdf_rs::JointType::Revolute => JointKind::Revolute,
-            urdf_rs::JointType::Continuous => JointKind::Continuous,
-            urdf_rs::JointType::Fixed => JointKind::Fixed,
-            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-            ref other => {
-                return Err(format!(
-                    "joint '{name}' has type '{}', but nac-sim supports only revolute, continuous and fixed joints",
-                    format!("{other:?}").to_lowercase()
-                ));
-            }
-        };
-        let prismatic = matches!(joint.joint_type, urdf_rs::JointType::Prismatic);
-        let kind = match &joint.mimic {
-            Some(m) if kind != JointKind::Fixed || prismatic => {
-                held.push(format!("{name} (mimics {})", m.joint));
-                JointKind::Fixed
-            }
-            _ if prismatic => {
-                held.push(format!("{name} (prismatic)"));
-                JointKind::Prismatic
-            }
-            _ => kind,
-        };
-        let origin = pose_of(&joint.origin, &format!("joint '{name}'"))?;
-        let axis_v = Vector3::from(joint.axis.xyz.0);
-        let axis = if kind == JointKind::Fixed {
-            Unit::new_normalize(Vector3::x())
-        } else {
-            if !axis_v.iter().all(|v| v.is_finite()) || axis_v.norm() < 1e-9 {
-                return Err(format!(
-                    "joint '{name}' has axis {axis_v:?}, which is not a direction"
-                ));
-            }
-            Unit::new_normalize(axis_v)
-        };
-        let limit = &joint.limit;
-        let (lower, upper) = match kind {
-            JointKind::Revolute => {
-                if !(limit.lower.is_finite() && limit.upper.is_finite())
-                    || limit.lower >= limit.upper
-                {
-                    return Err(format!(
-                        "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower < upper",
-                        limit.lower, limit.upper
-                    ));
-                }
-                (limit.lower, limit.upper)
-            }
-            JointKind::Prismatic => {
-                if !(limit.lower.is_finite() && limit.upper.is_finite())
-                    || limit.lower > limit.upper
-                    || limit.lower > 0.0
-                    || limit.upper < 0.0
-                {
-                    return Err(format!(
-                        "joint '{name}' has limits [{}, {}] m; a prismatic joint (held at 0) needs finite lower ≤ 0 ≤ upper",
-                        limit.lower, limit.upper
-                    ));
-                }
-                (limit.lower, limit.upper)
-            }
-            _ => (f64::NEG_INFINITY, f64::INFINITY),
-        };
-        let (effort, velocity) = if kind == JointKind::Fixed {
-            (f64::INFINITY, f64::INFINITY)
-        } else {
-            if !(limit.effort.is_finite() && limit.effort > 0.0) {
-                return Err(format!(
-                    "joint '{name}' has effort limit {} N·m (must be > 0)",
-                    limit.effort
-                ));
-            }
-            if !(limit.velocity.is_finite() && limit.velocity > 0.0) {
-                return Err(format!(
-                    "joint '{name}' has velocity limit {} rad/s (must be > 0)",
-                    limit.velocity
-                ));
-            }
-            (limit.effort, limit.velocity)
-        };
-        for (what, v) in [
-            ("limit lower", lower),
-            ("limit upper", upper),
-            ("effort limit", effort),
-            ("velocity limit", velocity),
-        ] {
-            if v.is_finite() && v.abs() > MAX_JOINT_VALUE {
-                return Err(format!(
-                    "joint '{name}' has {what} {v}, beyond ±{MAX_JOINT_VALUE:e}"
-                ));
-            }
-        }
-        let (damping, friction) = joint
-            .dynamics
-            .as_ref()
-            .map_or((0.0, 0.0), |d| (d.damping, d.friction));
-        if damping > MAX_JOINT_VALUE || friction > MAX_JOINT_VALUE {
-            return Err(format!(
-                "joint '{name}' has damping {damping} or friction {friction} beyond {MAX_JOINT_VALUE:e}"
-            ));
-        }
-        if !(damping.is_finite() && damping >= 0.0) {
-            return Err(format!(
-                "joint '{name}' has damping {damping} (must be >= 0 N·m·s/rad)"
-            ));
-        }
-        if !(friction.is_finite() && friction >= 0.0) {
-            return Err(format!(
-                "joint '{name}' has friction {friction} (must be >= 0 N·m)"
-            ));
-        }
-        let child = new_index[&index[joint.child.link.as_str()]];
-        if kind != JointKind::Fixed && links[child].inertial.is_none() {
-            return Err(format!(
-                "link '{}' is moved by joint '{name}' but has no <inertial> (mass must be > 0 kg)",
-                links[child].name
-            ));
-        }
-        joints.push(Joint {
-            name: name.clone(),
-            kind,
-            parent: new_index[&index[joint.parent.link.as_str()]],
-            child,
-            origin,
-            axis,
-            lower,
-            upper,
-            effort,
-            velocity,
-            damping,
-            friction,
-        });
-    }
-    Ok(RobotModel {
-        name: robot.name.clone(),
-        source: source.to_path_buf(),
-        links,
-        joints,
-        held,
+    let origin = pose_of(&joint.origin, &format!("joint '{name}'"))?;
+    let axis = joint_axis(joint, kind)?;
+    let (lower, upper) = joint_limits(joint, kind)?;
+    let (effort, velocity) = joint_effort_and_speed(joint, kind)?;
+    let (damping, friction) = joint_dynamics(joint)?;
+    Ok(Joint {
+        name: name.clone(),
+        kind,
+        mimic: joint.mimic.as_ref().map(|m| m.joint.clone()),
+        parent: tree.position_of(&joint.parent.link),
+        child: tree.position_of(&joint.child.link),
+        origin,
+        axis,
+        lower,
+        upper,
+        effort,
+        velocity,
+        damping,
+        friction,
     })
+}
+
+/// The unit axis of a moving joint (+X for a fixed one).
+fn joint_axis(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+) -> std::result::Result<Unit<Vector3<f64>>, String> {
+    if kind == JointKind::Fixed {
+        return Ok(Unit::new_normalize(Vector3::x()));
+    }
+    let axis = Vector3::from(joint.axis.xyz.0);
+    if !axis.iter().all(|v| v.is_finite()) || axis.norm() < 1e-9 {
+        return Err(format!(
+            "joint '{}' has axis {axis:?}, which is not a direction",
+            joint.name
+        ));
+    }
+    Ok(Unit::new_normalize(axis))
+}
+
+/// Position limits: finite lower < upper for a revolute joint, lower ≤ 0 ≤ upper for a prismatic
+/// one (held at 0), none otherwise.
+fn joint_limits(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+) -> std::result::Result<(f64, f64), String> {
+    let (name, limit) = (&joint.name, &joint.limit);
+    let finite = limit.lower.is_finite() && limit.upper.is_finite();
+    let (lower, upper) = match kind {
+        JointKind::Revolute => {
+            if !finite || limit.lower >= limit.upper {
+                return Err(format!(
+                    "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower < upper",
+                    limit.lower, limit.upper
+                ));
+            }
+            (limit.lower, limit.upper)
+        }
+        JointKind::Prismatic => {
+            if !finite || limit.lower > limit.upper || limit.lower > 0.0 || limit.upper < 0.0 {
+                return Err(format!(
+                    "joint '{name}' has limits [{}, {}] m; a prismatic joint (held at 0) needs finite lower ≤ 0 ≤ upper",
+                    limit.lower, limit.upper
+                ));
+            }
+            (limit.lower, limit.upper)
+        }
+        _ => return Ok((f64::NEG_INFINITY, f64::INFINITY)),
+    };
+    for (what, v) in [("limit lower", lower), ("limit upper", upper)] {
+        if v.abs() > MAX_JOINT_VALUE {
+            return Err(format!(
+                "joint '{name}' has {what} {v}, beyond ±{MAX_JOINT_VALUE:e}"
+            ));
+        }
+    }
+    Ok((lower, upper))
+}
+
+/// Effort and speed limits: both > 0 and finite for a moving joint, +∞ for a fixed one.
+fn joint_effort_and_speed(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+) -> std::result::Result<(f64, f64), String> {
+    if kind == JointKind::Fixed {
+        return Ok((f64::INFINITY, f64::INFINITY));
+    }
+    let (name, limit) = (&joint.name, &joint.limit);
+    if !(limit.effort.is_finite() && limit.effort > 0.0) {
+        return Err(format!(
+            "joint '{name}' has effort limit {} N·m (must be > 0)",
+            limit.effort
+        ));
+    }
+    if !(limit.velocity.is_finite() && limit.velocity > 0.0) {
+        return Err(format!(
+            "joint '{name}' has velocity limit {} rad/s (must be > 0)",
+            limit.velocity
+        ));
+    }
+    for (what, v) in [
+        ("effort limit", limit.effort),
+        ("velocity limit", limit.velocity),
+    ] {
+        if v > MAX_JOINT_VALUE {
+            return Err(format!(
+                "joint '{name}' has {what} {v}, beyond ±{MAX_JOINT_VALUE:e}"
+            ));
+        }
+    }
+    Ok((limit.effort, limit.velocity))
+}
+
+/// `<dynamics>` damping (N·m·s/rad) and friction (N·m), both finite and ≥ 0; 0 when absent.
+fn joint_dynamics(joint: &urdf_rs::Joint) -> std::result::Result<(f64, f64), String> {
+    let name = &joint.name;
+    let (damping, friction) = joint
+        .dynamics
+        .as_ref()
+        .map_or((0.0, 0.0), |d| (d.damping, d.friction));
+    if damping > MAX_JOINT_VALUE || friction > MAX_JOINT_VALUE {
+        return Err(format!(
+            "joint '{name}' has damping {damping} or friction {friction} beyond {MAX_JOINT_VALUE:e}"
+        ));
+    }
+    if !(damping.is_finite() && damping >= 0.0) {
+        return Err(format!(
+            "joint '{name}' has damping {damping} (must be >= 0 N·m·s/rad)"
+        ));
+    }
+    if !(friction.is_finite() && friction >= 0.0) {
+        return Err(format!(
+            "joint '{name}' has friction {friction} (must be >= 0 N·m)"
+        ));
+    }
+    Ok((damping, friction))
 }
 
 fn material_color(material: Option<&urdf_rs::Material>, named: &[urdf_rs::Material]) -> [f32; 4] {
@@ -811,11 +761,15 @@ mod tests {
         <limit lower="-1" upper="1" effort="10" velocity="3"/><dynamics damping="0.2"/></joint>
     </robot>"#;
 
+    fn parse(text: &str) -> Result<RobotSpec> {
+        RobotSpec::parse(text, Path::new("t.urdf"), &PackagePaths::default())
+    }
+
     #[test]
     fn reads_limits_and_normalises_axis() {
-        let m = RobotModel::from_urdf_str(TWO_LINK, Path::new("t.urdf")).unwrap();
-        assert_eq!(m.dof(), 1);
-        let j = &m.joints[0];
+        let m = parse(TWO_LINK).unwrap();
+        let j = &m.joints()[0];
+        assert!(j.is_actuated());
         assert_eq!(
             (j.lower, j.upper, j.effort, j.velocity, j.damping),
             (-1.0, 1.0, 10.0, 3.0, 0.2)
@@ -826,17 +780,13 @@ mod tests {
     #[test]
     fn rejects_bad_inertia() {
         let bad = TWO_LINK.replace(r#"ixx="1""#, r#"ixx="5""#);
-        let err = RobotModel::from_urdf_str(&bad, Path::new("t.urdf"))
-            .unwrap_err()
-            .to_string();
+        let err = parse(&bad).unwrap_err().to_string();
         assert!(
             err.contains("triangle inequality") && err.contains("'b'"),
             "{err}"
         );
         let neg = TWO_LINK.replace(r#"izz="1""#, r#"izz="-1""#);
-        let err = RobotModel::from_urdf_str(&neg, Path::new("t.urdf"))
-            .unwrap_err()
-            .to_string();
+        let err = parse(&neg).unwrap_err().to_string();
         assert!(err.contains("not positive definite"), "{err}");
     }
 
@@ -846,19 +796,15 @@ mod tests {
             "</robot>",
             r#"<joint name="k" type="fixed"><parent link="b"/><child link="a"/></joint></robot>"#,
         );
-        let err = RobotModel::from_urdf_str(&cyc, Path::new("t.urdf"))
-            .unwrap_err()
-            .to_string();
+        let err = parse(&cyc).unwrap_err().to_string();
         assert!(err.contains("cycle"), "{err}");
         let floating = TWO_LINK.replace(r#"type="revolute""#, r#"type="floating""#);
-        let err = RobotModel::from_urdf_str(&floating, Path::new("t.urdf"))
-            .unwrap_err()
-            .to_string();
+        let err = parse(&floating).unwrap_err().to_string();
         assert!(err.contains("'j'") && err.contains("floating"), "{err}");
-        // A prismatic joint is held at zero (a fixed joint), and said so.
+        // A prismatic joint is read as such (the model holds it).
         let pri = TWO_LINK.replace(r#"type="revolute""#, r#"type="prismatic""#);
-        let model = RobotModel::from_urdf_str(&pri, Path::new("t.urdf")).unwrap();
-        assert_eq!(model.dof(), 0);
-        assert_eq!(model.held, ["j (prismatic)"]);
+        let spec = parse(&pri).unwrap();
+        assert_eq!(spec.joints()[0].kind, JointKind::Prismatic);
+        assert!(!spec.joints()[0].is_actuated());
     }
 }

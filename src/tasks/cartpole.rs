@@ -3,7 +3,7 @@
 //! State x = [cart position (m), cart velocity (m/s), pole angle θ (rad), pole rate (rad/s)], θ
 //! measured from upright and positive when the pole leans towards −x; action u = horizontal force
 //! on the cart (N), positive towards +x, held for one 1/60 s step (zero-order hold, integrated by
-//! RK4 substeps). The pole is a point mass m at distance l from the pivot (massless rod).
+//! RK4 integration steps). The pole is a point mass m at distance l from the pivot (massless rod).
 //! Reward −(xᵀQx + uᵀRu) per step, Q = diag(1.25, 1, 12, 0.25), R = 0.01, discount 0.99. When
 //! |θ| > π/6 or |x| > 1.5 m the system is reset to a fresh start state and the episode goes on
 //! (a continuing task with resets, as in the paper).
@@ -37,8 +37,9 @@ pub struct CartPoleConfig {
     pub gravity: f64,
     /// Control rate (Hz). Default 60.
     pub rate_hz: f64,
-    /// RK4 substeps per control step. Default 10.
-    pub substeps: usize,
+    /// RK4 integration steps per control step. Default 10.
+    #[serde(alias = "substeps")]
+    pub integration_steps: usize,
     /// Diagonal of Q. Default [1.25, 1, 12, 0.25].
     pub q: [f64; 4],
     /// R. Default 0.01.
@@ -63,7 +64,7 @@ impl Default for CartPoleConfig {
             cart_mass: 1.0,
             gravity: 9.81,
             rate_hz: 60.0,
-            substeps: 10,
+            integration_steps: 10,
             q: [1.25, 1.0, 12.0, 0.25],
             r: 0.01,
             discount: 0.99,
@@ -76,36 +77,33 @@ impl Default for CartPoleConfig {
 }
 
 impl CartPoleConfig {
-    /// Checks the fields, naming the bad one as `cartpole.<field>`.
+    /// Checks the fields, naming the bad one relative to this struct.
     pub fn validate(&self) -> Result<()> {
-        check_range("cartpole.pole_length", self.pole_length, 1e-3, 100.0)?;
-        check_range("cartpole.pole_mass", self.pole_mass, 1e-6, 1e3)?;
-        check_range("cartpole.cart_mass", self.cart_mass, 1e-6, 1e3)?;
-        check_range("cartpole.gravity", self.gravity, 0.0, 100.0)?;
-        check_range("cartpole.rate_hz", self.rate_hz, 1.0, 1e4)?;
-        if !(1..=1000).contains(&self.substeps) {
-            return Err(Error::invalid("cartpole.substeps", "must be in [1, 1000]"));
+        check_range("pole_length", self.pole_length, 1e-3, 100.0)?;
+        check_range("pole_mass", self.pole_mass, 1e-6, 1e3)?;
+        check_range("cart_mass", self.cart_mass, 1e-6, 1e3)?;
+        check_range("gravity", self.gravity, 0.0, 100.0)?;
+        check_range("rate_hz", self.rate_hz, 1.0, 1e4)?;
+        if !(1..=1000).contains(&self.integration_steps) {
+            return Err(Error::invalid("integration_steps", "must be in [1, 1000]"));
         }
         for (i, q) in self.q.iter().enumerate() {
-            check_range(&format!("cartpole.q[{i}]"), *q, 0.0, 1e6)?;
+            check_range(&format!("q[{i}]"), *q, 0.0, 1e6)?;
         }
-        check_range("cartpole.r", self.r, 1e-9, 1e6)?;
-        check_range("cartpole.discount", self.discount, 0.0, 1.0)?;
+        check_range("r", self.r, 1e-9, 1e6)?;
+        check_range("discount", self.discount, 0.0, 1.0)?;
         if !(1..=10_000_000).contains(&self.horizon) {
-            return Err(Error::invalid(
-                "cartpole.horizon",
-                "must be in [1, 10000000]",
-            ));
+            return Err(Error::invalid("horizon", "must be in [1, 10000000]"));
         }
         check_range(
-            "cartpole.angle_limit",
+            "angle_limit",
             self.angle_limit,
             1e-3,
             std::f64::consts::FRAC_PI_2,
         )?;
-        check_range("cartpole.position_limit", self.position_limit, 1e-3, 100.0)?;
+        check_range("position_limit", self.position_limit, 1e-3, 100.0)?;
         for (i, s) in self.start_box.iter().enumerate() {
-            check_range(&format!("cartpole.start_box[{i}]"), *s, 0.0, 10.0)?;
+            check_range(&format!("start_box[{i}]"), *s, 0.0, 10.0)?;
         }
         Ok(())
     }
@@ -148,11 +146,11 @@ impl CartPole {
         [s[1], xdd, s[3], -pdd]
     }
 
-    /// One control step of 1/rate seconds under constant force `u` (RK4 substeps).
+    /// One control step of 1/rate seconds under constant force `u` (RK4 integration steps).
     pub fn advance(&self, s: &[f64; 4], u: f64) -> [f64; 4] {
-        let h = 1.0 / (self.config.rate_hz * self.config.substeps as f64);
+        let h = 1.0 / (self.config.rate_hz * self.config.integration_steps as f64);
         let mut x = *s;
-        for _ in 0..self.config.substeps {
+        for _ in 0..self.config.integration_steps {
             let add = |a: &[f64; 4], k: &[f64; 4], f: f64| {
                 [
                     a[0] + f * k[0],

@@ -71,17 +71,17 @@ pub struct LqrState {
     pub x: DVector<f64>,
 }
 
-impl Lqr {
-    /// Builds the task, checking the matrices' sizes and values.
-    pub fn new(config: LqrConfig) -> Result<Self> {
-        let (n, m) = (config.states, config.actions);
+impl LqrConfig {
+    /// Checks the matrices' sizes and values, naming the bad field relative to this struct.
+    pub fn validate(&self) -> Result<()> {
+        let (n, m) = (self.states, self.actions);
         if !(1..=100).contains(&n) || !(1..=100).contains(&m) {
-            return Err(Error::invalid("lqr.states/actions", "must be in [1, 100]"));
+            return Err(Error::invalid("states/actions", "must be in [1, 100]"));
         }
         let matrix = |field: &str, v: &[f64], rows: usize, cols: usize| {
             if v.len() != rows * cols || !v.iter().all(|x| x.is_finite()) {
                 return Err(Error::invalid(
-                    format!("lqr.{field}"),
+                    field,
                     format!(
                         "needs {} finite numbers ({rows} × {cols}), got {}",
                         rows * cols,
@@ -91,28 +91,38 @@ impl Lqr {
             }
             Ok(DMatrix::from_row_slice(rows, cols, v))
         };
-        let a = matrix("a", &config.a, n, n)?;
-        let b = matrix("b", &config.b, n, m)?;
-        let q = matrix("q", &config.q, n, n)?;
-        let r = matrix("r", &config.r, m, m)?;
-        matrix("start_mean", &config.start_mean, n, 1)?;
-        matrix("start_std", &config.start_std, n, 1)?;
-        if config.start_std.iter().any(|s| *s < 0.0) {
-            return Err(Error::invalid("lqr.start_std", "must be >= 0"));
+        matrix("a", &self.a, n, n)?;
+        matrix("b", &self.b, n, m)?;
+        matrix("q", &self.q, n, n)?;
+        let r = matrix("r", &self.r, m, m)?;
+        matrix("start_mean", &self.start_mean, n, 1)?;
+        matrix("start_std", &self.start_std, n, 1)?;
+        if self.start_std.iter().any(|s| *s < 0.0) {
+            return Err(Error::invalid("start_std", "must be >= 0"));
         }
-        if r.clone().cholesky().is_none() {
+        if r.cholesky().is_none() {
+            return Err(Error::invalid("r", "must be symmetric positive definite"));
+        }
+        if !(1..=1_000_000).contains(&self.horizon) {
             return Err(Error::invalid(
-                "lqr.r",
-                "must be symmetric positive definite",
+                "horizon",
+                format!("must be in [1, 1000000], got {}", self.horizon),
             ));
         }
-        if !(1..=1_000_000).contains(&config.horizon) {
-            return Err(Error::invalid(
-                "lqr.horizon",
-                format!("must be in [1, 1000000], got {}", config.horizon),
-            ));
-        }
-        check_range("lqr.discount", config.discount, 0.0, 1.0)?;
+        check_range("discount", self.discount, 0.0, 1.0)
+    }
+}
+
+impl Lqr {
+    /// Builds the task, checking the matrices' sizes and values.
+    pub fn new(config: LqrConfig) -> Result<Self> {
+        config.validate()?;
+        let (n, m) = (config.states, config.actions);
+        let matrix = |v: &[f64], rows, cols| DMatrix::from_row_slice(rows, cols, v);
+        let a = matrix(&config.a, n, n);
+        let b = matrix(&config.b, n, m);
+        let q = matrix(&config.q, n, n);
+        let r = matrix(&config.r, m, m);
         Ok(Self { config, a, b, q, r })
     }
 

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::dmp::{Dmp, DmpConfig, DmpState};
-use crate::error::{Error, Result, check_range};
+use crate::error::{Error, Result, Within, check_range};
 use crate::rng::Rng;
 use crate::tasks::{NoStats, Step, Task};
 
@@ -56,18 +56,26 @@ pub struct MotorToy {
     steps: usize,
 }
 
+impl MotorToyConfig {
+    /// Checks the fields, naming the bad one relative to this struct (`dmp.basis_count`).
+    pub fn validate(&self) -> Result<()> {
+        check_range("goal", self.goal, -100.0, 100.0)?;
+        check_range("duration", self.duration, 1e-3, 100.0)?;
+        check_range("dt", self.dt, 1e-5, self.duration)?;
+        check_range("c1", self.c1, 0.0, 1e9)?;
+        check_range("c2", self.c2, 0.0, 1e9)?;
+        if (self.duration / self.dt).round() < 1.0 {
+            return Err(Error::invalid("dt", "leaves no step"));
+        }
+        self.dmp.validate().within("dmp")
+    }
+}
+
 impl MotorToy {
     /// Builds the task.
     pub fn new(config: MotorToyConfig) -> Result<Self> {
-        check_range("toy.goal", config.goal, -100.0, 100.0)?;
-        check_range("toy.duration", config.duration, 1e-3, 100.0)?;
-        check_range("toy.dt", config.dt, 1e-5, config.duration)?;
-        check_range("toy.c1", config.c1, 0.0, 1e9)?;
-        check_range("toy.c2", config.c2, 0.0, 1e9)?;
+        config.validate()?;
         let steps = (config.duration / config.dt).round() as usize;
-        if steps == 0 {
-            return Err(Error::invalid("toy.dt", "leaves no step"));
-        }
         let dmp = Dmp::new(
             config.dmp.clone(),
             config.duration,

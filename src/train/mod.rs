@@ -17,8 +17,8 @@ mod observer;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result, check_range};
-use crate::learn::{Diagnostics, Learner};
+use crate::error::{Error, Result, Within, check_range};
+use crate::learn::{Diagnostics, Learner, Update};
 use crate::policy::Policy;
 use crate::rng::{Purpose, stream};
 use crate::rollout::{Rollout, Task, TaskStats, Trajectory, run_episode};
@@ -69,45 +69,42 @@ impl TrainConfig {
         self.episodes.div_ceil(self.rollouts.max(1))
     }
 
-    /// Checks the fields against the learner's needs for dim θ = `dim`.
-    pub fn validate(&self, learner: &dyn Learner, dim: usize) -> Result<()> {
+    /// Checks the fields, and step halving against `learner`, naming the bad field relative to
+    /// the run's configuration (`rollouts`).
+    pub fn validate(&self, learner: &dyn Learner) -> Result<()> {
+        check_range("episodes", self.episodes as f64, 1.0, MAX_EPISODES as f64)?;
+        check_range("rollouts", self.rollouts as f64, 1.0, MAX_EPISODES as f64)?;
         check_range(
-            "train.episodes",
-            self.episodes as f64,
-            1.0,
-            MAX_EPISODES as f64,
-        )?;
-        check_range(
-            "train.rollouts",
-            self.rollouts as f64,
-            1.0,
-            MAX_EPISODES as f64,
-        )?;
-        check_range(
-            "train.evaluation_rollouts",
+            "evaluation_rollouts",
             self.evaluation_rollouts as f64,
             0.0,
             100_000.0,
         )?;
         if self.step_halving && self.evaluation_rollouts == 0 {
             return Err(Error::invalid(
-                "train.step_halving",
+                "step_halving",
                 "needs evaluation rollouts to compare policies",
             ));
         }
         if self.step_halving && !learner.takes_steps() {
             return Err(Error::invalid(
-                "train.step_halving",
+                "step_halving",
                 format!(
                     "{} moves its own search distribution; step halving is for gradient learners",
                     learner.name()
                 ),
             ));
         }
+        Ok(())
+    }
+
+    /// Checks that an update's rollouts are enough for `learner` at dim θ = `dim` (known once
+    /// the task is built).
+    pub fn check_batch(&self, learner: &dyn Learner, dim: usize) -> Result<()> {
         let min = learner.min_batch(dim);
         if self.rollouts < min {
             return Err(Error::invalid(
-                "train.rollouts",
+                "rollouts",
                 format!(
                     "{} needs at least {min} rollouts per update for dim θ = {dim}, got {}",
                     learner.name(),
@@ -388,7 +385,10 @@ impl<S: TaskStats> Run<S> {
         pool: &rayon::ThreadPool,
         observers: &mut Observers<'_, T>,
     ) -> Result<bool> {
-        config.validate(self.learner.as_ref(), self.policy.dim())?;
+        config.validate(self.learner.as_ref()).within("train")?;
+        config
+            .check_batch(self.learner.as_ref(), self.policy.dim())
+            .within("train")?;
         self.learner.start(&self.policy)?;
         let gamma = task.discount();
         let updates = config.updates();
@@ -411,20 +411,8 @@ impl<S: TaskStats> Run<S> {
                 config.rollouts,
                 true,
             )?;
-            let batch_steps: usize = batch.iter().map(|r| r.trajectory.len()).sum();
-            let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
-            let update = self.learner.update(&trajectories, gamma)?;
             let evaluated = self.policy.clone();
-            if let Some(step) = &update.step {
-                if self.step_scale == 1.0 {
-                    self.policy.apply(step)?;
-                } else {
-                    self.policy.apply(&(step * self.step_scale))?;
-                }
-            }
-            if let Some(sigma) = update.exploration.clone() {
-                self.policy.set_parameter_sigma(sigma)?;
-            }
+            let update = self.learn_from(&batch, gamma)?;
             self.curve.push(CurvePoint {
                 update: self.update,
                 episodes: self.episodes,
@@ -438,7 +426,7 @@ impl<S: TaskStats> Run<S> {
                 stats: stats_of(task, &evaluation, &batch),
             });
             self.episodes += batch.len();
-            self.steps += batch_steps;
+            self.steps += batch.iter().map(|r| r.trajectory.len()).sum::<usize>();
             self.update += 1;
             observers.update(&UpdateContext {
                 task,
@@ -460,6 +448,38 @@ impl<S: TaskStats> Run<S> {
                 return Ok(false);
             }
         }
+        self.finish(task, config, pool, observers)?;
+        Ok(true)
+    }
+
+    /// The learner's update from `batch`, applied to the policy: its step (scaled by step
+    /// halving) and its new exploration, if any.
+    fn learn_from<O>(&mut self, batch: &[Rollout<O>], gamma: f64) -> Result<Update> {
+        let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
+        let update = self.learner.update(&trajectories, gamma)?;
+        if let Some(step) = &update.step {
+            if self.step_scale == 1.0 {
+                self.policy.apply(step)?;
+            } else {
+                self.policy.apply(&(step * self.step_scale))?;
+            }
+        }
+        if let Some(sigma) = update.exploration.clone() {
+            self.policy.set_parameter_sigma(sigma)?;
+        }
+        Ok(update)
+    }
+
+    /// Evaluates the final policy (deciding on the last step), tells the observers that the run
+    /// finished complete, and adds the final point to the curve.
+    fn finish<T: Task<Stats = S>>(
+        &mut self,
+        task: &T,
+        config: &TrainConfig,
+        pool: &rayon::ThreadPool,
+        observers: &mut Observers<'_, T>,
+    ) -> Result<()> {
+        let gamma = task.discount();
         let (evaluation, rejected_return) = self.evaluate_and_decide(task, config, pool)?;
         let final_point = CurvePoint {
             update: self.update,
@@ -482,7 +502,7 @@ impl<S: TaskStats> Run<S> {
             evaluation: &evaluation,
         })?;
         self.curve.push(final_point);
-        Ok(true)
+        Ok(())
     }
 }
 

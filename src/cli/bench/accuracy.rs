@@ -90,10 +90,6 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
     let result = run_swing(&setup, &params, true)?;
     // A recorded swing runs on to the landing; an unrecorded one stops once the ball is hit.
     let steps = run_swing(&setup, &params, false)?.outcome.physics_steps;
-    let horizon_ms = result
-        .outcome
-        .contact_time_s
-        .map_or(steps, |t| (t * 1e3) as usize);
     let mut ms = Vec::with_capacity(repeats);
     for _ in 0..repeats {
         let (s, r) = timed(|| run_swing(&setup, &params, false));
@@ -120,67 +116,44 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
         "rad",
         e.joint_rad,
     );
-
-    let dir = std::env::temp_dir().join(format!("nac-sim-mujoco-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    let csv = dir.join("joints.csv");
+    let horizon_ms = result
+        .outcome
+        .contact_time_s
+        .map_or(steps, |t| (t * 1e3) as usize);
     let trace = result
         .trace
         .as_ref()
         .ok_or_else(|| Error::Internal("a recorded swing has no trace".into()))?;
-    let text = trace.joints_csv(&setup.joint_names);
-    std::fs::write(&csv, text).map_err(|e| Error::io(&csv, e))?;
-    let json = dir.join("mujoco.json");
-    let script = script_path();
-    let urdf = setup.urdf_path().to_path_buf();
-    let out = Command::new(python)
-        .arg(&script)
-        .arg(&csv)
-        .args(["--urdf", &urdf.to_string_lossy()])
-        .args(["--steps", &steps.to_string()])
-        .args(["--repeats", &repeats.to_string()])
-        .args(["--integrator", "implicitfast"])
-        .args(["--horizon-ms", &horizon_ms.to_string()])
-        .args(["--json", &json.to_string_lossy()])
-        .output()
-        .map_err(|e| Error::environment(format!("{python} {}", script.display()), e))?;
-    if !out.status.success() {
-        let _ = std::fs::remove_dir_all(&dir);
-        return Err(Error::environment(
-            format!("{python} {}", script.display()),
-            format!(
-                "failed (is MuJoCo installed? pip install mujoco==4.0.1): {}",
-                String::from_utf8_lossy(&out.stderr)
-                    .lines()
-                    .last()
-                    .unwrap_or("")
-            ),
-        ));
-    }
-    let text = std::fs::read_to_string(&json).map_err(|e| Error::io(&json, e))?;
-    let _ = std::fs::remove_dir_all(&dir);
-    let m: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| Error::Internal(format!("MuJoCo script's JSON: {e}")))?;
-    let get = |k: &str| m[k].as_f64().unwrap_or(f64::NAN);
-    let version = m["mujoco"].as_str().unwrap_or("?");
-    println!("  MuJoCo {version}, implicitfast integrator, 1 ms steps:");
+    let run = MujocoRun {
+        python,
+        urdf: setup.urdf_path(),
+        joints_csv: trace.joints_csv(&setup.joint_names),
+        steps,
+        repeats,
+        horizon_ms,
+    };
+    let m = run.measure()?;
+    println!(
+        "  MuJoCo {}, implicitfast integrator, 1 ms steps:",
+        m.mujoco
+    );
     let mj = figures.single(
         "mujoco.rollout_ms",
         "  MuJoCo: one rollout (its C++ rollout, one thread)",
         "ms",
-        get("rollout_ms_median"),
+        m.rollout_ms_median,
     );
     figures.single(
         "mujoco.step_us",
         "  MuJoCo: per physics step",
         "µs",
-        get("step_us"),
+        m.step_us,
     );
     figures.single(
         "mujoco.joint_error_rad",
         "  MuJoCo: joint error vs a 40× finer step, to the impact",
         "rad",
-        get("joint_error_rad_vs_fine"),
+        m.joint_error_rad_vs_fine,
     );
     figures.single(
         "mujoco.rollout_ratio",
@@ -189,6 +162,74 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
         rollout / mj,
     );
     Ok(())
+}
+
+/// What `scripts/mujoco_swing.py --json` writes.
+#[derive(serde::Deserialize)]
+struct MujocoFigures {
+    /// MuJoCo's version.
+    mujoco: String,
+    /// Median time of one rollout (ms).
+    rollout_ms_median: f64,
+    /// Time per physics step (µs).
+    step_us: f64,
+    /// Largest joint error against a 40× finer step, to the impact (rad).
+    joint_error_rad_vs_fine: f64,
+}
+
+/// One run of the MuJoCo script on the same swing.
+struct MujocoRun<'a> {
+    python: &'a str,
+    urdf: &'a Path,
+    joints_csv: String,
+    steps: usize,
+    repeats: usize,
+    horizon_ms: usize,
+}
+
+impl MujocoRun<'_> {
+    /// Runs the script in a temporary folder and reads its figures.
+    fn measure(&self) -> Result<MujocoFigures> {
+        let dir = std::env::temp_dir().join(format!("nac-sim-mujoco-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let result = self.measure_in(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        result
+    }
+
+    fn measure_in(&self, dir: &Path) -> Result<MujocoFigures> {
+        let csv = dir.join("joints.csv");
+        std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        let json = dir.join("mujoco.json");
+        let script = script_path();
+        let what = || format!("{} {}", self.python, script.display());
+        let out = Command::new(self.python)
+            .arg(&script)
+            .arg(&csv)
+            .args(["--urdf", &self.urdf.to_string_lossy()])
+            .args(["--steps", &self.steps.to_string()])
+            .args(["--repeats", &self.repeats.to_string()])
+            .args(["--integrator", "implicitfast"])
+            .args(["--horizon-ms", &self.horizon_ms.to_string()])
+            .args(["--json", &json.to_string_lossy()])
+            .output()
+            .map_err(|e| Error::environment(what(), e))?;
+        if !out.status.success() {
+            return Err(Error::environment(
+                what(),
+                format!(
+                    "failed (is MuJoCo installed? pip install mujoco==4.0.1): {}",
+                    String::from_utf8_lossy(&out.stderr)
+                        .lines()
+                        .last()
+                        .unwrap_or("")
+                ),
+            ));
+        }
+        let text = std::fs::read_to_string(&json).map_err(|e| Error::io(&json, e))?;
+        serde_json::from_str(&text)
+            .map_err(|e| Error::Internal(format!("MuJoCo script's JSON: {e}")))
+    }
 }
 
 /// `scripts/mujoco_swing.py` beside the working directory or in the source tree.

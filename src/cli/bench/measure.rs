@@ -1,6 +1,8 @@
 //! The measurements behind `bench`: wall-clock medians over repeated runs, single-threaded unless
 //! stated, using the simulator's own constants.
 
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -25,19 +27,10 @@ use super::figures::{Figures, median, timed};
 pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
     let setup = SwingSetup::load(SwingConfig::default())?;
     let repeats = repeats.max(1);
-    let config = &setup.config;
     let params = setup.dmp.param_vector();
-    let mut step_rates = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let scene = Scene::build(&config.scene, &setup.robot, &setup.dmp.start)?;
-        let mut sim = SwingSim::new(scene, &config.scene, &config.control, false);
-        let hold = setup.dmp.start.clone();
-        let zero = vec![0.0; setup.dof()];
-        let steps = 1000;
-        let (s, r) = timed(|| (0..steps).try_for_each(|_| sim.control_step(&hold, &zero)));
-        r?;
-        step_rates.push(steps as f64 / s);
-    }
+    let step_rates = (0..repeats)
+        .map(|_| held_step_rate(&setup))
+        .collect::<Result<Vec<_>>>()?;
     figures.samples(
         "swing.steps_per_second",
         "physics steps per second (full scene, arm still)",
@@ -63,26 +56,7 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
         "steps",
         physics_steps as f64,
     );
-    let projectile = config.scene.projectile();
-    let mut flight_ms = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let a = 30f64.to_radians();
-        let (s, landing) = timed(|| {
-            fly_to_ground(
-                &projectile,
-                FlightState {
-                    position: config.scene.ball_rest(),
-                    velocity: Vector3::new(40.0 * a.cos(), 0.0, 40.0 * a.sin()),
-                    spin: Vector3::new(0.0, -2000.0 * RPM, 0.0),
-                },
-                FLIGHT_DT,
-                MAX_FLIGHT_TIME,
-                FLIGHT_SAMPLE_EVERY,
-            )
-        });
-        std::hint::black_box(landing);
-        flight_ms.push(s * 1e3);
-    }
+    let flight_ms = (0..repeats).map(|_| flight_ms(&setup)).collect();
     figures.samples(
         "swing.flight_ms",
         "free flight to the ground (40 m/s, 30°, 2000 rpm)",
@@ -91,12 +65,7 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
     );
     let mut recorded_ms = Vec::with_capacity(repeats);
     for _ in 0..repeats {
-        let (s, r) = timed(|| -> Result<()> {
-            let result = run_swing(&setup, &params, true)?;
-            let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
-            log_single_swing(&recorder.stream, &setup, &result)?;
-            recorder.finish()
-        });
+        let (s, r) = timed(|| record_swing(&setup, &params, RecordingTarget::Memory));
         r?;
         recorded_ms.push(s * 1e3);
     }
@@ -109,12 +78,10 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
     let dir = std::env::temp_dir().join(format!("nac-sim-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| nac_sim::Error::io(&dir, e))?;
     let path = dir.join("swing.rrd");
-    let result = run_swing(&setup, &params, true)?;
-    let recorder = Recorder::open("nac-sim bench", RecordingTarget::File(path.clone()))?;
-    log_single_swing(&recorder.stream, &setup, &result)?;
-    recorder.finish()?;
+    let recorded = record_swing(&setup, &params, RecordingTarget::File(path.clone()));
     let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
     let _ = std::fs::remove_dir_all(&dir);
+    recorded?;
     figures.single(
         "swing.recording_kib",
         "one-swing recording",
@@ -122,6 +89,49 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
         bytes as f64 / 1024.0,
     );
     Ok(())
+}
+
+/// Physics steps per second of the full scene with the arm held at its start.
+fn held_step_rate(setup: &SwingSetup) -> Result<f64> {
+    let config = &setup.config;
+    let scene = Scene::build(&config.scene, &setup.robot, &setup.dmp.start)?;
+    let mut sim = SwingSim::new(scene, &config.scene, &config.control, false);
+    let hold = setup.dmp.start.clone();
+    let zero = vec![0.0; setup.dof()];
+    let steps = 1000;
+    let (s, r) = timed(|| (0..steps).try_for_each(|_| sim.control_step(&hold, &zero)));
+    r?;
+    Ok(steps as f64 / s)
+}
+
+/// Milliseconds of one free flight to the ground (40 m/s, 30°, 2000 rpm of backspin).
+fn flight_ms(setup: &SwingSetup) -> f64 {
+    let scene = &setup.config.scene;
+    let projectile = scene.projectile();
+    let a = 30f64.to_radians();
+    let (s, landing) = timed(|| {
+        fly_to_ground(
+            &projectile,
+            FlightState {
+                position: scene.ball_rest(),
+                velocity: Vector3::new(40.0 * a.cos(), 0.0, 40.0 * a.sin()),
+                spin: Vector3::new(0.0, -2000.0 * RPM, 0.0),
+            },
+            FLIGHT_DT,
+            MAX_FLIGHT_TIME,
+            FLIGHT_SAMPLE_EVERY,
+        )
+    });
+    std::hint::black_box(landing);
+    s * 1e3
+}
+
+/// One swing of `params`, recorded and logged to `target` as `swing.rrd` is.
+fn record_swing(setup: &Arc<SwingSetup>, params: &[f64], target: RecordingTarget) -> Result<()> {
+    let result = run_swing(setup, params, true)?;
+    let recorder = Recorder::open("nac-sim bench", target)?;
+    log_single_swing(&recorder.stream, setup, &result)?;
+    recorder.finish()
 }
 
 /// How one learning run of a convergence benchmark ended.
@@ -240,9 +250,7 @@ pub fn cartpole_convergence(
                 let updates = ((budget_min / episode_min) as usize / e.train.rollouts).max(1);
                 e.train.episodes = updates * e.train.rollouts;
                 let r = run_and_summarize(&e, pool)?;
-                Ok(r.extra["converged_at_simulated_s"]
-                    .as_f64()
-                    .map(|s| s / 60.0))
+                Ok(r.extra.converged_at_simulated_s.map(|s| s / 60.0))
             },
         )?;
         out.extend(swept);
@@ -277,7 +285,7 @@ pub fn toy_episodes(
                 e.train.episodes = (budget / rollouts).max(1) * rollouts;
                 e.threshold = threshold;
                 let r = run_and_summarize(&e, pool)?;
-                Ok(r.extra["episodes_to_threshold"].as_f64())
+                Ok(r.extra.episodes_to_threshold.map(|e| e as f64))
             },
         )?;
         out.extend(swept);
@@ -295,7 +303,41 @@ pub fn baseball(
     figures: &mut Figures,
 ) -> Result<Vec<(String, BaseballSummary)>> {
     let config = BaseballExperiment::default();
-    let (task, policy) = config.build()?;
+    rollout_rates(&config, repeats, figures)?;
+    update_times(&config, figures)?;
+    let mut summaries = Vec::new();
+    if runs {
+        let pool = thread_pool(2)?;
+        for (label, algorithm, exploration) in [
+            ("enac, action", Algorithm::Enac, ExplorationKind::Action),
+            ("gpomdp, action", Algorithm::Gpomdp, ExplorationKind::Action),
+            (
+                "reinforce, action",
+                Algorithm::Reinforce,
+                ExplorationKind::Action,
+            ),
+            (
+                "enac, parameter",
+                Algorithm::Enac,
+                ExplorationKind::Parameter,
+            ),
+            (
+                "gpomdp, parameter",
+                Algorithm::Gpomdp,
+                ExplorationKind::Parameter,
+            ),
+        ] {
+            let c = BaseballExperiment::preset(algorithm, exploration);
+            summaries.push((label.to_string(), run_and_summarize(&c, &pool)?));
+        }
+    }
+    Ok(summaries)
+}
+
+/// Exploring rollouts per second of the default batch on one and two threads, and the parallel
+/// efficiency.
+fn rollout_rates(config: &BaseballExperiment, repeats: usize, figures: &mut Figures) -> Result<()> {
+    let built = experiment::build(config)?;
     let mut rates = Vec::new();
     for threads in [1, 2] {
         let pool = thread_pool(threads)?;
@@ -303,8 +345,8 @@ pub fn baseball(
         for r in 0..repeats.max(1) {
             let (s, batch) = timed(|| {
                 rollouts(
-                    &task,
-                    &policy,
+                    &built.task,
+                    &built.initial,
                     &pool,
                     Streams {
                         seed: 1,
@@ -330,6 +372,12 @@ pub fn baseball(
         "%",
         100.0 * rates[1] / (2.0 * rates[0]),
     );
+    Ok(())
+}
+
+/// The time of one update of a three-update run on two threads, without and with the mean swing
+/// recorded after every update.
+fn update_times(config: &BaseballExperiment, figures: &mut Figures) -> Result<()> {
     let pool = thread_pool(2)?;
     let mut short = config.clone();
     short.train.episodes = 3 * short.train.rollouts;
@@ -363,32 +411,7 @@ pub fn baseball(
         "s",
         s / 3.0,
     );
-    let mut summaries = Vec::new();
-    if runs {
-        for (label, algorithm, exploration) in [
-            ("enac, action", Algorithm::Enac, ExplorationKind::Action),
-            ("gpomdp, action", Algorithm::Gpomdp, ExplorationKind::Action),
-            (
-                "reinforce, action",
-                Algorithm::Reinforce,
-                ExplorationKind::Action,
-            ),
-            (
-                "enac, parameter",
-                Algorithm::Enac,
-                ExplorationKind::Parameter,
-            ),
-            (
-                "gpomdp, parameter",
-                Algorithm::Gpomdp,
-                ExplorationKind::Parameter,
-            ),
-        ] {
-            let c = BaseballExperiment::preset(algorithm, exploration);
-            summaries.push((label.to_string(), run_and_summarize(&c, &pool)?));
-        }
-    }
-    Ok(summaries)
+    Ok(())
 }
 
 /// Peak resident set size of this process (MiB), if the kernel reports it.

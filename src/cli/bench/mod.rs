@@ -75,50 +75,8 @@ pub fn run(args: BenchArgs) -> Result<()> {
             measure::swing(repeats, &mut figures)?;
             figures.write(args.json.as_deref())?;
         }
-        BenchTarget::Cartpole => {
-            let pool = thread_pool(args.threads)?;
-            let budget = 180.0;
-            let results = measure::cartpole_convergence(args.seeds, budget, &pool)?;
-            println!(
-                "cart-pole: simulated minutes until ‖K − K*‖/‖K*‖ ≤ 5 %, {} random initial policies K*∘U(0.5, 1.5), budget {budget} min",
-                args.seeds
-            );
-            let mut figures = Figures::new("cartpole");
-            print_convergence(&results, "min", "cartpole", &mut figures);
-            figures.write(args.json.as_deref())?;
-            if let Some(path) = &args.summary {
-                write_json_atomically(path, &results)?;
-            }
-        }
-        BenchTarget::Baseball => {
-            println!("baseball benchmark (default configuration)");
-            let mut figures = Figures::new("baseball");
-            let runs = measure::baseball(repeats.min(10), !args.quick, &mut figures)?;
-            for (label, s) in &runs {
-                let at = |episodes: usize| {
-                    s.curve
-                        .iter()
-                        .rev()
-                        .find(|p| p.episodes <= episodes)
-                        .map_or(f64::NAN, |p| p.stats.distance_m)
-                };
-                println!(
-                    "  {label:<34} distance at 0 / 600 / 1200 / 1800 / {} episodes: {:.1} / {:.1} / {:.1} / {:.1} / {:.1} m (best {:.1} m), {:.1} s",
-                    s.episodes,
-                    at(0),
-                    at(600),
-                    at(1200),
-                    at(1800),
-                    s.final_distance_m,
-                    s.best_distance_m,
-                    s.wall_s
-                );
-            }
-            figures.write(args.json.as_deref())?;
-            if let Some(path) = &args.summary {
-                write_json_atomically(path, &runs)?;
-            }
-        }
+        BenchTarget::Cartpole => cartpole(&args)?,
+        BenchTarget::Baseball => baseball(&args)?,
         BenchTarget::Long => {
             println!("long baseball run: ten times the default length, recorded");
             let mut figures = Figures::new("long");
@@ -140,34 +98,90 @@ pub fn run(args: BenchArgs) -> Result<()> {
             accuracy::mujoco(repeats, &args.python, &mut figures)?;
             figures.write(args.json.as_deref())?;
         }
-        BenchTarget::Toy => {
-            let pool = thread_pool(args.threads)?;
-            let mut all = Vec::new();
-            let mut figures = Figures::new("toy");
-            for (threshold, budget) in [(0.05, 30_000), (0.01, 30_000)] {
-                let results = measure::toy_episodes(args.seeds, threshold, budget, &pool)?;
-                println!(
-                    "motor-primitive toy: episodes until J ≤ J* + {threshold}·(J₀ − J*), {} seeds, budget {budget} episodes",
-                    args.seeds
-                );
-                print_convergence(
-                    &results,
-                    "episodes",
-                    &format!("toy.within_{threshold}"),
-                    &mut figures,
-                );
-                if let [a, b] = results.as_slice()
-                    && let (Some(x), Some(y)) = (a.median, b.median)
-                {
-                    println!("  ratio {} / {}: {:.1}", b.algorithm, a.algorithm, y / x);
-                }
-                all.push(serde_json::json!({ "threshold": threshold, "budget": budget, "results": results }));
-            }
-            figures.write(args.json.as_deref())?;
-            if let Some(path) = &args.summary {
-                write_json_atomically(path, &all)?;
-            }
+        BenchTarget::Toy => toy(&args)?,
+    }
+    Ok(())
+}
+
+/// `bench cartpole`: simulated minutes to the optimal gain over random initial policies.
+fn cartpole(args: &BenchArgs) -> Result<()> {
+    let pool = thread_pool(args.threads)?;
+    let budget = 180.0;
+    let results = measure::cartpole_convergence(args.seeds, budget, &pool)?;
+    println!(
+        "cart-pole: simulated minutes until ‖K − K*‖/‖K*‖ ≤ 5 %, {} random initial policies K*∘U(0.5, 1.5), budget {budget} min",
+        args.seeds
+    );
+    let mut figures = Figures::new("cartpole");
+    print_convergence(&results, "min", "cartpole", &mut figures);
+    figures.write(args.json.as_deref())?;
+    if let Some(path) = &args.summary {
+        write_json_atomically(path, &results)?;
+    }
+    Ok(())
+}
+
+/// `bench baseball`: the default run's speed and its distances along the way.
+fn baseball(args: &BenchArgs) -> Result<()> {
+    println!("baseball benchmark (default configuration)");
+    let mut figures = Figures::new("baseball");
+    let runs = measure::baseball((args.repeats as usize).min(10), !args.quick, &mut figures)?;
+    for (label, s) in &runs {
+        let at = |episodes: usize| {
+            s.curve
+                .iter()
+                .rev()
+                .find(|p| p.episodes <= episodes)
+                .map_or(f64::NAN, |p| p.stats.distance_m)
+        };
+        println!(
+            "  {label:<34} distance at 0 / 600 / 1200 / 1800 / {} episodes: {:.1} / {:.1} / {:.1} / {:.1} / {:.1} m (best {:.1} m), {:.1} s",
+            s.episodes,
+            at(0),
+            at(600),
+            at(1200),
+            at(1800),
+            s.final_distance_m,
+            s.best_distance_m,
+            s.wall_s
+        );
+    }
+    figures.write(args.json.as_deref())?;
+    if let Some(path) = &args.summary {
+        write_json_atomically(path, &runs)?;
+    }
+    Ok(())
+}
+
+/// `bench toy`: episodes to within 5 % and 1 % of the possible improvement, eNAC and GPOMDP.
+fn toy(args: &BenchArgs) -> Result<()> {
+    let pool = thread_pool(args.threads)?;
+    let mut all = Vec::new();
+    let mut figures = Figures::new("toy");
+    for (threshold, budget) in [(0.05, 30_000), (0.01, 30_000)] {
+        let results = measure::toy_episodes(args.seeds, threshold, budget, &pool)?;
+        println!(
+            "motor-primitive toy: episodes until J ≤ J* + {threshold}·(J₀ − J*), {} seeds, budget {budget} episodes",
+            args.seeds
+        );
+        print_convergence(
+            &results,
+            "episodes",
+            &format!("toy.within_{threshold}"),
+            &mut figures,
+        );
+        if let [a, b] = results.as_slice()
+            && let (Some(x), Some(y)) = (a.median, b.median)
+        {
+            println!("  ratio {} / {}: {:.1}", b.algorithm, a.algorithm, y / x);
         }
+        all.push(
+            serde_json::json!({ "threshold": threshold, "budget": budget, "results": results }),
+        );
+    }
+    figures.write(args.json.as_deref())?;
+    if let Some(path) = &args.summary {
+        write_json_atomically(path, &all)?;
     }
     Ok(())
 }

@@ -14,6 +14,7 @@
 
 pub mod accuracy;
 pub mod demo;
+pub mod mount;
 pub mod swing;
 
 use std::sync::Arc;

@@ -12,10 +12,13 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::assets::resolve_asset;
 use crate::dmp::{Demonstration, Dmp, DmpConfig, DmpState, fit_weights};
-use crate::error::{Error, Result, check_range};
-use crate::sim::scene::{LoadedRobot, Scene, SceneConfig, resolve_asset};
+use crate::error::{Error, Result, Within, check_range};
+use crate::sim::loader::LoadedRobot;
+use crate::sim::scene::{Scene, SceneConfig};
 use crate::sim::swing::{ControlConfig, SwingOutcome, SwingSim, SwingTrace};
+use crate::tasks::baseball::{demo, mount};
 
 /// How a swing is set up: scene, controller, primitive and timing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,9 +65,9 @@ impl Default for SwingConfig {
 impl SwingConfig {
     /// Checks every field, naming the bad one.
     pub fn validate(&self) -> Result<()> {
-        self.scene.validate()?;
-        self.control.validate(self.scene.dt)?;
-        self.dmp.validate()?;
+        self.scene.validate().within("scene")?;
+        self.control.validate(self.scene.dt).within("control")?;
+        self.dmp.validate().within("dmp")?;
         check_range("episode_length", self.episode_length, 0.1, 10.0)?;
         check_range("effort_cost", self.effort_cost, 0.0, 1.0)?;
         check_range("miss_cost", self.miss_cost, 0.0, 1e6)?;
@@ -93,43 +96,57 @@ pub struct SwingSetup {
 }
 
 impl SwingSetup {
-    /// Loads the robot and the demonstration, fits the primitive by imitation.
-    pub fn load(mut config: SwingConfig) -> Result<Arc<Self>> {
+    /// Loads the robot (once), places its mount, reads the demonstration (or generates one for
+    /// an arm the default demonstration does not fit) and fits the primitive by imitation.
+    pub fn load(config: SwingConfig) -> Result<Arc<Self>> {
         config.validate()?;
-        let robot = config.scene.load_robot()?;
-        config.scene = config.scene.with_mount_for(&robot);
+        let robot = config.scene.load_robot().within("scene")?;
+        let mut config = config;
+        config.scene = mount::placed_for(&config.scene, &robot);
         let joint_names = robot.model.actuated_joint_names();
         let demo_path = resolve_asset(&config.demonstration);
         let demo = Demonstration::load(&demo_path)?;
-        if let Err(mismatch) = demo.check_joints(&joint_names, &demo_path) {
-            // The default demonstration is the shipped arm's: another arm gets one generated
-            // for it. A demonstration the user named must fit.
-            if config.demonstration != SwingConfig::default().demonstration {
+        let (dmp, generated_demo) = match demo.check_joints(&joint_names, &demo_path) {
+            Ok(()) => (fit_weights(&demo, config.dmp.clone())?, false),
+            // The default demonstration is the shipped arm's: another arm gets one generated for
+            // it. A demonstration the user named must fit.
+            Err(mismatch) if config.demonstration != SwingConfig::default().demonstration => {
                 return Err(mismatch);
             }
-            let generated = crate::tasks::baseball::demo::generate(&config)?;
-            let dmp = fit_weights(&generated.demo, config.dmp.clone())?;
-            let mut setup = Self::with_dmp(config, robot, joint_names, dmp)?;
-            if let Some(s) = Arc::get_mut(&mut setup) {
-                s.generated_demo = true;
+            Err(_) => {
+                let generated = demo::generate(&config, &robot)?;
+                (fit_weights(&generated.demo, config.dmp.clone())?, true)
             }
-            return Ok(setup);
-        }
-        let dmp = fit_weights(&demo, config.dmp.clone())?;
-        Self::with_dmp(config, robot, joint_names, dmp)
+        };
+        Self::build(config, robot, joint_names, dmp, generated_demo)
     }
 
-    /// A setup with a given primitive (start, goal, duration and weights as given).
+    /// A setup with a given primitive (start, goal, duration and weights as given); the robot's
+    /// mount is taken as configured.
     pub fn with_dmp(
         config: SwingConfig,
         robot: LoadedRobot,
         joint_names: Vec<String>,
         dmp: Dmp,
     ) -> Result<Arc<Self>> {
+        Self::build(config, robot, joint_names, dmp, false)
+    }
+
+    fn build(
+        config: SwingConfig,
+        robot: LoadedRobot,
+        joint_names: Vec<String>,
+        dmp: Dmp,
+        generated_demo: bool,
+    ) -> Result<Arc<Self>> {
         if dmp.dof() != joint_names.len() {
             return Err(Error::invalid(
                 "dmp",
-                format!("has {} joints, the robot {}", dmp.dof(), joint_names.len()),
+                format!(
+                    "the primitive has {} joints, the robot {}",
+                    dmp.dof(),
+                    joint_names.len()
+                ),
             ));
         }
         let control_period = 1.0 / config.control.rate_hz;
@@ -141,7 +158,7 @@ impl SwingSetup {
             dmp,
             control_period,
             episode_steps,
-            generated_demo: false,
+            generated_demo,
         }))
     }
 
@@ -157,7 +174,7 @@ impl SwingSetup {
 
     /// The source of the robot model.
     pub fn urdf_path(&self) -> &Path {
-        &self.robot.model.source
+        self.robot.model.source()
     }
 }
 

@@ -8,17 +8,17 @@
 //! `NAC_SIM_ROBOT_DATA=DIR/example-robot-data` and `NAC_SIM_REQUIRE_ROBOT_DATA=1`). Without them
 //! the tests say so and pass, unless required.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
 
 use nac_sim::rng::{Purpose, stream, uniform};
 use nac_sim::sim::mesh::PackagePaths;
+use nac_sim::sim::model::RobotModel;
 use nac_sim::sim::srdf::Unchecked;
-use nac_sim::sim::urdf::RobotModel;
 use nac_sim::tasks::baseball::SwingConfig;
-use nac_sim::tasks::baseball::demo::{DEMO_MAX_SPEED_RATIO, generate};
+use nac_sim::tasks::baseball::demo::{DEMO_MAX_SPEED_RATIO, load_and_generate};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// The `example-robot-data` share folder, or `None` (with a note) where it was not fetched.
@@ -80,7 +80,7 @@ fn packages(data: &Path) -> PackagePaths {
 }
 
 fn model(data: &Path, arm: &Arm) -> RobotModel {
-    RobotModel::load_with(&data.join(arm.urdf), &packages(data)).expect("loads as shipped")
+    RobotModel::load(&data.join(arm.urdf), &packages(data)).expect("loads as shipped")
 }
 
 fn swing_config(data: &Path, arm: &Arm) -> SwingConfig {
@@ -98,7 +98,7 @@ fn limits(model: &RobotModel) -> Vec<(f64, f64, f64, f64)> {
         .actuated_joints()
         .iter()
         .map(|&j| {
-            let j = &model.joints[j];
+            let j = &model.joints()[j];
             (j.lower, j.upper, j.velocity, j.effort)
         })
         .collect()
@@ -257,11 +257,12 @@ fn every_arm_gets_a_demonstration_that_hits_the_ball() {
         assert_eq!(robot.model.dof(), arm.dof, "{}", arm.urdf);
         // A bare flange: the standard bat is attached to it.
         assert_eq!(
-            robot.model.links[robot.end_link].name, "bat",
+            robot.model.links()[robot.end_link].name,
+            "bat",
             "{}",
             arm.urdf
         );
-        let generated = generate(&config).expect("a demonstration");
+        let generated = load_and_generate(&config).expect("a demonstration");
         assert!(
             generated.contact,
             "{}: the generated swing misses",
@@ -274,7 +275,7 @@ fn every_arm_gets_a_demonstration_that_hits_the_ball() {
         let speeds: Vec<f64> = model
             .actuated_joints()
             .iter()
-            .map(|&j| model.joints[j].velocity)
+            .map(|&j| model.joints()[j].velocity)
             .collect();
         let demo = &generated.demo;
         let peak = demo
@@ -302,8 +303,8 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
     let robot = swing_config(&data, &UR5).scene.load_robot().expect("loads");
     let names = |p: &nac_sim::sim::srdf::UncheckedPair| {
         (
-            robot.model.links[p.a].name.as_str(),
-            robot.model.links[p.b].name.as_str(),
+            robot.model.links()[p.a].name.as_str(),
+            robot.model.links()[p.b].name.as_str(),
         )
     };
     // ur5.srdf disables 10 pairs, among them the base and the upper arm, whose hulls meet near
@@ -321,9 +322,9 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
     // Without its SRDF the UR5's lowered arm meets its own base: no swing reaches the ball.
     let mut bare = swing_config(&data, &UR5);
     bare.scene.srdf = None;
-    assert!(!generate(&bare).expect("a demonstration").contact);
+    assert!(!load_and_generate(&bare).expect("a demonstration").contact);
     assert!(
-        generate(&swing_config(&data, &UR5))
+        load_and_generate(&swing_config(&data, &UR5))
             .expect("a demonstration")
             .contact
     );

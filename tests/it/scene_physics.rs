@@ -2,7 +2,7 @@
 //! limits; a launched ball flies as projectile theory (in vacuum) and as an independent
 //! integrator of the aerodynamic model say.
 
-mod common;
+use crate::common;
 
 use nac_sim::sim::flight::{Aerodynamics, GRAVITY, Launch, RPM};
 use nac_sim::sim::scene::{Scene, SceneConfig};

@@ -2,7 +2,7 @@
 //! experiment (not only baseball) checkpoints after each update and resumes to exactly the result
 //! of an uninterrupted run; a resumed run keeps the outputs it started with.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;
@@ -235,7 +235,7 @@ fn a_resumed_run_keeps_its_outputs_and_writes_no_recording_it_was_not_asked_for(
         std::thread::sleep(Duration::from_millis(20));
     }
     // SAFETY: sending a signal to our own child process.
-    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    assert!(common::send_signal(&child, libc::SIGINT));
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", common::stderr(&out));
     fs::remove_file(p.join("summary.json")).unwrap();

@@ -1,7 +1,7 @@
 //! The Rapier multibody built from the URDF puts every link where an independent chain product of
 //! the URDF's origins and axes says it should be.
 
-mod common;
+use crate::common;
 
 use nac_sim::rng::{Purpose, stream, uniform};
 use nac_sim::sim::scene::{Scene, SceneConfig};
@@ -68,7 +68,8 @@ fn mount_matrix(config: &SceneConfig) -> Matrix4<f64> {
 }
 
 fn assert_matches(scene: &Scene, q: &[f64], config: &SceneConfig, tolerance: f64) {
-    let model = nac_sim::sim::urdf::RobotModel::load(&common::arm_urdf()).unwrap();
+    let model =
+        nac_sim::sim::model::RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     for (name, expected) in chain_product(q, mount_matrix(config)) {
         let link = model.link_index(&name).unwrap();
         let pose = scene.robot.link_pose(&scene.world, link).to_homogeneous();
@@ -90,9 +91,10 @@ fn assert_matches(scene: &Scene, q: &[f64], config: &SceneConfig, tolerance: f64
 }
 
 fn configurations() -> Vec<Vec<f64>> {
-    let model = nac_sim::sim::urdf::RobotModel::load(&common::arm_urdf()).unwrap();
+    let model =
+        nac_sim::sim::model::RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let limits: Vec<(f64, f64)> = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.is_actuated())
         .map(|j| (j.lower, j.upper))

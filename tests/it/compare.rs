@@ -1,7 +1,7 @@
 //! `compare`: learners over seeds, deterministic for any thread count and any sharding, with
 //! clear errors for bad requests.
 
-mod common;
+use crate::common;
 
 use nac_sim::compare::{CompareSpec, CompareTask};
 use nac_sim::learn::Algorithm;

@@ -3,7 +3,7 @@
 //! job, whose result must equal the unsharded comparison byte for byte. Without Slurm installed
 //! the test says so and passes, unless NAC_SIM_REQUIRE_SLURM=1 (CI installs it).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

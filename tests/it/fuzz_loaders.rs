@@ -2,15 +2,17 @@
 //! or a valid result, never a panic. Mutations are drawn from seeded streams, so every run tests
 //! the same cases and a failure names its case number.
 
-mod common;
+use crate::common;
 
 use nac_sim::experiment::Experiment;
 use nac_sim::experiment::baseball::BaseballExperiment;
 use nac_sim::rng::{Purpose, Rng, stream, uniform};
-use nac_sim::sim::scene::{BatModel, LoadedRobot, Scene, SceneConfig};
+use nac_sim::sim::bat::BatModel;
+use nac_sim::sim::loader::LoadedRobot;
+use nac_sim::sim::model::RobotModel;
+use nac_sim::sim::scene::{Scene, SceneConfig};
 use nac_sim::sim::srdf::{srdf_pairs, touching_at_rest};
 use nac_sim::sim::swing::{ControlConfig, SwingSim};
-use nac_sim::sim::urdf::RobotModel;
 use rand::RngExt as _;
 use serde_json::Value;
 use std::path::Path;
@@ -106,7 +108,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
     for case in 0..3000u64 {
         let mut rng = stream(2026, Purpose::Fixture, &[case]);
         let mutated = mutate_urdf(&text, &mut rng);
-        match RobotModel::from_urdf_str(&mutated, Path::new("fuzz.urdf")) {
+        match RobotModel::parse(&mutated, Path::new("fuzz.urdf"), &Default::default()) {
             Err(e) => {
                 let message = e.to_string();
                 assert!(
@@ -121,7 +123,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
                 // A valid model must also build and simulate (a few steps) without panicking.
                 let Some(end_link) = model
                     .link_index("bat")
-                    .or_else(|| model.links.len().checked_sub(1))
+                    .or_else(|| model.links().len().checked_sub(1))
                 else {
                     continue;
                 };
@@ -129,10 +131,10 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
                     continue;
                 }
                 // A bat link without mass or shapes is named as such, never a panic.
-                let bat = match BatModel::of(&model, end_link) {
+                let bat = match BatModel::of(&model.links()[end_link]) {
                     Ok(bat) => bat,
                     Err(message) => {
-                        assert!(message.contains(&model.links[end_link].name), "{message}");
+                        assert!(message.contains(&model.links()[end_link].name), "{message}");
                         continue;
                     }
                 };
@@ -240,7 +242,7 @@ fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() 
 fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
     let path = common::root().join("tests/fixtures/arm7_bat.srdf");
     let text = std::fs::read_to_string(&path).unwrap();
-    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("fuzz.srdf");
     let (mut valid, mut invalid) = (0, 0);
@@ -252,7 +254,7 @@ fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
             Ok(pairs) => {
                 valid += 1;
                 for p in pairs {
-                    assert!(p.a < p.b && p.b < model.links.len(), "{p:?}");
+                    assert!(p.a < p.b && p.b < model.links().len(), "{p:?}");
                 }
             }
             Err(e) => {

@@ -3,7 +3,7 @@
 //! bat–ball impact is continuous in sub-step timing and agrees with a ten times finer step, and
 //! the flight model reproduces measured batted balls.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 
@@ -52,9 +52,10 @@ fn wild_params(setup: &SwingSetup, seed: u64, scale: f64) -> Vec<f64> {
 /// start). Returns the fastest joint's speed ratio.
 fn check_limits(scale: f64, count: u64, power_slack: f64) -> f64 {
     let setup = common::default_setup();
-    let model = nac_sim::sim::urdf::RobotModel::load(&common::arm_urdf()).unwrap();
+    let model =
+        nac_sim::sim::model::RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let limits: Vec<(f64, f64)> = model
-        .joints
+        .joints()
         .iter()
         .filter(|j| j.is_actuated())
         .map(|j| (j.effort, j.velocity))

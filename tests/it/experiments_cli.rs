@@ -1,7 +1,7 @@
 //! The small experiments from the command line: results, determinism across thread counts, and
 //! clear errors for bad options.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -1,6 +1,6 @@
 //! The Rerun recording of a swing holds the expected entities, and the `.rrd` file verifies.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeSet;
 

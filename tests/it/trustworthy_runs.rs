@@ -3,7 +3,7 @@
 //! and leaves existing outputs untouched; a diverging simulation is counted, not fed to the
 //! learner.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;
@@ -79,7 +79,7 @@ fn a_run_interrupted_by_sigint_resumes_to_the_uninterrupted_summary() {
         std::thread::sleep(Duration::from_millis(20));
     }
     // SAFETY: sending a signal to our own child process.
-    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGINT) }, 0);
+    assert!(common::send_signal(&child, libc::SIGINT));
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", common::stderr(&out));
     let err = common::stderr(&out);
@@ -251,11 +251,15 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (vec!["baseball", "--step-size", "-1"], "--step-size"),
         (vec!["baseball", "--step-size", "NaN"], "--step-size"),
         (vec!["cartpole", "--step-size", "nan"], "--step-size"),
-        (vec!["baseball", "--config", "rate.json"], "control.rate_hz"),
+        // Fields are named as the user wrote them in the file: under `swing.` for baseball.
+        (
+            vec!["baseball", "--config", "rate.json"],
+            "invalid swing.control.rate_hz",
+        ),
         (vec!["baseball", "--config", "unknown.json"], "tee_hieght"),
         (
             vec!["baseball", "--config", "range.json"],
-            "scene.tee_height",
+            "invalid swing.scene.tee_height",
         ),
         (vec!["baseball", "--resume", "no_such_run"], "no_such_run"),
         (

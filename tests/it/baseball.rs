@@ -2,7 +2,7 @@
 //! golden value; thread count does not change the result; the saved policy replays exactly;
 //! bad options and bad policy files get clear errors.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;
@@ -114,19 +114,42 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     );
 
     // The short run is the start of the default run (same seed and streams): it reaches the old
-    // default's 3000-episode distance within 600 episodes, and no update drops the mean swing
-    // below 80 % of the best so far.
+    // default's 3000-episode distance within 600 episodes.
     let reached = curve
         .iter()
         .find(|p| p["distance_m"].as_f64().unwrap() >= OLD_DEFAULT_AT_3000_M)
         .map(|p| p["episodes"].as_u64().unwrap());
     assert!(reached.is_some_and(|e| e <= 600), "reached at {reached:?}");
-    let mut best = 0.0f64;
-    for p in curve {
-        let d = p["distance_m"].as_f64().unwrap();
-        best = best.max(d);
-        assert!(d >= 0.8 * best, "dropped to {d} m after a best of {best} m");
+    // Step halving, as it claims: the curve holds the best policy (its return never falls); a
+    // step taken and rejected shows as the held policy evaluated again (the same return, bit for
+    // bit, since the swing is deterministic) while every accepted step moved the return (eNAC takes
+    // no step until its regression holds dim θ + 1 rollouts); the summary counts the rejections.
+    // It acted in this run, and not on every step.
+    let returns: Vec<f64> = curve
+        .iter()
+        .map(|p| p["return"].as_f64().unwrap())
+        .collect();
+    for w in returns.windows(2) {
+        assert!(
+            w[1] >= w[0],
+            "the held return fell from {} to {}",
+            w[0],
+            w[1]
+        );
     }
+    let stepped: Vec<bool> = curve
+        .iter()
+        .map(|p| p["step_norm"].as_f64().unwrap() > 0.0)
+        .collect();
+    let held_again = (1..returns.len())
+        .filter(|&i| stepped[i - 1] && returns[i].to_bits() == returns[i - 1].to_bits())
+        .count();
+    let rejected = one["rejected_policies"].as_u64().unwrap() as usize;
+    assert_eq!(held_again, rejected, "returns {returns:?}");
+    assert!(
+        rejected > 0 && rejected < SHORT_UPDATES,
+        "{rejected} of {SHORT_UPDATES} steps rejected"
+    );
 
     // The saved policy replays the final distance exactly.
     let out = common::nac_sim(

@@ -293,19 +293,14 @@ fn sec32_nac_with_the_greedy_learning_rate_is_bradtkes_policy_improvement() {
 fn fig3_nac_learns_the_cartpole_optimum_within_minutes_and_vanilla_does_not() {
     let pool = thread_pool(2).unwrap();
     let nac = run_and_summarize(&CartPoleExperiment::preset(Algorithm::Lstdq), &pool).unwrap();
-    let error = nac.extra["final_gain_error"].as_f64().unwrap();
+    let error = nac.extra.final_gain_error;
     assert!(
         error < 0.05,
         "NAC's gain is {:.1} % from the Riccati optimum",
         100.0 * error
     );
     let k = &nac.final_parameters;
-    let optimum: Vec<f64> = nac.extra["optimal_gain"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let optimum = nac.extra.optimal_gain;
     for i in 0..4 {
         assert!(
             (k[i] - optimum[i]).abs() < 0.05 * optimum[i].abs(),
@@ -314,7 +309,7 @@ fn fig3_nac_learns_the_cartpole_optimum_within_minutes_and_vanilla_does_not() {
             optimum[i]
         );
     }
-    let minutes = nac.extra["converged_at_simulated_s"].as_f64().unwrap() / 60.0;
+    let minutes = nac.extra.converged_at_simulated_s.unwrap() / 60.0;
     assert!(
         minutes < 10.0,
         "NAC converged after {minutes} simulated minutes"
@@ -324,27 +319,28 @@ fn fig3_nac_learns_the_cartpole_optimum_within_minutes_and_vanilla_does_not() {
     vanilla.train.episodes = 360; // 36 updates × 10 rollouts × 10 s = one simulated hour
     let v = run_and_summarize(&vanilla, &pool).unwrap();
     assert!(
-        v.extra["converged_at_simulated_s"].is_null(),
-        "vanilla PG converged within an hour: {}",
+        v.extra.converged_at_simulated_s.is_none(),
+        "vanilla PG converged within an hour: {:?}",
         v.extra
     );
-    assert!(v.extra["final_gain_error"].as_f64().unwrap() > 0.1);
+    assert!(v.extra.final_gain_error > 0.1);
 }
 
 #[test]
 fn fig4_enac_solves_the_motor_primitive_in_under_a_thousand_episodes() {
     let pool = thread_pool(2).unwrap();
     let enac = run_and_summarize(&ToyExperiment::preset(Algorithm::Enac), &pool).unwrap();
-    let episodes = enac.extra["episodes_to_threshold"]
-        .as_u64()
+    let episodes = enac
+        .extra
+        .episodes_to_threshold
         .expect("eNAC reaches the threshold");
     assert!(episodes < 1000, "eNAC needed {episodes} episodes");
     let mut gpomdp = ToyExperiment::preset(Algorithm::Gpomdp);
     gpomdp.train.episodes = 1000; // the same 10³ episodes
     let g = run_and_summarize(&gpomdp, &pool).unwrap();
     assert!(
-        g.extra["episodes_to_threshold"].is_null(),
-        "GPOMDP reached the threshold within 10³ episodes: {}",
+        g.extra.episodes_to_threshold.is_none(),
+        "GPOMDP reached the threshold within 10³ episodes: {:?}",
         g.extra
     );
 }

@@ -2,21 +2,22 @@
 //! from the anthropometric table, no overlap of non-adjacent links along the demonstration; and
 //! clear errors for bad URDF files.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
 use nac_sim::dmp::Demonstration;
+use nac_sim::sim::model::RobotModel;
 use nac_sim::sim::robot::collider_for;
-use nac_sim::sim::scene::SHIPPED_ARM_JOINTS;
-use nac_sim::sim::urdf::{Geometry, JointKind, RobotModel};
+use nac_sim::sim::urdf::{Geometry, JointKind};
+use nac_sim::tasks::baseball::mount::SHIPPED_ARM_JOINTS;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use parry3d::query;
 
 #[test]
 fn arm_has_seven_revolute_joints_with_human_strength_and_speed() {
-    let model = RobotModel::load(&common::arm_urdf()).unwrap();
-    let actuated: Vec<_> = model.joints.iter().filter(|j| j.is_actuated()).collect();
+    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
+    let actuated: Vec<_> = model.joints().iter().filter(|j| j.is_actuated()).collect();
     let names: Vec<&str> = actuated.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(names, SHIPPED_ARM_JOINTS);
     // Efforts (N·m) and speeds (rad/s) as cited in the URDF's header.
@@ -38,16 +39,16 @@ fn arm_has_seven_revolute_joints_with_human_strength_and_speed() {
     // The elbow's flexion-extension mean at 80 kg (Lategan & Krüger: 0.78 and 0.67 N·m/kg).
     assert!((actuated[3].effort - 80.0 * (0.78 + 0.67) / 2.0).abs() < 0.1);
     // Segment lengths: 0.186 H and 0.146 H for H = 1.80 m (Drillis & Contini, in Winter 2009).
-    let elbow = model.joints.iter().find(|j| j.name == "elbow").unwrap();
+    let elbow = model.joints().iter().find(|j| j.name == "elbow").unwrap();
     let wrist = model
-        .joints
+        .joints()
         .iter()
         .find(|j| j.name == "wrist_roll")
         .unwrap();
     assert!((elbow.origin.translation.vector.norm() - 0.186 * 1.80).abs() < 1e-3);
     assert!((wrist.origin.translation.vector.norm() - 0.146 * 1.80).abs() < 1e-3);
     // The bat: 0.9 kg, balance point towards the barrel, barrel radius 0.033 m, 0.84 m long.
-    let bat = &model.links[model.link_index("bat").unwrap()];
+    let bat = &model.links()[model.link_index("bat").unwrap()];
     let inertial = bat.inertial.as_ref().unwrap();
     assert_eq!(inertial.mass, 0.9);
     let knob = -0.05;
@@ -82,7 +83,7 @@ fn shape_mass_properties(
     model: &RobotModel,
     link: usize,
 ) -> Option<parry3d::mass_properties::MassProperties> {
-    let l = &model.links[link];
+    let l = &model.links()[link];
     let mass = l.inertial.as_ref()?.mass as f32;
     let colliders: Vec<_> = l
         .collisions
@@ -106,13 +107,13 @@ fn shape_mass_properties(
 fn segment_mass_properties_follow_the_anthropometric_table() {
     // Winter (2009), Table 4.1, for H = 1.80 m and M = 80 kg: mass fraction, centre of mass and
     // radius of gyration (about it) as fractions of the segment length from the proximal joint.
-    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     for (name, length, mass, com, gyration) in [
         ("upper_arm", 0.186 * 1.80, 0.028, 0.436, 0.322),
         ("forearm", 0.146 * 1.80, 0.016, 0.430, 0.303),
         ("hand", 0.108 * 1.80, 0.006, f64::NAN, 0.297),
     ] {
-        let link = &model.links[model.link_index(name).unwrap()];
+        let link = &model.links()[model.link_index(name).unwrap()];
         let inertial = link.inertial.as_ref().unwrap();
         assert!((inertial.mass - mass * 80.0).abs() < 1e-9, "{name} mass");
         if com.is_finite() {
@@ -131,7 +132,7 @@ fn segment_mass_properties_follow_the_anthropometric_table() {
     // barrel overlap a little).
     let bat = model.link_index("bat").unwrap();
     let mp = shape_mass_properties(&model, bat).unwrap();
-    let inertial = model.links[bat].inertial.as_ref().unwrap();
+    let inertial = model.links()[bat].inertial.as_ref().unwrap();
     let m = mp.reconstruct_inertia_matrix();
     let geometry = Matrix3::from_fn(|r, k| m.col(k)[r] as f64);
     let rel = (geometry - inertial.inertia).norm() / inertial.inertia.norm();
@@ -143,11 +144,11 @@ fn segment_mass_properties_follow_the_anthropometric_table() {
 
 #[test]
 fn non_adjacent_links_never_overlap_along_the_demonstration() {
-    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let demo = Demonstration::load(&common::root().join("assets/demo_swing.json")).unwrap();
     let adjacent = |a: usize, b: usize| {
         model
-            .joints
+            .joints()
             .iter()
             .any(|j| (j.parent == a && j.child == b) || (j.parent == b && j.child == a))
     };
@@ -159,13 +160,13 @@ fn non_adjacent_links_never_overlap_along_the_demonstration() {
         .chain(std::iter::once(&vec![0.0; 7]))
     {
         let poses = model.link_poses(row);
-        for a in 0..model.links.len() {
-            for b in (a + 1)..model.links.len() {
+        for a in 0..model.links().len() {
+            for b in (a + 1)..model.links().len() {
                 if adjacent(a, b) {
                     continue;
                 }
-                for sa in &model.links[a].collisions {
-                    for sb in &model.links[b].collisions {
+                for sa in &model.links()[a].collisions {
+                    for sb in &model.links()[b].collisions {
                         let ca = collider_for(sa, &poses[a]).build();
                         let cb = collider_for(sb, &poses[b]).build();
                         let hit = query::intersection_test(
@@ -179,7 +180,8 @@ fn non_adjacent_links_never_overlap_along_the_demonstration() {
                         assert!(
                             !hit,
                             "links '{}' and '{}' overlap",
-                            model.links[a].name, model.links[b].name
+                            model.links()[a].name,
+                            model.links()[b].name
                         );
                         pairs += 1;
                     }
@@ -191,7 +193,7 @@ fn non_adjacent_links_never_overlap_along_the_demonstration() {
 }
 
 fn load_err(text: &str) -> String {
-    RobotModel::from_urdf_str(text, Path::new("bad.urdf"))
+    RobotModel::parse(text, Path::new("bad.urdf"), &Default::default())
         .unwrap_err()
         .to_string()
 }
@@ -226,7 +228,8 @@ fn bad_urdf_files_get_clear_errors() {
         floating.contains("'elbow'") && floating.contains("floating"),
         "{floating}"
     );
-    let missing = RobotModel::load(Path::new("/nonexistent/arm.urdf")).unwrap_err();
+    let missing =
+        RobotModel::load(Path::new("/nonexistent/arm.urdf"), &Default::default()).unwrap_err();
     assert_eq!(missing.exit_code(), 2);
     assert!(
         missing.to_string().contains("/nonexistent/arm.urdf"),
@@ -303,7 +306,7 @@ fn another_arm_with_a_differently_named_end_link_swings() {
 #[test]
 fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings_them_together() {
     use nac_sim::sim::srdf::{Unchecked, srdf_pairs};
-    let model = RobotModel::load(&common::arm_urdf()).unwrap();
+    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let srdf = common::root().join("tests/fixtures/arm7_bat.srdf");
     let pairs = srdf_pairs(&srdf, &model).unwrap();
     let names: Vec<(&str, &str)> = pairs
@@ -311,8 +314,8 @@ fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings
         .map(|p| {
             assert_eq!(p.reason, Unchecked::Srdf);
             (
-                model.links[p.a].name.as_str(),
-                model.links[p.b].name.as_str(),
+                model.links()[p.a].name.as_str(),
+                model.links()[p.b].name.as_str(),
             )
         })
         .collect();

@@ -1,5 +1,4 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -34,4 +33,12 @@ pub fn nac_sim(dir: &std::path::Path, args: &[&str]) -> Output {
 /// Standard error of a finished command as text.
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Sends `signal` (e.g. `libc::SIGINT`) to the child process `child`; whether it was delivered.
+pub fn send_signal(child: &std::process::Child, signal: i32) -> bool {
+    // SAFETY: kill(2) with a pid this test spawned and still holds; no memory is shared.
+    #[allow(unsafe_code)]
+    let status = unsafe { libc::kill(child.id() as i32, signal) };
+    status == 0
 }

@@ -4,7 +4,7 @@
 //! joint 0.029 rad, bat speed 0.13 m/s, exit speed 0.51 m/s, launch 1.7°, backspin 62 rpm,
 //! distance 0.69 m); more substeps must come closer (the error falls about linearly).
 
-mod common;
+use crate::common;
 
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup};

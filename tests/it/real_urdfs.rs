@@ -5,14 +5,14 @@
 //! carries, loads, swings and makes contact; bad meshes and packages get one line naming the
 //! culprit.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use nac_sim::sim::mesh::PackagePaths;
-use nac_sim::sim::urdf::RobotModel;
+use nac_sim::sim::model::RobotModel;
 
 type Tri = [[f64; 3]; 3];
 
@@ -269,20 +269,21 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     // The model: meshes everywhere, the gripper held, the tags ignored.
     let mut paths = PackagePaths::default();
     paths.0.insert(PACKAGE.into(), package.clone());
-    let model = RobotModel::load_with(&urdf, &paths).unwrap();
+    let model = RobotModel::load(&urdf, &paths).unwrap();
     assert_eq!(
         model.dof(),
         8,
         "the arm's seven and the camera's pan; the gripper is held"
     );
+    let held: Vec<String> = model.held().iter().map(ToString::to_string).collect();
     assert_eq!(
-        model.held,
+        held,
         [
             "finger_left_joint (prismatic)",
             "finger_right_joint (mimics finger_left_joint)"
         ]
     );
-    let finger = &model.links[model.link_index("finger_left").unwrap()];
+    let finger = &model.links()[model.link_index("finger_left").unwrap()];
     let nac_sim::sim::urdf::Geometry::Mesh { mesh } = &finger.collisions[0].geometry else {
         panic!("finger collision is not a mesh");
     };
@@ -301,13 +302,11 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     let loaded = scene.load_robot().unwrap();
     assert_eq!(loaded.model.dof(), 7);
     assert!(
-        loaded
-            .model
-            .held
-            .iter()
-            .any(|h| h == "camera_pan (off the chain to the end link)"),
+        loaded.model.held().iter().any(
+            |h| h.name == "camera_pan" && h.reason == nac_sim::sim::model::HeldReason::OffChain
+        ),
         "{:?}",
-        loaded.model.held
+        loaded.model.held()
     );
     // Bodies: the base, one per driven joint, and the left finger on its simulated slider (the
     // right one mimics it and is locked to the hand, the camera's pan too).
@@ -316,7 +315,10 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     // Naming the driven joints: one that does not exist is named.
     scene.joints = vec!["elbow".into(), "no_such_joint".into()];
     let err = scene.load_robot().unwrap_err().to_string();
-    assert!(err.contains("no_such_joint"), "{err}");
+    assert!(
+        err.contains("no_such_joint") && err.starts_with("invalid joints:"),
+        "{err}"
+    );
 
     // It swings the default demonstration (same joint names) and hits the ball much as the
     // primitive-shaped arm does (6.53 m; the 32-gon hulls are slightly smaller than the shapes).

@@ -1,6 +1,6 @@
 //! Regression on the imitation swing's flight distance, and determinism.
 
-mod common;
+use crate::common;
 
 use nac_sim::tasks::baseball::run_swing;
 

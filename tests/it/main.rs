@@ -1,0 +1,23 @@
+//! nac-sim's integration tests, as one test binary (one link of rapier and rerun instead of one
+//! per file): each module tests one concern, named after what it guards.
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
+
+mod baseball;
+mod common;
+mod compare;
+mod credible_physics;
+mod experiments_cli;
+mod fast_path_accuracy;
+mod fuzz_loaders;
+mod kinematics;
+mod learners;
+mod paper_claims;
+mod real_robots;
+mod real_urdfs;
+mod recording;
+mod run_lifecycle;
+mod scene_physics;
+mod slurm;
+mod swing_regression;
+mod trustworthy_runs;
+mod urdf_model;
