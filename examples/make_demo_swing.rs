@@ -5,7 +5,7 @@
 //! velocity and zero acceleration → rest), sampled at 500 Hz. It tops the ball, the commonest
 //! fault of a beginner's swing: the bat meets the ball above its centre and sends a low liner
 //! with topspin a short way into fair territory, so that learning has a real fault to fix (as the
-//! paper's imitated swing did). The key poses were chosen for arm7_bat's human strength (its weak
+//! paper's imitated swing did). The key poses were chosen for arm7's human strength (its weak
 //! wrists hold the bat against gravity) by a seeded random search: first swings of every kind
 //! that hit the ball fair without striking anything, then perturbations of the longest of them
 //! (21 m) that top the ball; this is the first of those that carry 6–7 m.
@@ -66,7 +66,7 @@ fn main() -> std::io::Result<()> {
         rows.push(row);
     }
     let demo = serde_json::json!({
-        "description": "Hand-designed demonstration swing for arm7_bat: quintic segments through wind-up, contact key (t = 0.455 s) and follow-through key poses, 500 Hz; it tops the ball. Written by examples/make_demo_swing.rs.",
+        "description": "Hand-designed demonstration swing for arm7 (holding the standard bat): quintic segments through wind-up, contact key (t = 0.455 s) and follow-through key poses, 500 Hz; it tops the ball. Written by examples/make_demo_swing.rs.",
         "joint_names": JOINTS,
         "time_s": times,
         "positions_rad": rows,

@@ -12,7 +12,7 @@ use crate::record::field_map::{log_field_map, log_landings, log_track};
 use crate::record::paths;
 use crate::record::recorder::recording_error;
 use crate::sim::convert::to_rerun;
-use crate::sim::robot::BodyGroups;
+use crate::sim::model::BodyGroups;
 use crate::sim::scene::SceneConfig;
 use crate::sim::swing::{SwingOutcome, SwingTrace};
 use crate::sim::urdf::{Geometry, Shape};

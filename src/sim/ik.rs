@@ -31,6 +31,8 @@ pub struct LinkPoints<'a> {
     pub link: usize,
     /// The points in the link's frame (m).
     pub points: Vec<Vector3<f64>>,
+    /// Whether the joints keep within their limits (false: a diagnosis of what the limits cost).
+    pub limited: bool,
 }
 
 impl LinkPoints<'_> {
@@ -43,9 +45,24 @@ impl LinkPoints<'_> {
             .collect()
     }
 
-    /// The driven joints' limits (rad).
+    /// The driven joints' limits (rad); unbounded when not [`Self::limited`].
     pub fn limits(&self) -> Vec<(f64, f64)> {
-        self.model.actuated_limits()
+        if self.limited {
+            self.model.actuated_limits()
+        } else {
+            vec![(f64::NEG_INFINITY, f64::INFINITY); self.model.dof()]
+        }
+    }
+
+    /// The same points with the joint limits ignored.
+    pub fn without_limits(&self) -> Self {
+        Self {
+            model: self.model,
+            mount: self.mount,
+            link: self.link,
+            points: self.points.clone(),
+            limited: false,
+        }
     }
 
     /// Moves `q` (rad, within the limits) towards placing every point at its target, for at most
@@ -134,6 +151,48 @@ impl LinkPoints<'_> {
         }
         q.copy_from_slice(&best);
         best_error
+    }
+}
+
+impl LinkPoints<'_> {
+    /// Up to `count` distinct poses (farther than 0.1 rad apart in some joint) that place the
+    /// points within `good_enough` (m) of `targets`: from `seed`, then from up to `tries` seeded
+    /// starts within the joint limits, in the order found (the same call gives the same poses).
+    pub fn solutions(
+        &self,
+        seed: &[f64],
+        targets: &[Vector3<f64>],
+        iterations: usize,
+        tries: usize,
+        count: usize,
+        good_enough: f64,
+    ) -> Vec<Vec<f64>> {
+        let limits = self.limits();
+        let mut rng = stream(RESTART_SEED, Purpose::Search, &[1]);
+        let mut found: Vec<Vec<f64>> = Vec::new();
+        for attempt in 0..=tries {
+            if found.len() >= count {
+                break;
+            }
+            let mut q: Vec<f64> = if attempt == 0 {
+                seed.to_vec()
+            } else {
+                limits
+                    .iter()
+                    .map(|&(lo, hi)| uniform(&mut rng, lo.max(-PI), hi.min(PI)))
+                    .collect()
+            };
+            if self.solve(&mut q, targets, iterations) > good_enough {
+                continue;
+            }
+            let distinct = found
+                .iter()
+                .all(|f| f.iter().zip(&q).any(|(a, b)| (a - b).abs() > 0.1));
+            if distinct {
+                found.push(q);
+            }
+        }
+        found
     }
 }
 

@@ -1,8 +1,8 @@
 //! Loading a robot for the scene: its URDF (meshes through package paths) into a
 //! [`RobotSpec`], compiled into a [`RobotModel`] driving the chain to the end link (or the joints
-//! named), with the standard bat grafted onto an end link that has no collision shapes of its own,
-//! its [`BatModel`], and the link pairs not checked for self-collision (an SRDF's and those
-//! touching at rest).
+//! named), with its bat ([`BatChoice`]: one made to measure, attached to the end link at the grip,
+//! or the end link itself), the bat's [`BatModel`], and the link pairs not checked for
+//! self-collision (an SRDF's and those touching at rest).
 //!
 //! Errors name the file, or the field of [`RobotSource`] at fault (`end_link`, `joints`), which
 //! callers prefix with where the source sits in their configuration.
@@ -10,11 +10,12 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, UnitQuaternion};
 
 use crate::assets::resolve_asset;
 use crate::error::{Error, Result};
-use crate::sim::bat::BatModel;
+use crate::sim::bat::{BatChoice, BatModel, BatSpec};
+use crate::sim::holding::{automatic_grip, choose_bat, grip_pose};
 use crate::sim::ik::LinkPoints;
 use crate::sim::mesh::PackagePaths;
 use crate::sim::model::{Attachment, Drive, ModelError, RobotModel};
@@ -22,10 +23,9 @@ use crate::sim::srdf::{Unchecked, UncheckedPair, srdf_pairs, touching_at_rest};
 use crate::sim::strikes::LinkAdjacency;
 use crate::sim::urdf::RobotSpec;
 
-/// The shipped arm, whose `bat` link is the standard bat (0.9 kg, 0.84 m).
-const STANDARD_BAT_URDF: &str = "urdf/arm7_bat.urdf";
-/// The link of [`STANDARD_BAT_URDF`] that is the bat.
-const STANDARD_BAT_LINK: &str = "bat";
+/// The name of an attached bat's link and of the joint that fixes it to the end link.
+const BAT_LINK: &str = "bat";
+const BAT_GRIP: &str = "bat_grip";
 
 /// Which robot to load and how to compile it.
 #[derive(Clone, Copy, Debug)]
@@ -34,13 +34,18 @@ pub struct RobotSource<'a> {
     pub urdf: &'a Path,
     /// Folders of ROS packages for `package://` mesh URIs.
     pub package_paths: &'a PackagePaths,
-    /// The link that is the bat, or holds it.
+    /// The link that holds the bat, or is it.
     pub end_link: &'a str,
+    /// The bat.
+    pub bat: &'a BatChoice,
     /// The joints to drive; empty: the chain from the root to the end link.
     pub joints: &'a [String],
-    /// Where the standard bat is gripped on an end link without collision shapes: [x, y, z] (m),
-    /// then [roll, pitch, yaw] (rad), the bat's axis along the grip's +X.
-    pub grip: [f64; 6],
+    /// Where an attached bat is gripped in the end link's frame: [x, y, z] (m), then [roll, pitch,
+    /// yaw] (rad), the bat's axis along the grip's +X; `None`: automatically
+    /// ([`crate::sim::holding`]).
+    pub grip: Option<[f64; 6]>,
+    /// The root's orientation in the world (gravity's direction relative to the robot).
+    pub root: UnitQuaternion<f64>,
     /// A MoveIt SRDF whose `<disable_collisions>` pairs are not checked.
     pub srdf: Option<&'a Path>,
 }
@@ -56,9 +61,22 @@ pub struct LoadedRobot {
     pub bat: BatModel,
     /// Link pairs not checked for self-collision: the SRDF's and those touching at rest.
     pub unchecked_pairs: Vec<UncheckedPair>,
+    /// The bat attached to the end link and where it is gripped; `None` when the end link is the
+    /// bat.
+    pub held: Option<HeldBat>,
 }
 
-/// Loads the robot `source` names.
+/// A bat attached to the end link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeldBat {
+    /// Its dimensions.
+    pub spec: BatSpec,
+    /// Its grip frame in the end link's frame (the bat along its +X).
+    pub grip: Isometry3<f64>,
+}
+
+/// Loads the robot `source` names: the arm compiled alone first, to choose its bat and grip and
+/// to check that it holds them ([`crate::sim::holding`]), then with its bat.
 pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
     let path = resolve_asset(source.urdf);
     let urdf_error = |message: String| Error::Urdf {
@@ -85,23 +103,37 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
     } else {
         Drive::Named(source.joints)
     };
-    let attach = if spec.links()[end].collisions.is_empty() {
-        Some(standard_bat(end, source.grip)?)
-    } else {
-        None
+    let compile = |attach| {
+        RobotModel::compile(&spec, drive, attach).map_err(|e| match e {
+            ModelError::UnknownJoint(_) | ModelError::NotDrivable(_) => {
+                Error::invalid("joints", format!("URDF {}: {e}", path.display()))
+            }
+            ModelError::Massless => urdf_error(e.to_string()),
+        })
     };
-    let model = RobotModel::compile(&spec, drive, attach).map_err(|e| match e {
-        ModelError::UnknownJoint(_) | ModelError::NotDrivable(_) => {
-            Error::invalid("joints", format!("URDF {}: {e}", path.display()))
-        }
-        ModelError::Massless { .. } => urdf_error(e.to_string()),
-    })?;
-    if model.dof() == 0 {
+    let arm = compile(None)?;
+    if arm.dof() == 0 {
         return Err(urdf_error(format!(
             "has no revolute or continuous joint between its root and '{}' to drive",
             source.end_link
         )));
     }
+    let grip_for = |bat: &BatSpec| match source.grip {
+        Some(grip) => grip_pose(grip),
+        None => automatic_grip(&arm, end, bat),
+    };
+    let held = choose_bat(source.bat, &arm, end, &source.root, &grip_for)?;
+    let attach = held.as_ref().map(|(bat, grip)| Attachment {
+        parent: end,
+        link: bat.link(BAT_LINK),
+        origin: *grip,
+        joint_name: BAT_GRIP.into(),
+    });
+    let model = if attach.is_some() {
+        compile(attach)?
+    } else {
+        arm
+    };
     let end_link = model.attached().unwrap_or(end);
     let bat = BatModel::of(&model.links()[end_link]).map_err(urdf_error)?;
     let unchecked_pairs = unchecked_pairs(&model, source.srdf)?;
@@ -110,31 +142,7 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
         end_link,
         bat,
         unchecked_pairs,
-    })
-}
-
-/// The standard bat, to be held by link `holder` at `grip`.
-fn standard_bat(holder: usize, grip: [f64; 6]) -> Result<Attachment> {
-    let source = resolve_asset(Path::new(STANDARD_BAT_URDF));
-    let spec = RobotSpec::load(&source, &PackagePaths::default())?;
-    let link = spec
-        .links()
-        .iter()
-        .find(|l| l.name == STANDARD_BAT_LINK)
-        .cloned()
-        .ok_or_else(|| Error::Urdf {
-            path: source.clone(),
-            message: format!("has no link '{STANDARD_BAT_LINK}' (the standard bat)"),
-        })?;
-    let [x, y, z, roll, pitch, yaw] = grip;
-    Ok(Attachment {
-        parent: holder,
-        link,
-        origin: Isometry3::from_parts(
-            Translation3::new(x, y, z),
-            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-        ),
-        joint_name: "standard_bat_grip".into(),
+        held: held.map(|(spec, grip)| HeldBat { spec, grip }),
     })
 }
 
@@ -195,6 +203,7 @@ impl LoadedRobot {
             mount: *mount,
             link: self.end_link,
             points: vec![self.bat.point_from_tip(from_tip), self.bat.tip],
+            limited: true,
         }
     }
 }

@@ -10,10 +10,11 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// A triangle mesh in its link's frame (m).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone)]
 pub struct MeshData {
     /// Where it was read from.
     pub source: PathBuf,
@@ -21,11 +22,60 @@ pub struct MeshData {
     pub vertices: Vec<[f64; 3]>,
     /// Triangles as vertex indices.
     pub triangles: Vec<[u32; 3]>,
-    /// The vertices of the convex hull (m, f32 as the physics uses them): the collision shape.
+    /// The vertices of the convex hull (m, f32 as the physics uses them).
     pub hull: Vec<[f32; 3]>,
+    /// The collision shape, made once: [`MeshData::collision_shape`].
+    shape: std::sync::OnceLock<parry3d::shape::SharedShape>,
 }
 
+impl PartialEq for MeshData {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.source, &self.vertices, &self.triangles, &self.hull)
+            == (
+                &other.source,
+                &other.vertices,
+                &other.triangles,
+                &other.hull,
+            )
+    }
+}
+
+impl std::fmt::Debug for MeshData {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MeshData")
+            .field("source", &self.source)
+            .field("vertices", &self.vertices.len())
+            .field("triangles", &self.triangles.len())
+            .field("hull", &self.hull.len())
+            .finish()
+    }
+}
+
+/// A collision mesh whose volume is below this fraction of its convex hull's collides as a
+/// convex decomposition (a C-shaped wrist housing's hull would fill the space its neighbour turns
+/// in); more nearly convex meshes collide as their hull.
+pub const CONCAVE_BELOW: f64 = 0.6;
+/// The decomposition's voxel resolution and its largest number of parts (parry's VHACD).
+const DECOMPOSITION_RESOLUTION: u32 = 32;
+const DECOMPOSITION_PARTS: u32 = 16;
+
 impl MeshData {
+    /// A mesh of `vertices` and `triangles` read from `source`, with its hull.
+    pub fn new(
+        source: PathBuf,
+        vertices: Vec<[f64; 3]>,
+        triangles: Vec<[u32; 3]>,
+        hull: Vec<[f32; 3]>,
+    ) -> Self {
+        Self {
+            source,
+            vertices,
+            triangles,
+            hull,
+            shape: std::sync::OnceLock::new(),
+        }
+    }
+
     /// The largest distance of a vertex from the mesh's origin (m).
     pub fn bounding_radius(&self) -> f64 {
         self.vertices
@@ -40,6 +90,56 @@ impl MeshData {
             .iter()
             .map(|v| parry3d::math::Vector::new(v[0], v[1], v[2]))
             .collect()
+    }
+
+    /// The volume the closed mesh encloses (m³; meaningless for an open mesh).
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| Vector3::from(self.vertices[i as usize]));
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum::<f64>()
+            .abs()
+    }
+
+    /// The shape the mesh collides as, made on first use and shared after: its convex hull, or
+    /// for a markedly concave mesh ([`CONCAVE_BELOW`]) a convex decomposition.
+    pub fn collision_shape(&self) -> parry3d::shape::SharedShape {
+        self.shape
+            .get_or_init(|| {
+                let hull = || {
+                    parry3d::shape::SharedShape::convex_hull(&self.hull_points()).unwrap_or_else(
+                        || parry3d::shape::SharedShape::ball(self.bounding_radius() as f32),
+                    )
+                };
+                let (_, hull_volume) = convex_hull(&self.vertices);
+                let volume = self.volume();
+                if !(volume > 0.0 && volume < CONCAVE_BELOW * hull_volume) {
+                    return hull();
+                }
+                let points: Vec<parry3d::math::Vector> = self
+                    .vertices
+                    .iter()
+                    .map(|v| parry3d::math::Vector::new(v[0] as f32, v[1] as f32, v[2] as f32))
+                    .collect();
+                let params = parry3d::transformation::vhacd::VHACDParameters {
+                    resolution: DECOMPOSITION_RESOLUTION,
+                    max_convex_hulls: DECOMPOSITION_PARTS,
+                    ..Default::default()
+                };
+                let parts = parry3d::shape::SharedShape::convex_decomposition_with_params(
+                    &points,
+                    &self.triangles,
+                    &params,
+                );
+                match parts.as_compound() {
+                    Some(c) if !c.shapes().is_empty() => parts,
+                    _ => hull(),
+                }
+            })
+            .clone()
     }
 }
 
@@ -187,14 +287,10 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
         ));
     }
     let (hull, volume) = convex_hull(&vertices);
-    Ok(MeshData {
-        source: path.to_path_buf(),
-        vertices,
-        triangles,
-        hull: if volume >= MIN_HULL_VOLUME {
-            hull
-        } else {
-            Vec::new()
-        },
-    })
+    let hull = if volume >= MIN_HULL_VOLUME {
+        hull
+    } else {
+        Vec::new()
+    };
+    Ok(MeshData::new(path.to_path_buf(), vertices, triangles, hull))
 }

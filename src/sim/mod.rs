@@ -1,6 +1,6 @@
 //! The physical world, knowing nothing of learning: the robot read from URDF ([`urdf`], its
 //! meshes [`mesh`]) and compiled for a swing ([`model`]), loaded with its bat ([`loader`],
-//! [`bat`], [`srdf`]); the Rapier multibody with its actuators ([`robot`], [`actuator`]); the
+//! [`bat`], [`holding`], [`srdf`]); the Rapier multibody with its actuators ([`robot`], [`actuator`]); the
 //! T-ball scene ([`scene`]) and one swing through it ([`swing`]) with the bat–ball impact
 //! ([`impact`], [`motion`]), strikes ([`strikes`]) and the ball's flight ([`flight`]); inverse
 //! kinematics ([`ik`]).
@@ -9,6 +9,7 @@ pub mod actuator;
 pub mod bat;
 pub mod convert;
 pub mod flight;
+pub mod holding;
 pub mod ik;
 pub mod impact;
 pub mod loader;

@@ -1,8 +1,19 @@
 //! The simulated robot: a [`RobotSpec`] compiled for a swing. Compiling decides which joints
 //! the swing drives (the chain from the root to the end link, or the joints named), holds every
-//! other movable joint with a typed reason ([`HeldJoint`]), attaches what the arm holds (the
-//! standard bat, [`Attachment`]) and checks that every moving link has mass. The result is
-//! read-only: its invariants hold by construction.
+//! other movable joint with a typed reason ([`HeldJoint`]), attaches what the arm holds (its bat,
+//! [`Attachment`]), groups links into rigid bodies ([`BodyGroups`]: a link on a fixed joint is
+//! fused into its parent's body, so only the fused body needs mass) and bounds the mass and
+//! inertia of moving bodies from below where the URDF gives none ([`Regularized`]). The result
+//! is read-only: its invariants hold by construction.
+//!
+//! Mass bounds, as MuJoCo's compiler applies them on request (`boundmass`, `boundinertia`) and
+//! Pinocchio needs none: a moving body without mass is one of the massless links that chain
+//! several joints into one (a 3-DOF shoulder as three revolute joints), whose real dynamics are
+//! those of the next body out; it is given [`MASS_FLOOR`] of the robot's moving mass, with the
+//! inertia of that mass at 1 cm, a point mass at its joint. A body whose mass has no inertia (a
+//! point mass: a sensor modelled by its weight) gets that inertia floor isotropically. Both are
+//! far below what any joint carries (the shipped arm's lightest body, a 10 g joint housing, is 20
+//! times the mass floor and 40 times the inertia floor), and they are listed by `swing`.
 //!
 //! Joint kinds after compiling: revolute and continuous joints that are driven keep their kind;
 //! prismatic joints stay prismatic (simulated within their limits and held at zero by their
@@ -10,11 +21,11 @@
 
 use std::path::Path;
 
-use nalgebra::{Isometry3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Unit, UnitQuaternion, Vector3};
 
 use crate::error::Error;
 use crate::sim::mesh::PackagePaths;
-use crate::sim::urdf::{Joint, JointKind, Link, RobotSpec};
+use crate::sim::urdf::{Inertial, Joint, JointKind, Link, RobotSpec};
 
 /// Why a movable joint of the URDF is not driven by the swing.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -51,6 +62,87 @@ impl std::fmt::Display for HeldJoint {
     }
 }
 
+/// How the links of a model are grouped into rigid bodies: a link fixed to its parent lives in
+/// the parent's body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyGroups {
+    /// For each link: its body index and its pose in that body's frame.
+    pub link_in_body: Vec<(usize, Isometry3<f64>)>,
+    /// For each body: its links, the reference link (whose frame is the body frame) first.
+    pub body_links: Vec<Vec<usize>>,
+}
+
+impl BodyGroups {
+    /// The grouping of `model`'s links; body 0 holds the root.
+    pub fn of(model: &RobotModel) -> Self {
+        Self::of_tree(model.links().len(), model.joints())
+    }
+
+    /// The grouping of `links` links joined by `joints` (in topological order).
+    fn of_tree(links: usize, joints: &[Joint]) -> Self {
+        let mut link_in_body = vec![(0usize, Isometry3::identity()); links];
+        let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
+        for joint in joints {
+            let (parent_body, parent_pose) = link_in_body[joint.parent];
+            if joint.kind == JointKind::Fixed {
+                link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
+                body_links[parent_body].push(joint.child);
+            } else {
+                link_in_body[joint.child] = (body_links.len(), Isometry3::identity());
+                body_links.push(vec![joint.child]);
+            }
+        }
+        Self {
+            link_in_body,
+            body_links,
+        }
+    }
+}
+
+/// The fraction of the robot's moving mass a massless moving body is given, and the radius (m)
+/// at which that mass sets the inertia floor (see the module's documentation).
+pub const MASS_FLOOR: f64 = 1e-4;
+const FLOOR_RADIUS: f64 = 0.01;
+
+/// Why a moving body's mass properties were bounded from below.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RegularizedKind {
+    /// No mass: a massless link between joints (a composite joint).
+    Massless,
+    /// Mass without inertia in some direction (a point mass, or a rod).
+    PointMass,
+}
+
+/// A moving body whose mass properties were bounded from below, by its reference link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Regularized {
+    /// The body's reference link (the child of its joint).
+    pub link: String,
+    /// Why.
+    pub kind: RegularizedKind,
+    /// Mass added (kg).
+    pub mass_added: f64,
+    /// Moment of inertia added about every axis (kg·m²).
+    pub inertia_added: f64,
+}
+
+impl std::fmt::Display for Regularized {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.kind {
+            RegularizedKind::Massless => write!(
+                f,
+                "{} (massless between joints: {:.2e} kg, {:.1e} kg·m²)",
+                self.link, self.mass_added, self.inertia_added
+            ),
+            RegularizedKind::PointMass => write!(
+                f,
+                "{} (point mass: +{:.1e} kg·m²)",
+                self.link, self.inertia_added
+            ),
+        }
+    }
+}
+
 /// Which joints the swing drives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Drive<'a> {
@@ -84,16 +176,9 @@ pub enum ModelError {
     /// A joint named to be driven cannot move (fixed, prismatic or mimic).
     #[error("joint '{0}' is fixed or held and cannot be driven")]
     NotDrivable(String),
-    /// A link that a joint moves has no mass.
-    #[error(
-        "link '{link}' is moved by joint '{joint}' but has no <inertial> (mass must be > 0 kg)"
-    )]
-    Massless {
-        /// The link.
-        link: String,
-        /// The joint that moves it.
-        joint: String,
-    },
+    /// Nothing a joint moves has mass.
+    #[error("no link that a joint moves has mass (every <inertial> on the moving chains is empty)")]
+    Massless,
 }
 
 /// A robot ready to simulate: its links and joints as compiled, the joints it holds and why.
@@ -104,6 +189,7 @@ pub struct RobotModel {
     joints: Vec<Joint>,
     held: Vec<HeldJoint>,
     attached: Option<usize>,
+    regularized: Vec<Regularized>,
 }
 
 impl RobotModel {
@@ -136,15 +222,15 @@ impl RobotModel {
         }
         let mut links = spec.links().to_vec();
         let attached = attach.map(|a| attach_fixed(&mut links, &mut joints, a));
-        let model = Self {
+        let regularized = bound_masses(&mut links, &joints)?;
+        Ok(Self {
             spec: spec.clone(),
             links,
             joints,
             held,
             attached,
-        };
-        model.check_masses()?;
-        Ok(model)
+            regularized,
+        })
     }
 
     /// Compiles `spec` driving every revolute and continuous joint, attaching nothing.
@@ -169,19 +255,6 @@ impl RobotModel {
             path: spec.source().to_path_buf(),
             message: e.to_string(),
         })
-    }
-
-    /// Every link a moving joint carries must have mass.
-    fn check_masses(&self) -> Result<(), ModelError> {
-        for joint in self.joints.iter().filter(|j| j.kind != JointKind::Fixed) {
-            if self.links[joint.child].inertial.is_none() {
-                return Err(ModelError::Massless {
-                    link: self.links[joint.child].name.clone(),
-                    joint: joint.name.clone(),
-                });
-            }
-        }
-        Ok(())
     }
 
     /// The spec it was compiled from.
@@ -212,6 +285,11 @@ impl RobotModel {
     /// The movable joints of the URDF that the swing does not drive.
     pub fn held(&self) -> &[HeldJoint] {
         &self.held
+    }
+
+    /// The moving bodies whose mass properties were bounded from below.
+    pub fn regularized(&self) -> &[Regularized] {
+        &self.regularized
     }
 
     /// Index of the attached link, if one was attached.
@@ -262,6 +340,67 @@ impl RobotModel {
         chain(&self.joints, link)
     }
 
+    /// The torque (N·m) each driven joint must give to hold the robot still at angles `q` (rad)
+    /// under gravity (0, 0, −9.81) m/s², the root turned by `root`: what the links' masses pull,
+    /// but link `skip`'s, plus point masses `extra` (link, point in its frame (m), mass (kg)).
+    pub fn holding_torques(
+        &self,
+        q: &[f64],
+        root: &UnitQuaternion<f64>,
+        skip: Option<usize>,
+        extra: &[(usize, Vector3<f64>, f64)],
+    ) -> Vec<f64> {
+        let poses: Vec<Isometry3<f64>> = self
+            .link_poses(q)
+            .into_iter()
+            .map(|p| Isometry3::from_parts(Default::default(), *root) * p)
+            .collect();
+        let weight = |m: f64| Vector3::new(0.0, 0.0, -crate::sim::flight::GRAVITY * m);
+        let masses: Vec<(usize, Vector3<f64>, f64)> = self
+            .links
+            .iter()
+            .enumerate()
+            .filter(|(l, _)| Some(*l) != skip)
+            .filter_map(|(l, link)| {
+                let i = link.inertial.as_ref()?;
+                Some((l, (poses[l] * i.origin).translation.vector, i.mass))
+            })
+            .chain(
+                extra
+                    .iter()
+                    .map(|&(l, p, m)| (l, (poses[l] * nalgebra::Point3::from(p)).coords, m)),
+            )
+            .collect();
+        self.actuated_joints()
+            .into_iter()
+            .map(|j| {
+                let joint = &self.joints[j];
+                let frame = poses[joint.parent] * joint.origin;
+                let axis = frame.rotation * joint.axis.into_inner();
+                let at = frame.translation.vector;
+                -masses
+                    .iter()
+                    .filter(|(l, _, _)| self.is_below(*l, joint.child))
+                    .map(|(_, c, m)| (c - at).cross(&weight(*m)).dot(&axis))
+                    .sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// Whether link `link` is `ancestor` or carried by it.
+    pub fn is_below(&self, link: usize, ancestor: usize) -> bool {
+        let mut at = link;
+        loop {
+            if at == ancestor {
+                return true;
+            }
+            match self.parent_joint(at) {
+                Some(j) => at = self.joints[j].parent,
+                None => return false,
+            }
+        }
+    }
+
     /// Poses of all links in the root frame for joint angles `q` (one per driven joint, rad), by
     /// the chain product of joint origins and axis rotations.
     pub fn link_poses(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
@@ -278,6 +417,121 @@ impl RobotModel {
             poses[joint.child] = poses[joint.parent] * joint.origin * motion;
         }
         poses
+    }
+}
+
+/// The mass, centre of mass (body frame) and inertia about it of body `links` of `groups`.
+fn body_mass(
+    links: &[Link],
+    groups: &BodyGroups,
+    body: &[usize],
+) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = body
+        .iter()
+        .filter_map(|&l| {
+            let inertial = links[l].inertial.as_ref()?;
+            let frame = groups.link_in_body[l].1 * inertial.origin;
+            let r = frame.rotation.to_rotation_matrix();
+            Some((
+                inertial.mass,
+                frame.translation.vector,
+                r * inertial.inertia * r.transpose(),
+            ))
+        })
+        .collect();
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    if mass <= 0.0 {
+        return (0.0, Vector3::zeros(), Matrix3::zeros());
+    }
+    let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
+    let inertia = parts
+        .iter()
+        .map(|(m, c, i)| {
+            let d = c - com;
+            i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m
+        })
+        .sum();
+    (mass, com, inertia)
+}
+
+/// Bounds the mass properties of every moving body from below (see the module's
+/// documentation), changing `links`' inertials; returns what was bounded.
+fn bound_masses(links: &mut [Link], joints: &[Joint]) -> Result<Vec<Regularized>, ModelError> {
+    let groups = BodyGroups::of_tree(links.len(), joints);
+    let bodies: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = groups
+        .body_links
+        .iter()
+        .map(|body| body_mass(links, &groups, body))
+        .collect();
+    let moving_mass: f64 = bodies.iter().skip(1).map(|b| b.0).sum();
+    if groups.body_links.len() > 1 && moving_mass <= 0.0 {
+        return Err(ModelError::Massless);
+    }
+    let mass_floor = MASS_FLOOR * moving_mass;
+    let inertia_floor = mass_floor * FLOOR_RADIUS * FLOOR_RADIUS;
+    let mut bounded = Vec::new();
+    for (b, body) in groups.body_links.iter().enumerate().skip(1) {
+        let (mass, _, inertia) = bodies[b];
+        let reference = body[0];
+        if mass < mass_floor {
+            let added = mass_floor - mass;
+            let floor = Inertial {
+                origin: Isometry3::identity(),
+                mass: added,
+                inertia: Matrix3::identity() * inertia_floor,
+            };
+            links[reference].inertial = Some(match links[reference].inertial.take() {
+                None => floor,
+                Some(own) => combined(&own, &floor),
+            });
+            bounded.push(Regularized {
+                link: links[reference].name.clone(),
+                kind: RegularizedKind::Massless,
+                mass_added: added,
+                inertia_added: inertia_floor,
+            });
+            continue;
+        }
+        let smallest = SymmetricEigen::new(inertia).eigenvalues.min();
+        if smallest < inertia_floor {
+            // An isotropic addition to one link's tensor about its own centre of mass adds the same
+            // to the body's about its centre (the masses and centres are unchanged).
+            let Some(&carrier) = body.iter().find(|&&l| links[l].inertial.is_some()) else {
+                continue;
+            };
+            if let Some(inertial) = links[carrier].inertial.as_mut() {
+                inertial.inertia += Matrix3::identity() * inertia_floor;
+            }
+            bounded.push(Regularized {
+                link: links[reference].name.clone(),
+                kind: RegularizedKind::PointMass,
+                mass_added: 0.0,
+                inertia_added: inertia_floor,
+            });
+        }
+    }
+    Ok(bounded)
+}
+
+/// Two inertials of one link combined (masses added, about the joint centre of mass, in `a`'s
+/// axes).
+fn combined(a: &Inertial, b: &Inertial) -> Inertial {
+    let mass = a.mass + b.mass;
+    let (ca, cb) = (a.origin.translation.vector, b.origin.translation.vector);
+    let com = (ca * a.mass + cb * b.mass) / mass;
+    let frame = Isometry3::from_parts(com.into(), a.origin.rotation);
+    let ra = a.origin.rotation.to_rotation_matrix();
+    let rb = b.origin.rotation.to_rotation_matrix();
+    let about = |m: f64, c: Vector3<f64>, i: Matrix3<f64>| {
+        let d = c - com;
+        i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
+    };
+    let world = about(a.mass, ca, ra * a.inertia * ra.transpose())
+        + about(b.mass, cb, rb * b.inertia * rb.transpose());
+    Inertial {
+        origin: frame,
+        mass,
+        inertia: ra.transpose() * world * ra,
     }
 }
 
@@ -412,7 +666,7 @@ mod tests {
     }
 
     #[test]
-    fn attaches_a_link_under_a_free_name_and_needs_moving_links_to_have_mass() {
+    fn attaches_a_link_under_a_free_name_and_bounds_massless_bodies() {
         let spec = self::spec(THREE_LINK);
         let c = spec.links().iter().position(|l| l.name == "c").unwrap();
         let link = spec.links()[c].clone();
@@ -430,13 +684,28 @@ mod tests {
         let a = model.attached().unwrap();
         assert_eq!(model.links()[a].name, "c_");
         assert_eq!(model.chain_to(a).len(), 3);
+        // A massless link between joints is given a floor of mass; a robot with no moving mass
+        // at all is refused.
         let massless = THREE_LINK.replace(
             r#"<link name="c"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
             r#"<link name="c"/>"#,
         );
-        assert!(matches!(
-            RobotModel::of(&self::spec(&massless)),
-            Err(ModelError::Massless { .. })
-        ));
+        let model = RobotModel::of(&self::spec(&massless)).unwrap();
+        let [r] = model.regularized() else {
+            panic!("{:?}", model.regularized())
+        };
+        assert_eq!((r.link.as_str(), r.kind), ("c", RegularizedKind::Massless));
+        assert!((r.mass_added - MASS_FLOOR * 2.0).abs() < 1e-15, "{r:?}");
+        let nothing = massless.replace(
+            r#"<link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+            r#"<link name="b"/>"#,
+        ).replace(
+            r#"<link name="d"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#,
+            r#"<link name="d"/>"#,
+        );
+        assert_eq!(
+            RobotModel::of(&self::spec(&nothing)),
+            Err(ModelError::Massless)
+        );
     }
 }

@@ -18,7 +18,7 @@ use rapier3d::prelude::*;
 use crate::error::{Error, Result};
 use crate::sim::actuator::MotorCommand;
 use crate::sim::convert::{from_pose, to_pose, to_vec};
-use crate::sim::model::RobotModel;
+use crate::sim::model::{BodyGroups, RobotModel};
 use crate::sim::urdf::{Geometry, Joint, JointKind, Shape};
 
 /// One collision shape of the robot, placed in its body.
@@ -32,38 +32,6 @@ pub struct RobotShape {
     pub in_body: Isometry3<f64>,
     /// The shape (parry3d, centred on its pose).
     pub shape: SharedShape,
-}
-
-/// How the links of a model are grouped into rigid bodies: a link fixed to its parent lives in
-/// the parent's body.
-#[derive(Clone, Debug, PartialEq)]
-pub struct BodyGroups {
-    /// For each link: its body index and its pose in that body's frame.
-    pub link_in_body: Vec<(usize, Isometry3<f64>)>,
-    /// For each body: its links, the reference link (whose frame is the body frame) first.
-    pub body_links: Vec<Vec<usize>>,
-}
-
-impl BodyGroups {
-    /// The grouping of `model`'s links; body 0 holds the root.
-    pub fn of(model: &RobotModel) -> Self {
-        let mut link_in_body = vec![(0usize, Isometry3::identity()); model.links().len()];
-        let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
-        for joint in model.joints() {
-            let (parent_body, parent_pose) = link_in_body[joint.parent];
-            if joint.kind == JointKind::Fixed {
-                link_in_body[joint.child] = (parent_body, parent_pose * joint.origin);
-                body_links[parent_body].push(joint.child);
-            } else {
-                link_in_body[joint.child] = (body_links.len(), Isometry3::identity());
-                body_links.push(vec![joint.child]);
-            }
-        }
-        Self {
-            link_in_body,
-            body_links,
-        }
-    }
 }
 
 /// The robot as it lives in a [`PhysicsWorld`].
@@ -444,13 +412,8 @@ pub fn shape_for(shape: &Shape, in_body: &Isometry3<f64>) -> (Isometry3<f64>, Sh
                 SharedShape::cylinder((*length / 2.0) as f32, *radius as f32),
             )
         }
-        // The hull was checked when the URDF was loaded; a ball of the mesh's reach stands in
-        // should parry still refuse it.
-        Geometry::Mesh { mesh } => (
-            pose,
-            SharedShape::convex_hull(&mesh.hull_points())
-                .unwrap_or_else(|| SharedShape::ball(mesh.bounding_radius() as f32)),
-        ),
+        // Its hull (or, concave, a convex decomposition), made once per mesh.
+        Geometry::Mesh { mesh } => (pose, mesh.collision_shape()),
     }
 }
 

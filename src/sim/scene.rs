@@ -20,33 +20,42 @@ use serde::{Deserialize, Serialize};
 use crate::assets::resolve_asset;
 use crate::error::{Error, Result, Within, check_range};
 use crate::sim::actuator::ActuatorConfig;
-use crate::sim::bat::BatModel;
+use crate::sim::bat::{BatChoice, BatModel};
 use crate::sim::flight::{Aerodynamics, Field, GRAVITY, Projectile};
 use crate::sim::impact::ImpactConfig;
 use crate::sim::loader::{self, LoadedRobot, RobotSource};
 use crate::sim::mesh::PackagePaths;
+use crate::sim::model::BodyGroups;
 use crate::sim::model::RobotModel;
 use crate::sim::robot::Robot;
-use crate::sim::strikes::{Obstacle, StrikeDetector, StrikeKind};
+use crate::sim::strikes::{Obstacle, Strike, StrikeDetector, StrikeKind};
 
 /// Everything physical about the scene. Lengths in m, masses in kg, times in s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SceneConfig {
-    /// The robot's URDF file. Default `urdf/arm7_bat.urdf` (relative paths are looked up in the
-    /// working directory, then in the nac-sim source tree).
+    /// The robot's URDF file. Default `urdf/arm7.urdf`, the shipped human arm (relative paths are
+    /// looked up in the working directory, then in the nac-sim source tree).
     pub urdf: PathBuf,
-    /// The link that is the bat (its shapes meet the ball). Default `bat`.
+    /// The link that holds the bat (or is the bat, with `bat: "end_link"`); its chain from the
+    /// root is what the swing drives. Default `hand`.
     pub end_link: String,
+    /// The bat: a preset (`"standard"`, `"youth_tee_ball"`, `"toy"`), one made to measure
+    /// (`{"length": m, "mass": kg, "barrel_radius": m, "balance_point": m from the knob, …}`),
+    /// attached to the end link at `grip`; or `"end_link"`: the end link is the bat, as its URDF
+    /// models it. Default `"auto"`: the heaviest preset the arm holds at rest that is at most 1.5
+    /// times its reach (the shipped arm's: `"standard"`, the 0.84 m, 0.9 kg wood bat).
+    pub bat: BatChoice,
     /// The joints the swing drives, by name; the URDF's other movable joints are held at zero.
     /// Default (empty): the revolute and continuous joints on the chain from the root to the end
     /// link.
     pub joints: Vec<String>,
-    /// Where the standard bat is gripped when the end link has no collision shapes of its own (a
-    /// foreign arm without a bat): its pose in the end link's frame, [x, y, z] (m) then
-    /// [roll, pitch, yaw] (rad), the bat's axis along the grip's +X. Default the shipped arm's
-    /// grip, [0.07, 0, 0, 0, 0, 0].
-    pub grip: [f64; 6],
+    /// Where the bat is gripped: the pose of its grip point in the end link's frame, [x, y, z]
+    /// (m) then [roll, pitch, yaw] (rad), the bat's axis along the grip's +X. Default (null):
+    /// automatic, 0.07 m out from the end link along the first direction in which the bat clears
+    /// the arm at rest, the way the chain or the end link's geometry points first
+    /// ([`crate::sim::holding`]); for the shipped arm 0.07 m past the wrist, along the hand.
+    pub grip: Option<[f64; 6]>,
     /// Folders of ROS packages for `package://NAME/…` mesh URIs: NAME → folder (searched before
     /// `ROS_PACKAGE_PATH`). Default none.
     pub package_paths: PackagePaths,
@@ -89,10 +98,11 @@ pub struct SceneConfig {
 impl Default for SceneConfig {
     fn default() -> Self {
         Self {
-            urdf: PathBuf::from("urdf/arm7_bat.urdf"),
-            end_link: "bat".into(),
+            urdf: PathBuf::from("urdf/arm7.urdf"),
+            end_link: "hand".into(),
+            bat: BatChoice::default(),
             joints: Vec::new(),
-            grip: [0.07, 0.0, 0.0, 0.0, 0.0, 0.0],
+            grip: None,
             package_paths: PackagePaths::default(),
             srdf: None,
             mount_position: [0.0, 1.05, 1.40],
@@ -119,7 +129,7 @@ impl SceneConfig {
             check_range(&format!("mount_position[{i}]"), *v, -100.0, 100.0)?;
         }
         check_range("mount_yaw_deg", self.mount_yaw_deg, -360.0, 360.0)?;
-        for (i, v) in self.grip.iter().enumerate() {
+        for (i, v) in self.grip.iter().flatten().enumerate() {
             check_range(&format!("grip[{i}]"), *v, -10.0, 10.0)?;
         }
         check_range("tee_height", self.tee_height, 0.05, 3.0)?;
@@ -137,6 +147,7 @@ impl SceneConfig {
         if self.end_link.is_empty() {
             return Err(Error::invalid("end_link", "must name a link"));
         }
+        self.bat.validate().within("bat")?;
         self.actuators.validate().within("actuators")?;
         self.impact.validate().within("impact")?;
         self.air.validate().within("air")
@@ -149,12 +160,15 @@ impl SceneConfig {
             package_paths: &self.package_paths,
             end_link: &self.end_link,
             joints: &self.joints,
+            bat: &self.bat,
             grip: self.grip,
             srdf: self.srdf.as_deref(),
+            root: self.mount().rotation,
         }
     }
 
-    /// Loads the robot named by [`Self::urdf`] with its bat ([`crate::sim::loader`]).
+    /// Loads the robot named by [`Self::urdf`] with its bat ([`crate::sim::loader`]), checking
+    /// that the arm holds the bat still at rest.
     pub fn load_robot(&self) -> Result<LoadedRobot> {
         loader::load(&self.robot_source())
     }
@@ -248,6 +262,19 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// What the arm, mounted at `mount` and posed at driven angles `q` (rad), strikes: its own
+    /// body, the ground or the tee (a kinematic check of a planned pose; the swing's own checks
+    /// run on the simulated poses).
+    pub fn strike_at(&self, mount: &Isometry3<f64>, q: &[f64]) -> Option<Strike> {
+        let poses = self.model.link_poses(q);
+        let bodies: Vec<Isometry3<f64>> = BodyGroups::of(&self.model)
+            .body_links
+            .iter()
+            .map(|links| mount * poses[links[0]])
+            .collect();
+        self.strikes.check(&self.model, &self.robot.shapes, &bodies)
+    }
+
     /// Builds the scene with the arm at rest in joint configuration `q0` (rad).
     pub fn build(config: &SceneConfig, robot: &LoadedRobot, q0: &[f64]) -> Result<Scene> {
         let mut world = PhysicsWorld::new();

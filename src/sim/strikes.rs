@@ -2,7 +2,8 @@
 //!
 //! Every physics step before the impact, the robot's collision shapes are tested against each
 //! other and against the ground and the tee (parry3d intersection tests at the bodies' poses):
-//! - **self**: every pair of links not joined directly by a joint (the bat counts as a link; the
+//! - **self**: every pair of links not on bodies joined directly by a joint, overlapping by more
+//!   than [`SELF_CONTACT_TOLERANCE`] (the bat counts as a link; the
 //!   torso and head are the root link's shapes), except the pairs an SRDF disables and those
 //!   touching in the rest pose ([`crate::sim::srdf`]);
 //! - **ground**: any moving link against the ground plane z = 0;
@@ -20,8 +21,9 @@ use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::convert::to_pose;
+use crate::sim::model::BodyGroups;
 use crate::sim::model::RobotModel;
-use crate::sim::robot::{BodyGroups, RobotShape};
+use crate::sim::robot::RobotShape;
 use crate::sim::srdf::UncheckedPair;
 use crate::sim::urdf::JointKind;
 
@@ -57,6 +59,13 @@ pub struct Strike {
     pub between: [String; 2],
 }
 
+/// How deep two links of the robot may overlap before it counts as a self-collision (m): the
+/// collision meshes robot descriptions ship are conservative shells that nest by a few millimetres
+/// where links meet (Talos' forearm and wrist sensor, two joints apart: 1.4 mm at the median,
+/// 6 mm at most over 1000 random poses), which the real links do not. Strikes of the ground and
+/// the tee are exact.
+pub const SELF_CONTACT_TOLERANCE: f64 = 0.005;
+
 /// A fixed obstacle of the scene.
 #[derive(Clone)]
 pub struct Obstacle {
@@ -71,13 +80,17 @@ pub struct Obstacle {
 }
 
 /// Which links are never tested against each other for self-contact: a link and itself, links
-/// joined directly by a joint, links with shapes on one rigid body; a link on a prismatic joint (a finger)
-/// counts as part of its parent, since fingers touch what the hand holds by design.
+/// on one rigid body, links on two bodies joined directly by a joint (as MuJoCo excludes a body's
+/// contacts with its parent: a wrist sensor fixed to the last link touches the link before it
+/// across their joint by design); a link on a prismatic joint (a finger) counts as part of its
+/// parent, since fingers touch what the hand holds by design.
 pub struct LinkAdjacency {
     /// Per link: the link it counts as (itself, or the nearest ancestor not on a prismatic joint).
     group: Vec<usize>,
-    /// Per link with collision shapes: its rigid body.
-    body: Vec<Option<usize>>,
+    /// Per link: its rigid body.
+    body: Vec<usize>,
+    /// Pairs of bodies (lower index first) joined directly by a joint.
+    joined: Vec<(usize, usize)>,
 }
 
 impl LinkAdjacency {
@@ -94,20 +107,39 @@ impl LinkAdjacency {
                 l
             })
             .collect();
-        let body = BodyGroups::of(model)
+        let body: Vec<usize> = BodyGroups::of(model)
             .link_in_body
             .iter()
-            .zip(model.links())
-            .map(|((b, _), link)| (!link.collisions.is_empty()).then_some(*b))
+            .map(|(b, _)| *b)
             .collect();
-        Self { group, body }
+        let joined = model
+            .joints()
+            .iter()
+            .map(|j| {
+                (
+                    body[j.parent].min(body[j.child]),
+                    body[j.parent].max(body[j.child]),
+                )
+            })
+            .filter(|(a, b)| a != b)
+            .collect();
+        Self {
+            group,
+            body,
+            joined,
+        }
     }
 
     /// Whether links `a` and `b` of `model` are never tested against each other.
     pub fn adjacent(&self, model: &RobotModel, a: usize, b: usize) -> bool {
         let (a, b) = (self.group[a], self.group[b]);
+        let (ba, bb) = (
+            self.body[a].min(self.body[b]),
+            self.body[a].max(self.body[b]),
+        );
         a == b
-            || (self.body[a].is_some() && self.body[a] == self.body[b])
+            || ba == bb
+            || self.joined.contains(&(ba, bb))
             || model
                 .joints()
                 .iter()
@@ -188,9 +220,17 @@ impl StrikeDetector {
                 .unwrap_or(false)
         };
         let name = |i: usize| model.links()[shapes[i].link].name.clone();
+        // Two links strike each other when they overlap by more than the tolerance.
+        let overlapping = |p1, s1: &SharedShape, p2, s2: &SharedShape| {
+            touching(p1, s1, p2, s2)
+                && query::contact(&p1, s1.as_ref(), &p2, s2.as_ref(), 0.0)
+                    .ok()
+                    .flatten()
+                    .is_none_or(|c| -f64::from(c.dist) > SELF_CONTACT_TOLERANCE)
+        };
         for &(i, k) in &self.self_pairs {
             if boxes[i].intersects(&boxes[k])
-                && touching(placed[i], &shapes[i].shape, placed[k], &shapes[k].shape)
+                && overlapping(placed[i], &shapes[i].shape, placed[k], &shapes[k].shape)
             {
                 return Some(Strike {
                     kind: StrikeKind::SelfCollision,

@@ -94,7 +94,8 @@ pub struct Inertial {
     pub origin: Isometry3<f64>,
     /// Mass (kg), > 0.
     pub mass: f64,
-    /// Inertia tensor about the centre of mass, in the `origin` axes (kg·m²), positive definite.
+    /// Inertia tensor about the centre of mass, in the `origin` axes (kg·m²), positive
+    /// semi-definite (zero for a point mass).
     pub inertia: Matrix3<f64>,
 }
 
@@ -174,6 +175,7 @@ pub struct RobotSpec {
     source: PathBuf,
     links: Vec<Link>,
     joints: Vec<Joint>,
+    warnings: Vec<String>,
 }
 
 impl RobotSpec {
@@ -219,16 +221,22 @@ impl RobotSpec {
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
+
+    /// What was read but left out, for the user: visual meshes that could not be read (their
+    /// links are drawn as their collision shapes).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
 }
 
 /// Largest distance from a frame's origin that a pose may have (m).
 const MAX_OFFSET: f64 = 1e3;
 /// Range of shape sizes (m).
 const SIZE_RANGE: [f64; 2] = [1e-6, 1e3];
-/// Range of link masses (kg).
-const MASS_RANGE: [f64; 2] = [1e-6, 1e6];
-/// Range of principal moments of inertia (kg·m²).
-const INERTIA_RANGE: [f64; 2] = [1e-12, 1e6];
+/// Largest link mass (kg).
+const MAX_MASS: f64 = 1e6;
+/// Largest principal moment of inertia (kg·m²).
+const MAX_INERTIA: f64 = 1e6;
 /// Largest joint limit, effort, velocity, damping or friction magnitude accepted.
 const MAX_JOINT_VALUE: f64 = 1e7;
 
@@ -319,26 +327,36 @@ fn geometry_of(
     })
 }
 
+/// A link's `<inertial>`, as robot software reads it (Pinocchio, Drake, MuJoCo): none for mass 0
+/// with a zero tensor (a massless link, e.g. a frame or the dummy link of a composite joint); any
+/// mass above 0, with a positive semi-definite tensor (zero for a point mass, such as a
+/// force–torque sensor modelled by its mass alone). Physically impossible inertials stay errors:
+/// negative or non-finite mass, inertia without mass, a negative principal moment (beyond rounding
+/// in the file), principal moments that break the triangle inequality.
 fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, String> {
     let i = &link.inertial;
     let name = &link.name;
     let m = i.mass.value;
     let t = &i.inertia;
     let values = [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
-    if m == 0.0 && values.iter().all(|v| *v == 0.0) {
-        return Ok(None);
-    }
-    if !m.is_finite() || m <= 0.0 {
-        return Err(format!("link '{name}' has mass {m} (must be > 0 kg)"));
-    }
-    if !(MASS_RANGE[0]..=MASS_RANGE[1]).contains(&m) {
-        return Err(format!(
-            "link '{name}' has mass {m} kg, outside [{}, {}] kg",
-            MASS_RANGE[0], MASS_RANGE[1]
-        ));
+    if !m.is_finite() || m < 0.0 {
+        return Err(format!("link '{name}' has mass {m} (must be ≥ 0 kg)"));
     }
     if !values.iter().all(|v| v.is_finite()) {
         return Err(format!("link '{name}' has a non-finite inertia entry"));
+    }
+    if m == 0.0 {
+        if values.iter().all(|v| *v == 0.0) {
+            return Ok(None);
+        }
+        return Err(format!(
+            "link '{name}' has an inertia tensor but mass 0, which no body has"
+        ));
+    }
+    if m > MAX_MASS {
+        return Err(format!(
+            "link '{name}' has mass {m} kg, beyond {MAX_MASS:e} kg"
+        ));
     }
     let inertia = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
@@ -350,19 +368,19 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, St
         .collect();
     eig.sort_by(f64::total_cmp);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
-    if a <= 0.0 || b <= 0.0 || c <= 0.0 {
+    // Rounding in the file (moments written to a few digits) may leave a principal moment a hair
+    // below 0, or a triangle inequality a hair short.
+    let slack = 1e-6 * (a.abs() + b.abs() + c.abs());
+    if a < -slack {
         return Err(format!(
-            "link '{name}' has an inertia tensor that is not positive definite (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²)"
+            "link '{name}' has an inertia tensor with a negative principal moment (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²), which no body has"
         ));
     }
-    if a < INERTIA_RANGE[0] || c > INERTIA_RANGE[1] {
+    if c > MAX_INERTIA {
         return Err(format!(
-            "link '{name}' has principal moments {a:.3e} … {c:.3e} kg·m², outside [{:e}, {:e}] kg·m²",
-            INERTIA_RANGE[0], INERTIA_RANGE[1]
+            "link '{name}' has a principal moment {c:.3e} kg·m², beyond {MAX_INERTIA:e} kg·m²"
         ));
     }
-    // A rigid body's principal moments obey the triangle inequality; allow rounding in the file.
-    let slack = 1e-6 * (a + b + c);
     if a + b + slack < c || a + c + slack < b || b + c + slack < a {
         return Err(format!(
             "link '{name}' has principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m² that violate the triangle inequality, so no rigid body has them"
@@ -382,10 +400,11 @@ fn spec_of(
     meshes: &MeshContext<'_>,
 ) -> std::result::Result<RobotSpec, String> {
     let tree = Tree::of(robot)?;
+    let mut warnings = Vec::new();
     let links = tree
         .order
         .iter()
-        .map(|&o| link_of(&robot.links[o], &robot.materials, meshes))
+        .map(|&o| link_of(&robot.links[o], &robot.materials, meshes, &mut warnings))
         .collect::<std::result::Result<Vec<_>, _>>()?;
     let joints = tree
         .joint_order
@@ -397,6 +416,7 @@ fn spec_of(
         source: source.to_path_buf(),
         links,
         joints,
+        warnings,
     })
 }
 
@@ -532,11 +552,14 @@ fn single_root(
     }
 }
 
-/// A link: its collision shapes (meshes must span a volume), visuals and inertial.
+/// A link: its collision shapes (meshes must load and span a volume), visuals and inertial. A
+/// visual mesh that cannot be read is a warning in `warnings`: the link is then drawn as its
+/// collision shapes.
 fn link_of(
     l: &urdf_rs::Link,
     materials: &[urdf_rs::Material],
     meshes: &MeshContext<'_>,
+    warnings: &mut Vec<String>,
 ) -> std::result::Result<Link, String> {
     let mut collisions = Vec::new();
     for (k, c) in l.collision.iter().enumerate() {
@@ -559,10 +582,21 @@ fn link_of(
     let mut visuals = Vec::new();
     for (k, v) in l.visual.iter().enumerate() {
         let what = format!("link '{}' visual {k}", l.name);
+        let geometry = match (&v.geometry, geometry_of(&v.geometry, &what, meshes)) {
+            (_, Ok(geometry)) => geometry,
+            (urdf_rs::Geometry::Mesh { .. }, Err(message)) => {
+                warnings.push(format!(
+                    "{message}; the link is drawn as its collision shapes"
+                ));
+                visuals.clear();
+                break;
+            }
+            (_, Err(message)) => return Err(message),
+        };
         visuals.push(VisualShape {
             shape: Shape {
                 origin: pose_of(&v.origin, &what)?,
-                geometry: geometry_of(&v.geometry, &what, meshes)?,
+                geometry,
             },
             rgba: material_color(v.material.as_ref(), materials),
         });
@@ -787,7 +821,43 @@ mod tests {
         );
         let neg = TWO_LINK.replace(r#"izz="1""#, r#"izz="-1""#);
         let err = parse(&neg).unwrap_err().to_string();
-        assert!(err.contains("not positive definite"), "{err}");
+        assert!(err.contains("negative principal moment"), "{err}");
+        let negative_mass = TWO_LINK.replace(r#"mass value="1""#, r#"mass value="-0.1""#);
+        let err = parse(&negative_mass).unwrap_err().to_string();
+        assert!(err.contains("mass -0.1"), "{err}");
+        let nan = TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#);
+        assert!(parse(&nan).unwrap_err().to_string().contains("non-finite"));
+        let without_mass = TWO_LINK.replace(r#"mass value="1""#, r#"mass value="0""#);
+        assert!(
+            parse(&without_mass)
+                .unwrap_err()
+                .to_string()
+                .contains("mass 0")
+        );
+    }
+
+    #[test]
+    fn reads_point_masses_and_tiny_masses_as_robot_software_does() {
+        // A force–torque sensor as humanoids ship it: 0.1 kg, zero tensor.
+        let point = TWO_LINK.replace(
+            r#"<mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#,
+            r#"<mass value="0.1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>"#,
+        );
+        let i = parse(&point).unwrap().links()[1].inertial.clone().unwrap();
+        assert_eq!((i.mass, i.inertia.norm()), (0.1, 0.0));
+        // A frame link of 1e-9 kg, and a rod's tensor (one moment 0) as exported.
+        let tiny = TWO_LINK.replace(
+            r#"<mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#,
+            r#"<mass value="1e-9"/><inertia ixx="0" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#,
+        );
+        assert_eq!(
+            parse(&tiny).unwrap().links()[1]
+                .inertial
+                .as_ref()
+                .unwrap()
+                .mass,
+            1e-9
+        );
     }
 
     #[test]

@@ -13,7 +13,7 @@ pub fn root() -> PathBuf {
 
 /// The shipped arm.
 pub fn arm_urdf() -> PathBuf {
-    root().join("urdf/arm7_bat.urdf")
+    root().join("urdf/arm7.urdf")
 }
 
 /// The default swing setup (the shipped arm and demonstration).

@@ -144,6 +144,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
                     end_link,
                     bat,
                     unchecked_pairs,
+                    held: None,
                 };
                 let q0 = vec![0.0; robot.model.dof()];
                 if let Ok(scene) = Scene::build(&config, &robot, &q0) {
@@ -240,7 +241,7 @@ fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() 
 
 #[test]
 fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
-    let path = common::root().join("tests/fixtures/arm7_bat.srdf");
+    let path = common::root().join("tests/fixtures/arm7.srdf");
     let text = std::fs::read_to_string(&path).unwrap();
     let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     let dir = tempfile::tempdir().unwrap();

@@ -264,11 +264,12 @@ fn every_arm_gets_a_demonstration_that_hits_the_ball() {
         );
         let generated = load_and_generate(&config).expect("a demonstration");
         assert!(
-            generated.contact,
-            "{}: the generated swing misses",
-            arm.urdf
+            generated.on_the_sweet_spot(),
+            "{}: the generated swing misses the sweet spot: {:?}",
+            arm.urdf,
+            generated.outcome
         );
-        assert!(generated.distance_m > 0.0, "{}", arm.urdf);
+        assert!(generated.outcome.flight_distance_m > 0.0, "{}", arm.urdf);
         // These arms are slower than a batter's: the path is slowed to their joints' limits.
         assert!(generated.duration_s > 0.8, "{}", arm.urdf);
         let model = &robot.model;
@@ -319,14 +320,15 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
         let (a, b) = names(p);
         (a == "base_link" && b == "upper_arm_link") || (a == "upper_arm_link" && b == "base_link")
     }));
-    // Without its SRDF the UR5's lowered arm meets its own base: no swing reaches the ball.
+    // Without its SRDF the UR5's lowered arm can meet its own base, but the generator keeps to
+    // a path that strikes nothing: the swing still reaches the ball, with its SRDF as without.
     let mut bare = swing_config(&data, &UR5);
     bare.scene.srdf = None;
-    assert!(!load_and_generate(&bare).expect("a demonstration").contact);
+    assert!(load_and_generate(&bare).expect("a demonstration").contact());
     assert!(
         load_and_generate(&swing_config(&data, &UR5))
             .expect("a demonstration")
-            .contact
+            .contact()
     );
     // The Jaco2 ships no SRDF: its hulls of links two apart touch at rest and are left out.
     let jaco = swing_config(&data, &JACO2)

@@ -310,7 +310,7 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     );
     // Bodies: the base, one per driven joint, and the left finger on its simulated slider (the
     // right one mimics it and is locked to the hand, the camera's pan too).
-    let groups = nac_sim::sim::robot::BodyGroups::of(&loaded.model);
+    let groups = nac_sim::sim::model::BodyGroups::of(&loaded.model);
     assert_eq!(groups.body_links.len(), 1 + 7 + 1);
     // Naming the driven joints: one that does not exist is named.
     scene.joints = vec!["elbow".into(), "no_such_joint".into()];

@@ -5,7 +5,7 @@ use crate::common;
 use nac_sim::tasks::baseball::run_swing;
 
 /// The imitation-initialised swing's flight distance (m), measured when this test was written
-/// (arm7_bat.urdf, assets/demo_swing.json, default configuration). Change it only deliberately,
+/// (arm7.urdf with the standard bat, assets/demo_swing.json, default configuration). Change it only deliberately,
 /// saying why in the commit.
 const GOLDEN_DISTANCE_M: f64 = 6.5329;
 /// Tolerance (m). Rapier works in f32: perturbing the primitive's weights by 1e-11 … 1e-8

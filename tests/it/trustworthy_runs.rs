@@ -178,7 +178,7 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
                 p,
                 "cycle.urdf",
                 "</robot>",
-                r#"<joint name="loop" type="fixed"><parent link="bat"/><child link="torso"/></joint></robot>"#,
+                r#"<joint name="loop" type="fixed"><parent link="hand"/><child link="torso"/></joint></robot>"#,
             ),
             "cycle",
         ),
@@ -202,16 +202,30 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         ),
         (
             arm_variant(p, "inertia.urdf", r#"ixx="0.002268""#, r#"ixx="-0.002268""#),
-            "not positive definite",
+            "negative principal moment",
         ),
         (
             arm_variant(
                 p,
-                "no_bat.urdf",
-                r#"<link name="bat">"#,
-                r#"<link name="club">"#,
+                "negative.urdf",
+                r#"<mass value="1.28"/>"#,
+                r#"<mass value="-1.28"/>"#,
             ),
-            "'bat'",
+            "mass -1.28",
+        ),
+        (
+            {
+                // The default end link, 'hand', renamed everywhere: the arm loads, but has no
+                // link of the configured name.
+                let text = fs::read_to_string(common::arm_urdf()).unwrap();
+                fs::write(
+                    p.join("no_hand.urdf"),
+                    text.replace(r#""hand""#, r#""palm""#),
+                )
+                .unwrap();
+                "no_hand.urdf".to_string()
+            },
+            "'hand'",
         ),
     ];
     fs::write(
@@ -307,36 +321,52 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
 fn diverging_swings_are_counted_and_never_poison_the_learner() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
-    // An arm whose wrist housings, hand and bat weigh a gram and whose joints have no speed limit
-    // (and constant torque at any speed): its motors spin them past 1000 rad/s under
-    // exploration, which the simulator detects as divergence.
+    // An arm of dust: every link a milligram with no inertia to speak of, no collision shapes to
+    // strike, no speed limit and a million N·m at any speed, swinging a 1 g bat: under
+    // exploration its motors spin it past 1000 rad/s, which the simulator detects as divergence
+    // (mass floors keep the multibody itself well posed, so it takes all of this).
     let text = fs::read_to_string(common::arm_urdf()).unwrap();
-    let gram = r#"<mass value="0.001"/>
-      <inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#;
-    let feather = text
-        .replace(
-            r#"<mass value="0.48"/>
-      <inertia ixx="0.000305" ixy="0" ixz="0" iyy="0.0016" iyz="0" izz="0.0016"/>"#,
-            gram,
-        )
-        .replace(
-            r#"<mass value="0.9"/>
-      <inertia ixx="0.00040075" ixy="0" ixz="0" iyy="0.036254" iyz="0" izz="0.036254"/>"#,
-            gram,
-        )
-        .replace(
-            r#"<mass value="0.01"/>
-      <inertia ixx="0.000002" ixy="0" ixz="0" iyy="0.000002" iyz="0" izz="0.000002"/>"#,
-            gram,
-        )
-        .replace(r#"velocity="37""#, r#"velocity="1000000""#)
-        .replace(r#"effort="9.7""#, r#"effort="100""#)
-        .replace(r#"effort="10.3""#, r#"effort="100""#);
+    let mut feather = String::new();
+    let mut rest = text.as_str();
+    // Drop every <collision>…</collision> block.
+    while let Some(start) = rest.find("<collision>") {
+        feather.push_str(&rest[..start]);
+        let end = rest[start..].find("</collision>").unwrap() + start + "</collision>".len();
+        rest = &rest[end..];
+    }
+    feather.push_str(rest);
+    let replace_attr = |text: &str, tag: &str, attr: &str, value: &str| -> String {
+        let mut out = String::new();
+        let mut rest = text;
+        while let Some(i) = rest.find(tag) {
+            let close = rest[i..].find("/>").unwrap() + i;
+            out.push_str(&rest[..i]);
+            let element = &rest[i..close];
+            let new = match element.find(&format!("{attr}=\"")) {
+                Some(a) => {
+                    let from = a + attr.len() + 2;
+                    let to = element[from..].find('"').unwrap() + from;
+                    format!("{}{value}{}", &element[..from], &element[to..])
+                }
+                None => element.to_string(),
+            };
+            out.push_str(&new);
+            rest = &rest[close..];
+        }
+        out.push_str(rest);
+        out
+    };
+    let feather = replace_attr(&feather, "<mass ", "value", "0.000001");
+    let feather = ["ixx", "iyy", "izz"]
+        .iter()
+        .fold(feather, |t, a| replace_attr(&t, "<inertia ", a, "1e-12"));
+    let feather = replace_attr(&feather, "<limit ", "velocity", "1000000");
+    let feather = replace_attr(&feather, "<limit ", "effort", "1000000");
     assert_ne!(feather, text);
     fs::write(p.join("feather.urdf"), feather).unwrap();
     fs::write(
         p.join("feather.json"),
-        r#"{"swing": {"scene": {"urdf": "feather.urdf", "actuators": {"torque_velocity": {"kind": "constant"}}}}}"#,
+        r#"{"swing": {"scene": {"urdf": "feather.urdf", "bat": {"length": 0.84, "mass": 0.001, "barrel_radius": 0.033, "balance_point": 0.56, "transverse_moi": 1e-9, "roll_moi": 1e-12}, "actuators": {"torque_velocity": {"kind": "constant"}}}}}"#,
     )
     .unwrap();
     let out = common::nac_sim(

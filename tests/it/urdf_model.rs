@@ -9,6 +9,7 @@ use std::path::Path;
 use nac_sim::dmp::Demonstration;
 use nac_sim::sim::model::RobotModel;
 use nac_sim::sim::robot::collider_for;
+use nac_sim::sim::scene::SceneConfig;
 use nac_sim::sim::urdf::{Geometry, JointKind};
 use nac_sim::tasks::baseball::mount::SHIPPED_ARM_JOINTS;
 use nalgebra::{Isometry3, Matrix3, Vector3};
@@ -16,7 +17,8 @@ use parry3d::query;
 
 #[test]
 fn arm_has_seven_revolute_joints_with_human_strength_and_speed() {
-    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
+    // The shipped arm holding the standard bat, as the scene loads it.
+    let model = SceneConfig::default().load_robot().unwrap().model;
     let actuated: Vec<_> = model.joints().iter().filter(|j| j.is_actuated()).collect();
     let names: Vec<&str> = actuated.iter().map(|j| j.name.as_str()).collect();
     assert_eq!(names, SHIPPED_ARM_JOINTS);
@@ -107,7 +109,8 @@ fn shape_mass_properties(
 fn segment_mass_properties_follow_the_anthropometric_table() {
     // Winter (2009), Table 4.1, for H = 1.80 m and M = 80 kg: mass fraction, centre of mass and
     // radius of gyration (about it) as fractions of the segment length from the proximal joint.
-    let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
+    // The shipped arm holding the standard bat, as the scene loads it.
+    let model = SceneConfig::default().load_robot().unwrap().model;
     for (name, length, mass, com, gyration) in [
         ("upper_arm", 0.186 * 1.80, 0.028, 0.436, 0.322),
         ("forearm", 0.146 * 1.80, 0.016, 0.430, 0.303),
@@ -272,7 +275,7 @@ fn another_arm_with_a_differently_named_end_link_swings() {
     let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
     std::fs::write(
         dir.path().join("club.urdf"),
-        good.replace(r#""bat""#, r#""club""#),
+        good.replace(r#""hand""#, r#""fist""#),
     )
     .unwrap();
     let urdf = dir.path().join("club.urdf");
@@ -281,9 +284,9 @@ fn another_arm_with_a_differently_named_end_link_swings() {
     assert_eq!(
         out.status.code(),
         Some(2),
-        "the default end link 'bat' is missing"
+        "the default end link 'hand' is missing"
     );
-    assert!(common::stderr(&out).contains("'bat'"));
+    assert!(common::stderr(&out).contains("'hand'"));
     let out = common::nac_sim(
         dir.path(),
         &[
@@ -291,7 +294,7 @@ fn another_arm_with_a_differently_named_end_link_swings() {
             "--urdf",
             urdf,
             "--end-link",
-            "club",
+            "fist",
             "--no-rrd",
             "--summary",
             "s.json",
@@ -307,7 +310,7 @@ fn another_arm_with_a_differently_named_end_link_swings() {
 fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings_them_together() {
     use nac_sim::sim::srdf::{Unchecked, srdf_pairs};
     let model = RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
-    let srdf = common::root().join("tests/fixtures/arm7_bat.srdf");
+    let srdf = common::root().join("tests/fixtures/arm7.srdf");
     let pairs = srdf_pairs(&srdf, &model).unwrap();
     let names: Vec<(&str, &str)> = pairs
         .iter()

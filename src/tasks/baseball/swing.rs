@@ -102,7 +102,7 @@ impl SwingSetup {
         config.validate()?;
         let robot = config.scene.load_robot().within("scene")?;
         let mut config = config;
-        config.scene = mount::placed_for(&config.scene, &robot);
+        config.scene = mount::stand(&config.scene, &robot).within("scene")?;
         let joint_names = robot.model.actuated_joint_names();
         let demo_path = resolve_asset(&config.demonstration);
         let demo = Demonstration::load(&demo_path)?;

@@ -1,8 +1,9 @@
 <?xml version="1.0"?>
 <!--
-  arm7_bat: a human batter's arm (3 shoulder, 1 elbow, 3 wrist revolute joints) holding a wooden
-  bat, for nac-sim. SI units, Z up. Every link frame sits at the joint that moves it; at q = 0 the
-  arm and the bat point along the link x axes. The torso (root link) is fixed to the world by the
+  arm7: a human batter's arm (3 shoulder, 1 elbow, 3 wrist revolute joints), for nac-sim, which
+  puts a bat in its hand (the standard bat below, nac-sim's scene.bat default, gripped at
+  scene.grip). SI units, Z up. Every link frame sits at the joint that moves it; at q = 0 the
+  arm points along the link x axes. The torso (root link) is fixed to the world by the
   scene, the shoulder beside the tee.
 
   The body is an adult male of stature H = 1.80 m and mass M = 80 kg.
@@ -55,18 +56,17 @@
   stops at 0.05 rad past straight (hyperextension). Damping: small passive viscous damping (an
   estimate, no source).
 
-  The bat: wood, 0.84 m (33 in), 0.9 kg (32 oz), balance point 0.561 m from the knob, barrel
-  radius 0.033 m, handle 0.015 m; its moment of inertia about the 6-in (0.152 m) point is
-  0.187 kg·m², at the light end of wood bats. It is gripped 0.07 m past the wrist; its knob sticks
-  out 0.05 m behind the grip.
+  The standard bat (src/sim/bat.rs, BatPreset::Standard): wood, 0.84 m (33 in), 0.9 kg (32 oz),
+  balance point 0.561 m from the knob, barrel radius 0.033 m, handle 0.015 m; its moment of
+  inertia about the 6-in (0.152 m) point is 0.187 kg·m², at the light end of wood bats. It is gripped 0.07 m past the
+  wrist, along the hand (scene.grip); its knob sticks out 0.05 m behind the grip.
 
   Collision shapes leave gaps at the joints, so no two links that are not adjacent overlap; the
   torso and the head collide with the arm and the bat (nac-sim reports such strikes).
 -->
-<robot name="arm7_bat">
+<robot name="arm7">
   <material name="skin"><color rgba="0.85 0.68 0.55 1"/></material>
   <material name="shirt"><color rgba="0.15 0.25 0.55 1"/></material>
-  <material name="wood"><color rgba="0.80 0.62 0.38 1"/></material>
 
   <link name="torso">
     <visual>
@@ -247,35 +247,4 @@
     </collision>
   </link>
 
-  <!-- The bat is gripped 0.07 m past the wrist, along the hand; its knob sticks out 0.05 m behind. -->
-  <joint name="bat_grip" type="fixed">
-    <parent link="hand"/>
-    <child link="bat"/>
-    <origin xyz="0.07 0 0" rpy="0 0 0"/>
-  </joint>
-  <link name="bat">
-    <inertial>
-      <origin xyz="0.51085 0 0" rpy="0 0 0"/>
-      <mass value="0.9"/>
-      <inertia ixx="0.00040075" ixy="0" ixz="0" iyy="0.036254" iyz="0" izz="0.036254"/>
-    </inertial>
-    <visual>
-      <origin xyz="0.185 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.015" length="0.44"/></geometry>
-      <material name="wood"/>
-    </visual>
-    <visual>
-      <origin xyz="0.595 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.033" length="0.324"/></geometry>
-      <material name="wood"/>
-    </visual>
-    <collision name="handle">
-      <origin xyz="0.185 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.015" length="0.44"/></geometry>
-    </collision>
-    <collision name="barrel">
-      <origin xyz="0.595 0 0" rpy="0 1.5707963267948966 0"/>
-      <geometry><capsule radius="0.033" length="0.324"/></geometry>
-    </collision>
-  </link>
 </robot>
