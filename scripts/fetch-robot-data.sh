@@ -2,19 +2,21 @@
 # Fetches real robot descriptions as their ROS packages ship them (URDF, SRDF, STL and COLLADA
 # meshes with package:// URIs) from the PyPI package example-robot-data (Gepetto, LAAS-CNRS;
 # BSD-3; each robot under its own upstream licence), and unpacks the arms nac-sim is tested on:
-# Universal Robots UR5, Franka Emika Panda, UFACTORY xArm7 and Kinova Jaco2 (j2s6s200).
+# Universal Robots UR5, Franka Emika Panda, UFACTORY xArm7, Kinova Jaco2 (j2s6s200), Unitree Z1,
+# the SO-100 and SO-101 hobby arms, PAL Talos' left arm, the human-body model and PAL Tiago.
 #
 #   scripts/fetch-robot-data.sh DIR
 #
-# leaves DIR/example-robot-data/robots/{ur,panda,xarm,kinova}_description; point nac-sim at it with
+# leaves DIR/example-robot-data/robots/<robot>; point nac-sim at it with
 #   --package-path example-robot-data=DIR/example-robot-data
 # Nothing is fetched if DIR already holds them.
 set -euo pipefail
 VERSION=6.0.0
+SET=2
 dir=${1:?usage: fetch-robot-data.sh DIR}
 share="$dir/example-robot-data"
-robots="ur_description panda_description xarm_description kinova_description"
-if [ -f "$share/.complete-$VERSION" ]; then
+robots="ur_description panda_description xarm_description kinova_description z1_description so_arm_description talos_data human_description tiago_description"
+if [ -f "$share/.complete-$VERSION-$SET" ]; then
   echo "$share"
   exit 0
 fi
@@ -39,5 +41,5 @@ with zipfile.ZipFile(wheel) as z:
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(z.read(name))
 PY
-touch "$share/.complete-$VERSION"
+touch "$share/.complete-$VERSION-$SET"
 echo "$share"

@@ -6,6 +6,11 @@
 //!   parameter (the last entry of θ) under one of three parameterisations ([`Sigma`]); or
 //! - on the parameters, once per episode: `Θ̃ ~ N(Θ, diag(s²))`, then `u = Θ̃ φ(x)`.
 //!
+//! A policy may also carry episodic parameters η (the last entries of θ), drawn once per episode
+//! as `η̃ ~ N(η, diag(s_η²))` whatever the exploration of Θ and handed to the task when the
+//! episode begins (the baseball swing's log-duration): the mixed policy's score is the actions'
+//! (or Θ̃'s) plus η̃'s.
+//!
 //! The policy knows nothing of what θ means to a task.
 
 use nalgebra::DVector;
@@ -62,10 +67,14 @@ pub struct Policy {
     pub action_dim: usize,
     /// Number of features per action.
     pub feature_dim: usize,
-    /// θ: Θ row-major (action_dim · feature_dim entries), then σ's parameter if σ is learned.
+    /// θ: Θ row-major (action_dim · feature_dim entries), then σ's parameter if σ is learned,
+    /// then the episodic parameters η.
     pub theta: Vec<f64>,
     /// How it explores.
     pub exploration: Exploration,
+    /// The standard deviation of each episodic parameter's draw (one per η; none by default).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub episodic_sigma: Vec<f64>,
 }
 
 /// What a policy draws at the start of an episode.
@@ -73,7 +82,9 @@ pub struct Policy {
 pub struct EpisodeDraw {
     /// The mean parameters acted with this episode (Θ̃ under parameter noise, else Θ).
     pub gains: Vec<f64>,
-    /// ∇θ log p(Θ̃) of the draw (zero without parameter noise).
+    /// The episodic parameters of this episode (η̃; η without noise).
+    pub episodic: Vec<f64>,
+    /// ∇θ log p(Θ̃, η̃) of the draw (zero without noise).
     pub score: DVector<f64>,
 }
 
@@ -142,7 +153,53 @@ impl Policy {
             feature_dim,
             theta,
             exploration,
+            episodic_sigma: Vec::new(),
         })
+    }
+
+    /// The policy with episodic parameters appended to θ: initial values `initial`, each drawn
+    /// per episode with standard deviation `sigma` (positive, finite).
+    pub fn with_episodic(mut self, initial: Vec<f64>, sigma: Vec<f64>) -> Result<Self> {
+        if initial.len() != sigma.len() || !initial.iter().all(|v| v.is_finite()) {
+            return Err(Error::invalid(
+                "episodic",
+                format!(
+                    "{} finite initial values for {} standard deviations",
+                    initial.len(),
+                    sigma.len()
+                ),
+            ));
+        }
+        for s in &sigma {
+            positive("episodic_sigma", *s)?;
+        }
+        self.theta.extend(initial);
+        self.episodic_sigma.extend(sigma);
+        Ok(self)
+    }
+
+    /// Number of episodic parameters.
+    pub fn episodic_dim(&self) -> usize {
+        self.episodic_sigma.len()
+    }
+
+    /// Index in θ of the first episodic parameter.
+    fn episodic_start(&self) -> usize {
+        self.theta.len() - self.episodic_dim()
+    }
+
+    /// The mean episodic parameters η.
+    pub fn episodic(&self) -> &[f64] {
+        &self.theta[self.episodic_start()..]
+    }
+
+    /// What an episode acts with when the policy does not explore: Θ and η.
+    pub fn mean_draw(&self) -> EpisodeDraw {
+        EpisodeDraw {
+            gains: self.gains().to_vec(),
+            episodic: self.episodic().to_vec(),
+            score: DVector::zeros(self.dim()),
+        }
     }
 
     /// Number of parameters, dim θ.
@@ -183,26 +240,35 @@ impl Policy {
 
     /// Whether σ is a learned parameter.
     pub fn learns_sigma(&self) -> bool {
-        self.dim() > self.gain_dim()
+        matches!(
+            self.exploration,
+            Exploration::Action {
+                sigma: Sigma::Direct { .. } | Sigma::Logistic { .. }
+            }
+        )
     }
 
-    /// Replaces the per-parameter σ of parameter exploration (one value or one per mean
-    /// parameter, each positive and finite).
-    pub fn set_parameter_sigma(&mut self, sigma: Vec<f64>) -> Result<()> {
+    /// Replaces the per-parameter σ of parameter exploration: one value, one per mean parameter,
+    /// or one per parameter of θ (mean parameters, then episodic ones), each positive and finite.
+    pub fn set_parameter_sigma(&mut self, mut sigma: Vec<f64>) -> Result<()> {
         let Exploration::Parameter { .. } = &self.exploration else {
             return Err(Error::invalid(
                 "exploration",
                 "the learner adapts parameter exploration, but the policy explores in its actions",
             ));
         };
-        if sigma.len() != 1 && sigma.len() != self.gain_dim() {
+        let (gains, all) = (self.gain_dim(), self.dim());
+        if sigma.len() != 1 && sigma.len() != gains && sigma.len() != all {
             return Err(Error::invalid(
                 "exploration.sigma",
-                format!("needs 1 or {} values, got {}", self.gain_dim(), sigma.len()),
+                format!("needs 1, {gains} or {all} values, got {}", sigma.len()),
             ));
         }
         for s in &sigma {
             positive("exploration.sigma", *s)?;
+        }
+        if sigma.len() == all && all > gains {
+            self.episodic_sigma = sigma.split_off(gains);
         }
         self.exploration = Exploration::Parameter { sigma };
         Ok(())
@@ -230,7 +296,22 @@ impl Policy {
                 .collect(),
             Exploration::Action { .. } => self.gains().to_vec(),
         };
-        EpisodeDraw { gains, score }
+        let start = self.episodic_start();
+        let episodic = self
+            .episodic_sigma
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let e = s * standard_normal(rng);
+                score[start + k] = e / (s * s);
+                self.theta[start + k] + e
+            })
+            .collect();
+        EpisodeDraw {
+            gains,
+            episodic,
+            score,
+        }
     }
 
     /// The mean action Θφ (with the episode's gains) into `action`.

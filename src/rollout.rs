@@ -72,6 +72,16 @@ pub trait Task: Sync {
     fn dt(&self) -> f64;
     /// A start state.
     fn reset(&self, rng: &mut Rng) -> Result<Self::State>;
+    /// Number of episodic parameters the task takes once per episode (see
+    /// [`crate::policy`]). Default 0.
+    fn episodic_dim(&self) -> usize {
+        0
+    }
+    /// Begins the episode of `state` with the episodic parameters `episodic` (as many as
+    /// [`Self::episodic_dim`]), before its first step. Default: nothing to do.
+    fn begin(&self, _state: &mut Self::State, _episodic: &[f64]) -> Result<()> {
+        Ok(())
+    }
     /// Policy features φ(x) into `out`.
     fn features(&self, state: &Self::State, out: &mut [f64]);
     /// Critic features of the state into `out` (length [`Self::critic_dim`]).
@@ -192,15 +202,22 @@ impl Trajectory {
             rewards: Vec::with_capacity(horizon),
             step_scores: Vec::with_capacity(if action_noise { horizon * d } else { 0 }),
             episode_score: draw.score.clone(),
-            perturbation: DVector::from_iterator(
-                d,
-                (0..d).map(|i| {
-                    draw.gains
-                        .get(i)
-                        .zip(policy.gains().get(i))
-                        .map_or(0.0, |(a, b)| a - b)
-                }),
-            ),
+            perturbation: {
+                let episodic = d - draw.episodic.len();
+                DVector::from_iterator(
+                    d,
+                    (0..d).map(|i| {
+                        if i >= episodic {
+                            draw.episodic[i - episodic] - policy.theta[i]
+                        } else {
+                            draw.gains
+                                .get(i)
+                                .zip(policy.gains().get(i))
+                                .map_or(0.0, |(a, b)| a - b)
+                        }
+                    }),
+                )
+            },
             critic_features: Vec::with_capacity((horizon + 1) * c),
             critic_dim: c,
             terminated: false,
@@ -216,16 +233,21 @@ pub fn run_episode<T: Task>(
     rng: &mut Rng,
     noise: bool,
 ) -> Result<Rollout<T::Outcome>> {
-    if policy.feature_dim != task.feature_dim() || policy.action_dim != task.action_dim() {
+    if policy.feature_dim != task.feature_dim()
+        || policy.action_dim != task.action_dim()
+        || policy.episodic_dim() != task.episodic_dim()
+    {
         return Err(Error::invalid(
             "policy",
             format!(
-                "has {} actions × {} features, task {} needs {} × {}",
+                "has {} actions × {} features and {} episodic parameters, task {} needs {} × {} and {}",
                 policy.action_dim,
                 policy.feature_dim,
+                policy.episodic_dim(),
                 task.name(),
                 task.action_dim(),
-                task.feature_dim()
+                task.feature_dim(),
+                task.episodic_dim()
             ),
         ));
     }
@@ -240,11 +262,9 @@ pub fn run_episode<T: Task>(
     let draw = if noise {
         policy.begin_episode(rng)
     } else {
-        crate::policy::EpisodeDraw {
-            gains: policy.gains().to_vec(),
-            score: DVector::zeros(d),
-        }
+        policy.mean_draw()
     };
+    task.begin(&mut state, &draw.episodic)?;
     let action_noise = noise && policy.has_action_noise();
     let mut tr = Trajectory::start(policy, &draw, horizon, (k, m, c), action_noise);
     let mut phi = vec![0.0; k];

@@ -162,6 +162,9 @@ fn print_header(prepared: &Prepared<BaseballExperiment>) {
                 .as_ref()
                 .map_or(String::new(), |s| format!(", SRDF {}", s.display()))
         );
+        if let Some(built) = &prepared.built {
+            super::print_robot(&built.task.setup().robot);
+        }
     }
 }
 

@@ -158,6 +158,46 @@ impl RobotArgs {
     }
 }
 
+/// What a loaded robot's report says besides the swing: its URDF's warnings (on standard error),
+/// the bat and its grip, the joints held (by reason), the bodies whose mass was bounded, and the
+/// link pairs not checked for self-collision.
+pub fn print_robot(robot: &nac_sim::sim::loader::LoadedRobot) {
+    let model = &robot.model;
+    for warning in model.warnings() {
+        eprintln!("warning: URDF {}: {warning}", model.source().display());
+    }
+    if let Some(bat) = &robot.held {
+        println!("  bat              {bat}");
+    }
+    let mut reasons: Vec<(String, Vec<&str>)> = Vec::new();
+    for h in model.held() {
+        let why = h.reason.to_string();
+        match reasons.iter_mut().find(|(w, _)| *w == why) {
+            Some((_, names)) => names.push(&h.name),
+            None => reasons.push((why, vec![&h.name])),
+        }
+    }
+    for (why, names) in reasons {
+        let shown = if names.len() > 6 {
+            format!("{}, … ({} joints)", names[..6].join(", "), names.len())
+        } else {
+            names.join(", ")
+        };
+        println!("  held at zero     {shown} ({why})");
+    }
+    if !model.regularized().is_empty() {
+        let bounded: Vec<String> = model
+            .regularized()
+            .iter()
+            .map(ToString::to_string)
+            .collect();
+        println!("  mass bounded     {}", bounded.join(", "));
+    }
+    if let Some(pairs) = robot.unchecked_report() {
+        println!("  not checked      {pairs}");
+    }
+}
+
 /// `NAME=DIR` of `--package-path`.
 pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), String> {
     match text.split_once('=') {

@@ -134,14 +134,7 @@ fn print_report(setup: &SwingSetup, source: &str, outcome: &SwingOutcome) {
         setup.urdf_path().display(),
         setup.dof()
     );
-    let held = setup.robot.model.held();
-    if !held.is_empty() {
-        let held: Vec<String> = held.iter().map(ToString::to_string).collect();
-        println!("  held at zero     {}", held.join(", "));
-    }
-    if let Some(pairs) = setup.robot.unchecked_report() {
-        println!("  not checked      {pairs}");
-    }
+    super::print_robot(&setup.robot);
     for (label, value) in outcome.report() {
         println!("  {label:<16} {value}");
     }

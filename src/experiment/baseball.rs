@@ -42,6 +42,9 @@ pub struct BaseballPreset {
     pub exploration: Option<ExplorationKind>,
 }
 
+/// The duration of the shipped arm's demonstration (s), against which exploration σ is stated.
+pub const REFERENCE_DURATION_S: f64 = 0.736;
+
 /// A baseball learning run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -53,8 +56,18 @@ pub struct BaseballExperiment {
     /// the primitive's phase-dependent Fisher matrix (README).
     pub exploration: ExplorationKind,
     /// Exploration σ: on each weight (parameter) or on each forcing value (action), in the
-    /// forcing term's units (rad). Default 10 for action, 3 for parameter exploration.
+    /// forcing term's units (rad) for a primitive as long as the shipped demonstration
+    /// ([`REFERENCE_DURATION_S`]); a primitive of duration τ explores with σ·√(τ / 0.736 s), so
+    /// that the noise integrated over a swing, and the natural step an update takes, mean the same
+    /// whatever its duration. Default 10 for action, 3 for parameter exploration.
     pub sigma: f64,
+    /// Learn the primitive's duration too, as an episodic parameter (its logarithm, explored by
+    /// `duration_sigma` per swing, within a quarter to twice the demonstration's): a slow arm's
+    /// generated demonstration is slowed to half its joints' speed limits, and the learner can
+    /// take that back. Default (null): for a generated demonstration.
+    pub learn_duration: Option<bool>,
+    /// Standard deviation of the log-duration's draw per swing. Default 0.1.
+    pub duration_sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
     /// The run. Default 600 episodes in updates of 10 rollouts (eNAC; 20 for the others), seed 1,
@@ -109,6 +122,22 @@ impl BaseballExperiment {
                 step_halving: !algorithm.needs_parameter_exploration(),
             },
             record_every: 10,
+            learn_duration: None,
+            duration_sigma: 0.1,
+        }
+    }
+
+    /// Whether the run learns the duration for `setup` (see [`Self::learn_duration`]).
+    pub fn learns_duration(&self, setup: &SwingSetup) -> bool {
+        self.learn_duration.unwrap_or(setup.generated_demo)
+    }
+
+    /// The exploration σ the policy of `setup` acts with (see [`Self::sigma`]).
+    pub fn effective_sigma(&self, setup: &SwingSetup) -> f64 {
+        if setup.dmp.tau == REFERENCE_DURATION_S {
+            self.sigma
+        } else {
+            self.sigma * (setup.dmp.tau / REFERENCE_DURATION_S).sqrt()
         }
     }
 
@@ -131,24 +160,29 @@ impl BaseballExperiment {
         )
     }
 
-    /// The initial policy for the primitive of `setup`: its imitation weights and the exploration.
+    /// The initial policy for the primitive of `setup`: its imitation weights, the exploration,
+    /// and the log-duration 0 when the duration is learned.
     pub fn initial_policy(&self, setup: &SwingSetup) -> Result<Policy> {
         let dmp = &setup.dmp;
+        let sigma = self.effective_sigma(setup);
         let exploration = match self.exploration {
-            ExplorationKind::Parameter => Exploration::Parameter {
-                sigma: vec![self.sigma],
-            },
+            ExplorationKind::Parameter => Exploration::Parameter { sigma: vec![sigma] },
             ExplorationKind::Action => Exploration::Action {
-                sigma: Sigma::Fixed { sigma: self.sigma },
+                sigma: Sigma::Fixed { sigma },
             },
         };
-        Policy::new(
+        let policy = Policy::new(
             dmp.dof(),
             dmp.basis.len(),
             dmp.param_vector(),
             exploration,
             0.0,
-        )
+        )?;
+        if self.learns_duration(setup) {
+            policy.with_episodic(vec![0.0], vec![self.duration_sigma])
+        } else {
+            Ok(policy)
+        }
     }
 
     /// The policy file of the best policy a finished run evaluated (by return; the final policy
@@ -238,13 +272,18 @@ impl Experiment for BaseballExperiment {
         if self.record_every == 0 {
             return Err(Error::invalid("record_every", "must be at least 1"));
         }
-        Ok(())
+        check_range("duration_sigma", self.duration_sigma, 1e-4, 2.0)
     }
 
     fn build(&self) -> Result<(Baseball, Policy)> {
         let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
-        Ok((Baseball::new(setup, false), policy))
+        let task = Baseball::new(setup, false);
+        if policy.episodic_dim() == 1 {
+            Ok((task.learning_duration(), policy))
+        } else {
+            Ok((task, policy))
+        }
     }
 
     fn summarize(&self, finished: &Finished<Self>) -> Result<BaseballSummary> {
@@ -265,6 +304,16 @@ impl Experiment for BaseballExperiment {
             threads: finished.threads,
             exploration: self.exploration,
             sigma: self.sigma,
+            effective_sigma: self.effective_sigma(setup),
+            duration_scale: (finished.run.policy.episodic_dim() == 1)
+                .then(|| Baseball::duration_scale(finished.run.policy.episodic()[0])),
+            duration_s: setup.dmp.tau
+                * finished
+                    .run
+                    .policy
+                    .episodic()
+                    .first()
+                    .map_or(1.0, |eta| Baseball::duration_scale(*eta)),
             updates: finished.run.update,
             rollouts: self.train.rollouts,
             episodes: finished.run.episodes,
@@ -351,6 +400,15 @@ pub struct BaseballSummary {
     pub exploration: ExplorationKind,
     /// Exploration σ.
     pub sigma: f64,
+    /// The σ the policy explored with (σ scaled to the primitive's duration).
+    #[serde(default)]
+    pub effective_sigma: f64,
+    /// The learned duration as a multiple of the demonstration's; absent when not learned.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_scale: Option<f64>,
+    /// The final policy's swing duration (s).
+    #[serde(default)]
+    pub duration_s: f64,
     /// Updates applied.
     pub updates: usize,
     /// Exploring rollouts per update.

@@ -91,6 +91,11 @@ impl BatPreset {
         }
     }
 
+    /// The preset whose dimensions `spec` has, if any.
+    pub fn of(spec: &BatSpec) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.spec() == *spec)
+    }
+
     /// Its dimensions.
     pub fn spec(self) -> BatSpec {
         match self {
@@ -264,6 +269,7 @@ impl BatSpec {
             .unwrap_or(self.mass * (ROLL_GYRATION * self.barrel_radius).powi(2));
         Link {
             name: name.into(),
+            impossible_inertial: None,
             inertial: Some(Inertial {
                 origin: Isometry3::translation(knob + self.balance_point, 0.0, 0.0),
                 mass: self.mass,

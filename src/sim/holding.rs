@@ -249,16 +249,20 @@ pub fn choose_bat(
         BatChoice::Named(BatName::EndLink) => return Ok(None),
         BatChoice::Named(BatName::Auto) => {
             let reach = arm_reach(arm, end, &grip(&BatPreset::Standard.spec()));
-            let chosen = BatPreset::ALL.iter().map(|p| p.spec()).find(|b| {
-                let g = grip(b);
-                b.length <= BAT_REACH_RATIO * reach
-                    && worst_lever_shortfall(arm, end, root, (b, &g), HOLD_SHARE).is_none()
-            });
+            // The heaviest that leaves room to swing; failing that, the heaviest it holds.
+            let suits = |share: f64| {
+                BatPreset::ALL.iter().map(|p| p.spec()).find(|b| {
+                    let g = grip(b);
+                    b.length <= BAT_REACH_RATIO * reach
+                        && worst_lever_shortfall(arm, end, root, (b, &g), share).is_none()
+                })
+            };
+            let chosen = suits(HOLD_SHARE).or_else(|| suits(1.0));
             chosen.ok_or_else(|| {
                 Error::invalid(
                     "bat",
                     format!(
-                        "no preset bat suits the arm: none no longer than {BAT_REACH_RATIO} × its {reach:.2} m reach that it holds out with at most {HOLD_SHARE} of each joint's effort"
+                        "no preset bat suits the arm: none no longer than {BAT_REACH_RATIO} × its {reach:.2} m reach that it holds out at the worst lever within its joints' efforts"
                     ),
                 )
             })?

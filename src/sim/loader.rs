@@ -75,6 +75,20 @@ pub struct HeldBat {
     pub grip: Isometry3<f64>,
 }
 
+impl std::fmt::Display for HeldBat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let name =
+            crate::sim::bat::BatPreset::of(&self.spec).map_or("made to measure", |p| p.name());
+        let axis = self.grip.rotation * nalgebra::Vector3::x();
+        let t = self.grip.translation.vector;
+        write!(
+            f,
+            "{name} ({:.2} m, {:.3} kg), gripped at [{:.3}, {:.3}, {:.3}] m, along [{:.2}, {:.2}, {:.2}]",
+            self.spec.length, self.spec.mass, t.x, t.y, t.z, axis.x, axis.y, axis.z
+        )
+    }
+}
+
 /// Loads the robot `source` names: the arm compiled alone first, to choose its bat and grip and
 /// to check that it holds them ([`crate::sim::holding`]), then with its bat.
 pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
@@ -108,7 +122,9 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
             ModelError::UnknownJoint(_) | ModelError::NotDrivable(_) => {
                 Error::invalid("joints", format!("URDF {}: {e}", path.display()))
             }
-            ModelError::Massless => urdf_error(e.to_string()),
+            ModelError::Massless
+            | ModelError::ImpossibleInertial(_)
+            | ModelError::NoLimit { .. } => urdf_error(e.to_string()),
         })
     };
     let arm = compile(None)?;

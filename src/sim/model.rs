@@ -50,15 +50,20 @@ pub struct HeldJoint {
     pub reason: HeldReason,
 }
 
+impl std::fmt::Display for HeldReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HeldReason::Mimics(of) => write!(f, "mimics {of}"),
+            HeldReason::Prismatic => write!(f, "prismatic"),
+            HeldReason::OffChain => write!(f, "off the chain to the end link"),
+            HeldReason::NotNamed => write!(f, "not among the driven joints"),
+        }
+    }
+}
+
 impl std::fmt::Display for HeldJoint {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let why = match &self.reason {
-            HeldReason::Mimics(of) => format!("mimics {of}"),
-            HeldReason::Prismatic => "prismatic".into(),
-            HeldReason::OffChain => "off the chain to the end link".into(),
-            HeldReason::NotNamed => "not among the driven joints".into(),
-        };
-        write!(f, "{} ({why})", self.name)
+        write!(f, "{} ({})", self.name, self.reason)
     }
 }
 
@@ -179,6 +184,19 @@ pub enum ModelError {
     /// Nothing a joint moves has mass.
     #[error("no link that a joint moves has mass (every <inertial> on the moving chains is empty)")]
     Massless,
+    /// A link on a moving body has an inertial no body has.
+    #[error("{0}")]
+    ImpossibleInertial(String),
+    /// A driven joint has no effort or speed limit (0).
+    #[error(
+        "joint '{joint}' is driven but its {what} limit is 0 (give it one in the URDF, or drive other joints with scene.joints)"
+    )]
+    NoLimit {
+        /// The joint.
+        joint: String,
+        /// `effort` or `velocity`.
+        what: &'static str,
+    },
 }
 
 /// A robot ready to simulate: its links and joints as compiled, the joints it holds and why.
@@ -190,6 +208,7 @@ pub struct RobotModel {
     held: Vec<HeldJoint>,
     attached: Option<usize>,
     regularized: Vec<Regularized>,
+    warnings: Vec<String>,
 }
 
 impl RobotModel {
@@ -220,8 +239,25 @@ impl RobotModel {
                 reason,
             });
         }
+        for joint in joints.iter().filter(|j| j.is_actuated()) {
+            for (what, limit) in [("effort", joint.effort), ("velocity", joint.velocity)] {
+                if limit <= 0.0 {
+                    return Err(ModelError::NoLimit {
+                        joint: joint.name.clone(),
+                        what,
+                    });
+                }
+            }
+        }
+        // A held slider with no effort to hold it with is locked.
+        for joint in &mut joints {
+            if joint.kind == JointKind::Prismatic && joint.effort <= 0.0 {
+                joint.kind = JointKind::Fixed;
+            }
+        }
         let mut links = spec.links().to_vec();
         let attached = attach.map(|a| attach_fixed(&mut links, &mut joints, a));
+        let warnings = impossible_inertials(&links, &joints)?;
         let regularized = bound_masses(&mut links, &joints)?;
         Ok(Self {
             spec: spec.clone(),
@@ -230,6 +266,7 @@ impl RobotModel {
             held,
             attached,
             regularized,
+            warnings,
         })
     }
 
@@ -285,6 +322,17 @@ impl RobotModel {
     /// The movable joints of the URDF that the swing does not drive.
     pub fn held(&self) -> &[HeldJoint] {
         &self.held
+    }
+
+    /// What the user should know of the model: the spec's warnings, and impossible inertials
+    /// left out on the fixed base.
+    pub fn warnings(&self) -> Vec<String> {
+        self.spec
+            .warnings()
+            .iter()
+            .chain(&self.warnings)
+            .cloned()
+            .collect()
     }
 
     /// The moving bodies whose mass properties were bounded from below.
@@ -387,6 +435,31 @@ impl RobotModel {
             .collect()
     }
 
+    /// An upper bound of the speed (m/s) of the world point `point` carried by link `link` of the
+    /// robot mounted at `mount` at angles `q`: every driven joint at its speed limit, each
+    /// contributing its speed times the point's distance from its axis (the bound a swing's bat
+    /// speed is reported against).
+    pub fn point_speed_bound(
+        &self,
+        q: &[f64],
+        mount: &Isometry3<f64>,
+        link: usize,
+        point: &Vector3<f64>,
+    ) -> f64 {
+        let poses = self.link_poses(q);
+        self.actuated_joints()
+            .into_iter()
+            .filter(|&j| self.is_below(link, self.joints[j].child))
+            .map(|j| {
+                let joint = &self.joints[j];
+                let frame = mount * poses[joint.parent] * joint.origin;
+                let axis = frame.rotation * joint.axis.into_inner();
+                let lever = axis.cross(&(point - frame.translation.vector)).norm();
+                joint.velocity * lever
+            })
+            .sum()
+    }
+
     /// Whether link `link` is `ancestor` or carried by it.
     pub fn is_below(&self, link: usize, ancestor: usize) -> bool {
         let mut at = link;
@@ -452,6 +525,25 @@ fn body_mass(
         })
         .sum();
     (mass, com, inertia)
+}
+
+/// Impossible inertials: an error on a moving body, a warning (the inertial left out) on the
+/// fixed base.
+fn impossible_inertials(links: &[Link], joints: &[Joint]) -> Result<Vec<String>, ModelError> {
+    let groups = BodyGroups::of_tree(links.len(), joints);
+    let mut warnings = Vec::new();
+    for (l, link) in links.iter().enumerate() {
+        let Some(message) = &link.impossible_inertial else {
+            continue;
+        };
+        if groups.link_in_body[l].0 != 0 {
+            return Err(ModelError::ImpossibleInertial(message.clone()));
+        }
+        warnings.push(format!(
+            "{message}; it is on the fixed base, where it changes nothing, and is left out"
+        ));
+    }
+    Ok(warnings)
 }
 
 /// Bounds the mass properties of every moving body from below (see the module's

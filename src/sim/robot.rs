@@ -11,7 +11,7 @@
 //! for exact geometric queries (the bat's time of impact with the ball, strikes of the body, the
 //! ground and the tee, [`crate::sim::strikes`]).
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
 use parry3d::shape::SharedShape;
 use rapier3d::prelude::*;
 
@@ -59,6 +59,8 @@ pub struct Robot {
     pub end_shapes: Vec<usize>,
     /// Index into `bodies` of the body that holds the bat (end) link.
     pub end_body: usize,
+    /// The bat (end) link.
+    pub end_link: usize,
 }
 
 impl Robot {
@@ -108,6 +110,7 @@ impl Robot {
         Ok(Robot {
             base: bodies[0],
             end_body: groups.link_in_body[end_link].0,
+            end_link,
             bodies,
             link_in_body: groups.link_in_body,
             joint_links,
@@ -236,30 +239,50 @@ fn insert_bodies(
         .collect()
 }
 
-/// The mass properties of the links `links` (of one body), in the body's frame.
+/// The mass properties of the links `links` (of one body), in the body's frame: summed in f64
+/// (parallel-axis theorem about the body's centre of mass) and handed to Rapier by their
+/// principal axes, found in f64 too. Not `MassProperties::with_inertia_matrix` nor its `+`:
+/// their f32 eigen-solver (glamx 0.3.1) returns wrong axes for tensors of a few 1e-6 kg·m², a
+/// small gripper jaw's, which then tumbles the wrist (found against Pinocchio, see
+/// `tests/it/passive_dynamics.rs`).
 fn body_mass(model: &RobotModel, groups: &BodyGroups, links: &[usize]) -> MassProperties {
-    let mut mprops = MassProperties::default();
-    for &l in links {
-        if let Some(inertial) = &model.links()[l].inertial {
+    let parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = links
+        .iter()
+        .filter_map(|&l| {
+            let inertial = model.links()[l].inertial.as_ref()?;
             let frame = groups.link_in_body[l].1 * inertial.origin;
-            let m = &inertial.inertia;
-            let inertia = rapier3d::math::Matrix::from_cols_array(&[
-                m[(0, 0)] as f32,
-                m[(1, 0)] as f32,
-                m[(2, 0)] as f32,
-                m[(0, 1)] as f32,
-                m[(1, 1)] as f32,
-                m[(2, 1)] as f32,
-                m[(0, 2)] as f32,
-                m[(1, 2)] as f32,
-                m[(2, 2)] as f32,
-            ]);
-            let local =
-                MassProperties::with_inertia_matrix(Vector::ZERO, inertial.mass as f32, inertia);
-            mprops += local.transform_by(&to_pose(&frame));
-        }
+            let r = frame.rotation.to_rotation_matrix();
+            let tensor = r.matrix() * inertial.inertia * r.matrix().transpose();
+            Some((inertial.mass, frame.translation.vector, tensor))
+        })
+        .collect();
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    if mass <= 0.0 {
+        return MassProperties::default();
     }
-    mprops
+    let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
+    let tensor: Matrix3<f64> = parts
+        .iter()
+        .map(|(m, c, i)| {
+            let d = c - com;
+            i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m
+        })
+        .sum();
+    let eigen = SymmetricEigen::new(0.5 * (tensor + tensor.transpose()));
+    let mut axes = eigen.eigenvectors;
+    let mut moments = eigen.eigenvalues;
+    if axes.determinant() < 0.0 {
+        axes.swap_columns(1, 2);
+        moments.swap_rows(1, 2);
+    }
+    let frame = UnitQuaternion::from_matrix(&axes);
+    let principal = to_vec(&moments.map(|m| m.max(0.0)));
+    MassProperties::with_principal_inertia_frame(
+        to_vec(&com),
+        mass as f32,
+        principal,
+        to_pose(&Isometry3::from_parts(Vector3::zeros().into(), frame)).rotation,
+    )
 }
 
 /// Every collision shape placed in its body, and the indices of those of link `end_link`.
@@ -443,5 +466,42 @@ pub fn collider_for(shape: &Shape, in_body: &Isometry3<f64>) -> ColliderBuilder 
         Geometry::Mesh { mesh } => ColliderBuilder::convex_hull(&mesh.hull_points())
             .unwrap_or_else(|| ColliderBuilder::ball(mesh.bounding_radius() as f32))
             .position(to_pose(&pose)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::mesh::PackagePaths;
+    use std::path::Path;
+
+    /// A small gripper jaw's tensor (SO-101, kg·m²): Rapier's own f32 eigen-solver swaps two of
+    /// its axes; the body's mass properties must keep it as written.
+    #[test]
+    fn small_inertia_tensors_keep_their_axes() {
+        let text = r#"<robot name="r">
+          <link name="base"/>
+          <link name="jaw"><inertial><origin xyz="0.01 0 0" rpy="0.3 0 0"/><mass value="0.012"/>
+            <inertia ixx="6.61427e-06" ixy="-3.19807e-07" ixz="-5.90717e-09" iyy="1.89032e-06"
+                     iyz="-1.09945e-07" izz="5.28738e-06"/></inertial></link>
+          <joint name="j" type="revolute"><parent link="base"/><child link="jaw"/>
+            <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        </robot>"#;
+        let model = RobotModel::parse(text, Path::new("t.urdf"), &PackagePaths::default()).unwrap();
+        let groups = BodyGroups::of(&model);
+        let props = body_mass(&model, &groups, &groups.body_links[1]);
+        let got = props.reconstruct_inertia_matrix();
+        let r = nalgebra::Rotation3::from_euler_angles(0.3, 0.0, 0.0);
+        let i = model.links()[1].inertial.as_ref().unwrap().inertia;
+        let want = r.matrix() * i * r.matrix().transpose();
+        for (row, col) in (0..3).flat_map(|r| (0..3).map(move |c| (r, c))) {
+            let g = got.col(col)[row] as f64;
+            assert!(
+                (g - want[(row, col)]).abs() < 1e-9,
+                "entry ({row}, {col}): {g} against {}",
+                want[(row, col)]
+            );
+        }
+        assert!((props.local_com.x - 0.01).abs() < 1e-7);
     }
 }

@@ -259,6 +259,8 @@ pub struct Scene {
     pub ball_rest: Vector3<f64>,
     /// Tests for strikes of the body, the ground and the tee.
     pub strikes: StrikeDetector,
+    /// The pose of the robot's root in the world.
+    pub mount: Isometry3<f64>,
 }
 
 impl Scene {
@@ -303,6 +305,7 @@ impl Scene {
             bat: robot.bat.placed(&in_body),
             ball_rest: config.ball_rest(),
             strikes,
+            mount: config.mount(),
         })
     }
 }

@@ -121,6 +121,11 @@ pub struct SwingOutcome {
     pub contact_time_s: Option<f64>,
     /// Speed of the bat's material point at the impact (m/s).
     pub bat_speed_mps: f64,
+    /// The most the bat could move where it meets the ball (its centre), at the impact's pose,
+    /// with every driven joint at its speed limit (m/s): Σ speed limit × distance from the
+    /// joint's axis.
+    #[serde(default)]
+    pub bat_speed_bound_mps: f64,
     /// Distance of the impact point from the bat's knob along its axis (m).
     pub impact_from_knob_m: f64,
     /// Collision efficiency q = (v_out − v_bat)/(v_bat − v_in) along the impact normal.
@@ -168,6 +173,7 @@ impl SwingOutcome {
             apex_m: 0.0,
             contact_time_s: None,
             bat_speed_mps: 0.0,
+            bat_speed_bound_mps: 0.0,
             impact_from_knob_m: 0.0,
             collision_efficiency: 0.0,
             cor: 0.0,
@@ -313,6 +319,8 @@ struct Hit {
     result: impact::ImpactResult,
     from_knob: f64,
     landing: Landing,
+    /// [`SwingOutcome::bat_speed_bound_mps`].
+    speed_bound: f64,
 }
 
 /// Where the ball is in its story.
@@ -520,6 +528,7 @@ impl SwingSim {
             result,
             from_knob: 0.0,
             landing,
+            speed_bound: 0.0,
         });
     }
 
@@ -669,12 +678,20 @@ impl SwingSim {
             velocity: result.ball.velocity,
             spin: result.ball.spin,
         });
+        let scene = &self.scene;
+        let speed_bound = scene.model.point_speed_bound(
+            &self.q,
+            &scene.mount,
+            scene.robot.end_link,
+            &scene.ball_rest,
+        );
         self.set_hit(Hit {
             time: self.time() - self.dt + tau,
             launch: Launch::of(&result.ball.velocity, &result.ball.spin),
             result,
             from_knob,
             landing,
+            speed_bound,
         });
     }
 
@@ -853,6 +870,7 @@ impl SwingSim {
                 o.apex_m = hit.landing.apex;
                 o.contact_time_s = Some(hit.time);
                 o.bat_speed_mps = hit.result.bat_speed;
+                o.bat_speed_bound_mps = hit.speed_bound;
                 o.impact_from_knob_m = hit.from_knob;
                 o.collision_efficiency = hit.result.collision_efficiency;
                 o.cor = hit.result.cor;

@@ -104,8 +104,12 @@ pub struct Inertial {
 pub struct Link {
     /// The URDF name.
     pub name: String,
-    /// Mass properties; `None` when the URDF gives none (allowed only for links that no joint moves).
+    /// Mass properties; `None` when the URDF gives none (a massless link), or one no body has.
     pub inertial: Option<Inertial>,
+    /// Why the URDF's inertial is not one any body has (negative mass or moment, a broken
+    /// triangle inequality, NaN), if it is not: the model refuses it on a body that moves and
+    /// leaves it out, with a warning, on the fixed base.
+    pub impossible_inertial: Option<String>,
     /// Collision shapes.
     pub collisions: Vec<Shape>,
     /// Visual shapes (primitives and meshes), drawn in recordings.
@@ -601,9 +605,16 @@ fn link_of(
             rgba: material_color(v.material.as_ref(), materials),
         });
     }
+    // An impossible inertial matters only on a body that moves: the model refuses it there and
+    // leaves it out, with a warning, on the fixed base.
+    let (inertial, impossible_inertial) = match inertial_of(l) {
+        Ok(inertial) => (inertial, None),
+        Err(message) => (None, Some(message)),
+    };
     Ok(Link {
         name: l.name.clone(),
-        inertial: inertial_of(l)?,
+        inertial,
+        impossible_inertial,
         collisions,
         visuals,
     })
@@ -711,16 +722,18 @@ fn joint_effort_and_speed(
     if kind == JointKind::Fixed {
         return Ok((f64::INFINITY, f64::INFINITY));
     }
+    // 0 is what many descriptions write for a limit they do not know (a hand's joints): it is
+    // read as such, and refused only for a joint the swing drives ([`crate::sim::model`]).
     let (name, limit) = (&joint.name, &joint.limit);
-    if !(limit.effort.is_finite() && limit.effort > 0.0) {
+    if !(limit.effort.is_finite() && limit.effort >= 0.0) {
         return Err(format!(
-            "joint '{name}' has effort limit {} N·m (must be > 0)",
+            "joint '{name}' has effort limit {} N·m (must be ≥ 0)",
             limit.effort
         ));
     }
-    if !(limit.velocity.is_finite() && limit.velocity > 0.0) {
+    if !(limit.velocity.is_finite() && limit.velocity >= 0.0) {
         return Err(format!(
-            "joint '{name}' has velocity limit {} rad/s (must be > 0)",
+            "joint '{name}' has velocity limit {} rad/s (must be ≥ 0)",
             limit.velocity
         ));
     }
@@ -811,29 +824,30 @@ mod tests {
         assert!((j.axis.z - 1.0).abs() < 1e-12);
     }
 
+    /// The error of compiling `text` into a model (impossible inertials are the model's errors:
+    /// the spec keeps them, so that one on the fixed base can be left out with a warning).
+    fn model_error(text: &str) -> String {
+        let spec = parse(text).unwrap();
+        crate::sim::model::RobotModel::compile(&spec, crate::sim::model::Drive::All, None)
+            .unwrap_err()
+            .to_string()
+    }
+
     #[test]
     fn rejects_bad_inertia() {
-        let bad = TWO_LINK.replace(r#"ixx="1""#, r#"ixx="5""#);
-        let err = parse(&bad).unwrap_err().to_string();
+        let err = model_error(&TWO_LINK.replace(r#"ixx="1""#, r#"ixx="5""#));
         assert!(
             err.contains("triangle inequality") && err.contains("'b'"),
             "{err}"
         );
-        let neg = TWO_LINK.replace(r#"izz="1""#, r#"izz="-1""#);
-        let err = parse(&neg).unwrap_err().to_string();
+        let err = model_error(&TWO_LINK.replace(r#"izz="1""#, r#"izz="-1""#));
         assert!(err.contains("negative principal moment"), "{err}");
-        let negative_mass = TWO_LINK.replace(r#"mass value="1""#, r#"mass value="-0.1""#);
-        let err = parse(&negative_mass).unwrap_err().to_string();
+        let err = model_error(&TWO_LINK.replace(r#"mass value="1""#, r#"mass value="-0.1""#));
         assert!(err.contains("mass -0.1"), "{err}");
-        let nan = TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#);
-        assert!(parse(&nan).unwrap_err().to_string().contains("non-finite"));
-        let without_mass = TWO_LINK.replace(r#"mass value="1""#, r#"mass value="0""#);
-        assert!(
-            parse(&without_mass)
-                .unwrap_err()
-                .to_string()
-                .contains("mass 0")
-        );
+        let err = model_error(&TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#));
+        assert!(err.contains("non-finite"), "{err}");
+        let err = model_error(&TWO_LINK.replace(r#"mass value="1""#, r#"mass value="0""#));
+        assert!(err.contains("mass 0"), "{err}");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! per file): each module tests one concern, named after what it guards.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+mod any_arm;
 mod baseball;
 mod common;
 mod compare;
@@ -12,6 +13,7 @@ mod fuzz_loaders;
 mod kinematics;
 mod learners;
 mod paper_claims;
+mod passive_dynamics;
 mod real_robots;
 mod real_urdfs;
 mod recording;

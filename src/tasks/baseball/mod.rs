@@ -7,8 +7,8 @@
 //! `effort_cost · Σⱼ q̈_des,j² Δt` every step; a miss instead returns `−miss_cost · gap` with gap
 //! the closest the bat came to the ball (m), so that the return has no cliff at the contact
 //! boundary; a swing that strikes its own body, the ground or the tee before the ball returns
-//! `−strike_cost`, below any near miss. Only the weights are learned; start, goal and
-//! duration stay those of the imitation. Discount 1. A swing whose simulation diverges (non-finite
+//! `−strike_cost`, below any near miss. The weights are learned, and optionally the duration
+//! ([`Baseball::learning_duration`]); start and goal stay those of the imitation. Discount 1. A swing whose simulation diverges (non-finite
 //! state, or a joint or the ball faster than 1000 rad/s or m/s) ends at once with return 0 and is
 //! flagged in its outcome, so that it never feeds NaN to the learner.
 
@@ -34,7 +34,13 @@ pub use swing::{SwingConfig, SwingEpisode, SwingResult, SwingSetup};
 pub struct Baseball {
     setup: Arc<SwingSetup>,
     record: bool,
+    learns_duration: bool,
 }
+
+/// The range of the primitive's duration a learned duration may take, as a multiple of the
+/// demonstration's: from four times faster to twice as slow (the episodic parameter is its
+/// natural logarithm, clamped into this range).
+pub const DURATION_SCALE_RANGE: [f64; 2] = [0.25, 2.0];
 
 /// A swing in progress.
 pub struct BaseballState {
@@ -45,7 +51,25 @@ pub struct BaseballState {
 impl Baseball {
     /// The task over `setup`; with `record` every swing keeps its trace (for replays).
     pub fn new(setup: Arc<SwingSetup>, record: bool) -> Self {
-        Self { setup, record }
+        Self {
+            setup,
+            record,
+            learns_duration: false,
+        }
+    }
+
+    /// The task with the primitive's duration an episodic parameter too: its logarithm relative
+    /// to the demonstration's (0: the demonstration's duration), within
+    /// [`DURATION_SCALE_RANGE`].
+    pub fn learning_duration(mut self) -> Self {
+        self.learns_duration = true;
+        self
+    }
+
+    /// The duration scale of episodic parameter `eta`: exp η within [`DURATION_SCALE_RANGE`].
+    pub fn duration_scale(eta: f64) -> f64 {
+        eta.exp()
+            .clamp(DURATION_SCALE_RANGE[0], DURATION_SCALE_RANGE[1])
     }
 
     /// The swing setup.
@@ -105,7 +129,24 @@ impl Task for Baseball {
         self.setup.dof()
     }
     fn horizon(&self) -> usize {
-        self.setup.episode_steps
+        if self.learns_duration {
+            (self.setup.episode_steps as f64 * DURATION_SCALE_RANGE[1]).ceil() as usize + 1
+        } else {
+            self.setup.episode_steps
+        }
+    }
+    fn episodic_dim(&self) -> usize {
+        usize::from(self.learns_duration)
+    }
+    fn begin(&self, state: &mut BaseballState, episodic: &[f64]) -> Result<()> {
+        if let [eta] = episodic {
+            state.episode = Some(SwingEpisode::retimed(
+                self.setup.clone(),
+                self.record,
+                Self::duration_scale(*eta),
+            )?);
+        }
+        Ok(())
     }
     fn discount(&self) -> f64 {
         1.0
@@ -206,9 +247,12 @@ impl Task for Baseball {
 }
 
 /// The mean swing of `policy` (no exploration), run exactly as the learning loop evaluates it;
-/// `record` keeps its trace.
+/// `record` keeps its trace. A policy with an episodic parameter learns the duration.
 pub fn mean_swing(setup: &Arc<SwingSetup>, policy: &Policy, record: bool) -> Result<SwingResult> {
-    let task = Baseball::new(setup.clone(), record);
+    let mut task = Baseball::new(setup.clone(), record);
+    if policy.episodic_dim() == 1 {
+        task = task.learning_duration();
+    }
     // The swing draws nothing without exploration; the evaluation stream is passed for form.
     let mut rng = stream(0, Purpose::Evaluation, &[0]);
     Ok(run_episode(&task, policy, &mut rng, false)?.outcome)

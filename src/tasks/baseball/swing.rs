@@ -181,6 +181,10 @@ impl SwingSetup {
 /// A swing in progress.
 pub struct SwingEpisode {
     setup: Arc<SwingSetup>,
+    /// The primitive it runs: the setup's, or retimed ([`SwingEpisode::retimed`]).
+    dmp: Dmp,
+    /// Control periods it lasts.
+    episode_steps: usize,
     sim: SwingSim,
     state: DmpState,
     qd_des: Vec<f64>,
@@ -211,12 +215,29 @@ impl SwingEpisode {
     /// its start until then. For tests of how the outcome varies with sub-step timing.
     pub fn shifted(setup: Arc<SwingSetup>, record: bool, delay: f64) -> Result<Self> {
         check_range("swing delay", delay, 0.0, setup.control_period)?;
-        let scene = Scene::build(&setup.config.scene, &setup.robot, &setup.dmp.start)?;
+        Self::start(setup.dmp.clone(), setup, record, delay)
+    }
+
+    /// A swing of the setup's primitive with its duration τ multiplied by `scale` (a DMP
+    /// scales in time: the same path, faster or slower), the episode lasting as much longer.
+    pub fn retimed(setup: Arc<SwingSetup>, record: bool, scale: f64) -> Result<Self> {
+        check_range("swing duration scale", scale, 0.01, 100.0)?;
+        let mut dmp = setup.dmp.clone();
+        dmp.tau *= scale;
+        Self::start(dmp, setup, record, 0.0)
+    }
+
+    fn start(dmp: Dmp, setup: Arc<SwingSetup>, record: bool, delay: f64) -> Result<Self> {
+        let scene = Scene::build(&setup.config.scene, &setup.robot, &dmp.start)?;
         let sim = SwingSim::new(scene, &setup.config.scene, &setup.config.control, record);
-        let state = setup.dmp.initial_state();
+        let state = dmp.initial_state();
         let dof = setup.dof();
+        let episode_steps =
+            (setup.config.episode_length * dmp.tau / setup.control_period).ceil() as usize;
         Ok(Self {
             setup,
+            dmp,
+            episode_steps,
             sim,
             state,
             qd_des: vec![0.0; dof],
@@ -228,12 +249,12 @@ impl SwingEpisode {
 
     /// Features φ(x) of the current phase (length = basis count).
     pub fn features(&self, out: &mut [f64]) {
-        self.setup.dmp.features(&self.state, out);
+        self.dmp.features(&self.state, out);
     }
 
     /// Whether the episode has run its course.
     pub fn done(&self) -> bool {
-        self.steps >= self.setup.episode_steps
+        self.steps >= self.episode_steps
     }
 
     /// Control periods taken so far.
@@ -251,7 +272,7 @@ impl SwingEpisode {
         } else {
             period
         };
-        let dmp = &self.setup.dmp;
+        let dmp = &self.dmp;
         dmp.step(&mut self.state, forcing, dt);
         self.state.velocity(dmp.tau, &mut self.qd_des);
         self.sim.control_step(&self.state.y, &self.qd_des)?;
