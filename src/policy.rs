@@ -2,8 +2,9 @@
 //!
 //! The mean action is linear in task features, `μ(x) = Θ φ(x)` with Θ (actions × features)
 //! stored row-major in θ. Exploration is either
-//! - on the actions, every step: `u ~ N(Θ φ(x), σ² I)`, where σ may itself be a learned
-//!   parameter (the last entry of θ) under one of three parameterisations ([`Sigma`]); or
+//! - on the actions, every step: `u ~ N(Θ φ(x), σ² I)`, where σ may itself be learned (the
+//!   entries of θ after Θ: one σ under two parameterisations, or one log σ per action,
+//!   [`Sigma`]); or
 //! - on the parameters, once per episode: `Θ̃ ~ N(Θ, diag(s²))`, then `u = Θ̃ φ(x)`.
 //!
 //! A policy may also carry episodic parameters η (the last entries of θ), drawn once per episode
@@ -41,6 +42,16 @@ pub enum Sigma {
         /// σ as η → ∞.
         floor: f64,
     },
+    /// One σⱼ = exp ρⱼ per action, the ρⱼ the parameters after Θ: the paper's Gaussian policy
+    /// learning its exploration per degree of freedom, log-parameterised so that a step changes
+    /// σ by the same factor at any scale (ρⱼ's Fisher information is 2 per noisy step, whatever
+    /// σ). Each σⱼ is kept within [`min`, `max`] by the learner's step.
+    PerAction {
+        /// Smallest σ allowed.
+        min: f64,
+        /// Largest σ allowed.
+        max: f64,
+    },
 }
 
 /// Where the exploration noise enters.
@@ -57,6 +68,18 @@ pub enum Exploration {
         /// Standard deviation per mean parameter; one value applies to all.
         sigma: Vec<f64>,
     },
+    /// Gaussian noise on the mean parameters, drawn once per episode, with one σⱼ = exp ρⱼ per
+    /// action shared by that action's weights (a joint's, in a primitive), the ρⱼ the parameters
+    /// after Θ: a search distribution whose Fisher matrix is diag(1/σ², 2·features), so that the
+    /// natural gradient steps the mean in units of its own spread and narrows (or widens) each
+    /// spread by a factor per step (the natural evolution strategies' separable Gaussian). Each
+    /// σⱼ is kept within [`min`, `max`].
+    LearnedParameter {
+        /// Smallest σ allowed.
+        min: f64,
+        /// Largest σ allowed.
+        max: f64,
+    },
 }
 
 /// A linear-Gaussian policy.
@@ -67,7 +90,7 @@ pub struct Policy {
     pub action_dim: usize,
     /// Number of features per action.
     pub feature_dim: usize,
-    /// θ: Θ row-major (action_dim · feature_dim entries), then σ's parameter if σ is learned,
+    /// θ: Θ row-major (action_dim · feature_dim entries), then σ's parameters if σ is learned,
     /// then the episodic parameters η.
     pub theta: Vec<f64>,
     /// How it explores.
@@ -135,7 +158,27 @@ impl Policy {
                     // σ − floor = 1/(1+e^η)  ⇒  η = ln(1/excess − 1).
                     theta.push((1.0 / excess - 1.0).ln());
                 }
+                Sigma::PerAction { min, max } => {
+                    positive("exploration.min", *min)?;
+                    if !(max.is_finite() && max >= min && sigma0 >= *min && sigma0 <= *max) {
+                        return Err(Error::invalid(
+                            "sigma",
+                            format!("initial σ {sigma0} must lie in [{min}, {max}]"),
+                        ));
+                    }
+                    theta.extend(std::iter::repeat_n(sigma0.ln(), action_dim));
+                }
             },
+            Exploration::LearnedParameter { min, max } => {
+                positive("exploration.min", *min)?;
+                if !(max.is_finite() && max >= min && sigma0 >= *min && sigma0 <= *max) {
+                    return Err(Error::invalid(
+                        "sigma",
+                        format!("initial σ {sigma0} must lie in [{min}, {max}]"),
+                    ));
+                }
+                theta.extend(std::iter::repeat_n(sigma0.ln(), action_dim));
+            }
             Exploration::Parameter { sigma } => {
                 if sigma.len() != 1 && sigma.len() != theta.len() {
                     return Err(Error::invalid(
@@ -222,7 +265,8 @@ impl Policy {
         matches!(self.exploration, Exploration::Action { .. })
     }
 
-    /// The action noise's σ and dσ/d(its parameter); `None` without action noise.
+    /// The action noise's σ and dσ/d(its parameter); `None` without action noise. Per-action σ
+    /// gives their geometric mean (and 0: no one parameter).
     pub fn sigma(&self) -> Option<(f64, f64)> {
         match &self.exploration {
             Exploration::Action { sigma } => Some(match sigma {
@@ -233,19 +277,68 @@ impl Policy {
                     let s = 1.0 / (1.0 + eta.exp());
                     (floor + s, -s * (1.0 - s))
                 }
+                Sigma::PerAction { .. } => {
+                    let logs = self.sigma_parameters();
+                    ((logs.iter().sum::<f64>() / logs.len() as f64).exp(), 0.0)
+                }
             }),
-            Exploration::Parameter { .. } => None,
+            Exploration::Parameter { .. } | Exploration::LearnedParameter { .. } => None,
         }
+    }
+
+    /// Each action's noise σ (empty without action noise).
+    pub fn action_sigmas(&self) -> Vec<f64> {
+        match &self.exploration {
+            Exploration::Action {
+                sigma: Sigma::PerAction { .. },
+            } => self.sigma_parameters().iter().map(|r| r.exp()).collect(),
+            Exploration::Action { .. } => {
+                let s = self.sigma().map_or(0.0, |s| s.0);
+                vec![s; self.action_dim]
+            }
+            Exploration::Parameter { .. } | Exploration::LearnedParameter { .. } => Vec::new(),
+        }
+    }
+
+    /// Each mean parameter's draw σ under parameter exploration (empty under action noise).
+    pub fn parameter_sigmas(&self) -> Vec<f64> {
+        match &self.exploration {
+            Exploration::Parameter { sigma } => (0..self.gain_dim())
+                .map(|i| Self::parameter_sigma(sigma, i))
+                .collect(),
+            Exploration::LearnedParameter { .. } => {
+                let k = self.feature_dim;
+                (0..self.gain_dim())
+                    .map(|i| self.sigma_parameters()[i / k].exp())
+                    .collect()
+            }
+            Exploration::Action { .. } => Vec::new(),
+        }
+    }
+
+    /// Number of σ's parameters in θ (after Θ): 0 when σ is fixed or there is no action noise.
+    pub fn sigma_dim(&self) -> usize {
+        match &self.exploration {
+            Exploration::Action {
+                sigma: Sigma::Direct { .. } | Sigma::Logistic { .. },
+            } => 1,
+            Exploration::Action {
+                sigma: Sigma::PerAction { .. },
+            } => self.action_dim,
+            Exploration::LearnedParameter { .. } => self.action_dim,
+            _ => 0,
+        }
+    }
+
+    /// σ's parameters in θ.
+    fn sigma_parameters(&self) -> &[f64] {
+        let i = self.gain_dim();
+        &self.theta[i..i + self.sigma_dim()]
     }
 
     /// Whether σ is a learned parameter.
     pub fn learns_sigma(&self) -> bool {
-        matches!(
-            self.exploration,
-            Exploration::Action {
-                sigma: Sigma::Direct { .. } | Sigma::Logistic { .. }
-            }
-        )
+        self.sigma_dim() > 0
     }
 
     /// Replaces the per-parameter σ of parameter exploration: one value, one per mean parameter,
@@ -294,6 +387,19 @@ impl Policy {
                     g + e
                 })
                 .collect(),
+            Exploration::LearnedParameter { .. } => {
+                let (n, k) = (self.gain_dim(), self.feature_dim);
+                (0..n)
+                    .map(|i| {
+                        let s = self.theta[n + i / k].exp();
+                        let e = s * standard_normal(rng);
+                        score[i] = e / (s * s);
+                        // d/dρ log N(Θ̃; Θ, e^{2ρ}) = Σ over the action's weights of e²/σ² − 1.
+                        score[n + i / k] += e * e / (s * s) - 1.0;
+                        self.theta[i] + e
+                    })
+                    .collect()
+            }
             Exploration::Action { .. } => self.gains().to_vec(),
         };
         let start = self.episodic_start();
@@ -337,6 +443,23 @@ impl Policy {
             return;
         };
         let k = self.feature_dim;
+        if let Exploration::Action {
+            sigma: Sigma::PerAction { .. },
+        } = &self.exploration
+        {
+            let first = self.gain_dim();
+            for (j, a) in action.iter_mut().enumerate() {
+                let sigma = self.theta[first + j].exp();
+                let e = sigma * standard_normal(rng);
+                *a += e;
+                for (i, f) in features.iter().enumerate() {
+                    score[j * k + i] = e * f / (sigma * sigma);
+                }
+                // d/dρ log N(u; μ, e^{2ρ}) = e²/σ² − 1.
+                score[first + j] = e * e / (sigma * sigma) - 1.0;
+            }
+            return;
+        }
         let mut sq = 0.0;
         for (j, a) in action.iter_mut().enumerate() {
             let e = sigma * standard_normal(rng);
@@ -353,7 +476,32 @@ impl Policy {
         }
     }
 
-    /// Applies a step Δθ, keeping a directly parameterised σ above its floor.
+    /// Scales the exploration's σ by `factor` (positive): a fixed σ or parameter σ directly, a
+    /// learned log σ by adding ln factor (within its bounds); σ learned through the logistic or
+    /// directly is left to the learner.
+    pub fn scale_exploration(&mut self, factor: f64) {
+        let i = self.gain_dim();
+        let n = self.sigma_dim();
+        match &mut self.exploration {
+            Exploration::Action {
+                sigma: Sigma::Fixed { sigma },
+            } => *sigma *= factor,
+            Exploration::Parameter { sigma } => sigma.iter_mut().for_each(|s| *s *= factor),
+            Exploration::Action {
+                sigma: Sigma::PerAction { min, max },
+            }
+            | Exploration::LearnedParameter { min, max } => {
+                let (lo, hi) = (min.ln(), max.ln());
+                for rho in &mut self.theta[i..i + n] {
+                    *rho = (*rho + factor.ln()).clamp(lo, hi);
+                }
+            }
+            Exploration::Action { .. } => {}
+        }
+    }
+
+    /// Applies a step Δθ, keeping a directly parameterised σ above its floor and per-action σ
+    /// within their bounds.
     pub fn apply(&mut self, delta: &DVector<f64>) -> Result<()> {
         if delta.len() != self.dim() || !delta.iter().all(|d| d.is_finite()) {
             return Err(Error::Divergence(format!(
@@ -375,6 +523,16 @@ impl Policy {
             Exploration::Action {
                 sigma: Sigma::Logistic { .. },
             } => self.theta[i] = self.theta[i].clamp(-ETA_LIMIT, ETA_LIMIT),
+            Exploration::Action {
+                sigma: Sigma::PerAction { min, max },
+            }
+            | Exploration::LearnedParameter { min, max } => {
+                let (lo, hi) = (min.ln(), max.ln());
+                let n = self.sigma_dim();
+                for rho in &mut self.theta[i..i + n] {
+                    *rho = rho.clamp(lo, hi);
+                }
+            }
             _ => {}
         }
         Ok(())
@@ -393,38 +551,84 @@ mod tests {
     /// The score's expectation is zero and it matches a finite difference of log π.
     #[test]
     fn action_score_is_the_gradient_of_log_density() {
-        let policy = Policy::new(
+        for (sigma, params) in [
+            (Sigma::Logistic { floor: 0.1 }, 5),
+            (
+                Sigma::PerAction {
+                    min: 0.01,
+                    max: 4.0,
+                },
+                6,
+            ),
+        ] {
+            let policy = Policy::new(
+                2,
+                2,
+                vec![0.5, -1.0, 2.0, 0.1],
+                Exploration::Action { sigma },
+                0.4,
+            )
+            .unwrap();
+            assert_eq!(policy.dim(), params);
+            let features = [0.7, -0.3];
+            let mut rng = stream(3, Purpose::Fixture, &[]);
+            let draw = policy.begin_episode(&mut rng);
+            let mut u = [0.0; 2];
+            let mut score = vec![0.0; params];
+            policy.act(&draw, &features, &mut rng, &mut u, &mut score);
+            let log_density = |p: &Policy| {
+                let sigmas = p.action_sigmas();
+                let mut mu = [0.0; 2];
+                Policy::mean_action(p.gains(), &features, &mut mu);
+                (0..2)
+                    .map(|j| -0.5 * ((u[j] - mu[j]) / sigmas[j]).powi(2) - sigmas[j].ln())
+                    .sum::<f64>()
+            };
+            for (i, s) in score.iter().enumerate() {
+                let h = 1e-6;
+                let (mut plus, mut minus) = (policy.clone(), policy.clone());
+                plus.theta[i] += h;
+                minus.theta[i] -= h;
+                let fd = (log_density(&plus) - log_density(&minus)) / (2.0 * h);
+                assert!((fd - s).abs() < 1e-6, "θ{i}: {fd} vs {s}");
+            }
+        }
+    }
+
+    /// Per-action σ starts at σ₀ for every action and stays within its bounds.
+    #[test]
+    fn per_action_sigma_is_bounded() {
+        let mut policy = Policy::new(
             2,
-            2,
-            vec![0.5, -1.0, 2.0, 0.1],
+            1,
+            vec![0.0, 0.0],
             Exploration::Action {
-                sigma: Sigma::Logistic { floor: 0.1 },
+                sigma: Sigma::PerAction { min: 0.5, max: 2.0 },
             },
-            0.4,
+            1.0,
         )
         .unwrap();
-        let features = [0.7, -0.3];
-        let mut rng = stream(3, Purpose::Fixture, &[]);
-        let draw = policy.begin_episode(&mut rng);
-        let mut u = [0.0; 2];
-        let mut score = [0.0; 5];
-        policy.act(&draw, &features, &mut rng, &mut u, &mut score);
-        let log_density = |p: &Policy| {
-            let (s, _) = p.sigma().unwrap();
-            let mut mu = [0.0; 2];
-            Policy::mean_action(p.gains(), &features, &mut mu);
-            (0..2)
-                .map(|j| -0.5 * ((u[j] - mu[j]) / s).powi(2) - s.ln())
-                .sum::<f64>()
-        };
-        for (i, s) in score.iter().enumerate() {
-            let h = 1e-6;
-            let (mut plus, mut minus) = (policy.clone(), policy.clone());
-            plus.theta[i] += h;
-            minus.theta[i] -= h;
-            let fd = (log_density(&plus) - log_density(&minus)) / (2.0 * h);
-            assert!((fd - s).abs() < 1e-6, "θ{i}: {fd} vs {s}");
-        }
+        assert_eq!(policy.action_sigmas(), vec![1.0, 1.0]);
+        policy
+            .apply(&DVector::from_vec(vec![0.0, 0.0, -5.0, 0.3]))
+            .unwrap();
+        let s = policy.action_sigmas();
+        assert!(
+            (s[0] - 0.5).abs() < 1e-12 && (s[1] - 0.3f64.exp()).abs() < 1e-12,
+            "{s:?}"
+        );
+        assert!(
+            Policy::new(
+                1,
+                1,
+                vec![0.0],
+                Exploration::Action {
+                    sigma: Sigma::PerAction { min: 0.5, max: 2.0 }
+                },
+                3.0
+            )
+            .is_err()
+        );
     }
 
     #[test]
@@ -446,5 +650,48 @@ mod tests {
             let expected = (draw.gains[i] - policy.theta[i]) / (s * s);
             assert!((draw.score[i] - expected).abs() < 1e-12);
         }
+    }
+
+    /// Learned per-action parameter σ: the draw's score is ∇ log N(Θ̃; Θ, σ²) in Θ and in each
+    /// action's log σ (finite differences of the log density).
+    #[test]
+    fn learned_parameter_score_is_the_gradient_of_the_draw_density() {
+        let policy = Policy::new(
+            2,
+            2,
+            vec![1.0, 2.0, 3.0, -1.0],
+            Exploration::LearnedParameter {
+                min: 0.01,
+                max: 5.0,
+            },
+            0.3,
+        )
+        .unwrap();
+        assert_eq!(policy.dim(), 6);
+        let mut rng = stream(5, Purpose::Fixture, &[]);
+        let draw = policy.begin_episode(&mut rng);
+        let log_density = |p: &Policy| {
+            p.gains()
+                .iter()
+                .zip(p.parameter_sigmas())
+                .zip(&draw.gains)
+                .map(|((m, s), g)| -0.5 * ((g - m) / s).powi(2) - s.ln())
+                .sum::<f64>()
+        };
+        for i in 0..policy.dim() {
+            let h = 1e-6;
+            let (mut plus, mut minus) = (policy.clone(), policy.clone());
+            plus.theta[i] += h;
+            minus.theta[i] -= h;
+            let fd = (log_density(&plus) - log_density(&minus)) / (2.0 * h);
+            assert!(
+                (fd - draw.score[i]).abs() < 1e-5,
+                "θ{i}: {fd} vs {}",
+                draw.score[i]
+            );
+        }
+        let mut narrowed = policy.clone();
+        narrowed.scale_exploration(0.5);
+        assert!((narrowed.parameter_sigmas()[3] - 0.15).abs() < 1e-12);
     }
 }

@@ -45,6 +45,9 @@ pub struct BaseballPreset {
 /// The duration of the shipped arm's demonstration (s), against which exploration σ is stated.
 pub const REFERENCE_DURATION_S: f64 = 0.736;
 
+/// The range a learned per-joint σ is kept within, as multiples of the initial `sigma`.
+pub const LEARNED_SIGMA_RANGE: [f64; 2] = [0.01, 4.0];
+
 /// A baseball learning run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -61,6 +64,13 @@ pub struct BaseballExperiment {
     /// that the noise integrated over a swing, and the natural step an update takes, mean the same
     /// whatever its duration. Default 10 for action, 3 for parameter exploration.
     pub sigma: f64,
+    /// Learn the exploration's σ, one per joint, as the paper's Gaussian policy can: log σ in θ,
+    /// stepped by the natural gradient with its Fisher block, within [`LEARNED_SIGMA_RANGE`] of
+    /// `sigma` (action noise: [`Sigma::PerAction`]; parameter noise: one σ per joint's weights,
+    /// [`Exploration::LearnedParameter`]). Gradient learners only. Default false: under per-step
+    /// action noise log σ's Fisher information is 2 per control step, so a natural step moves σ
+    /// by about 1 % (README, "eNAC on the baseball task").
+    pub learn_sigma: bool,
     /// Learn the primitive's duration too, as an episodic parameter (its logarithm, explored by
     /// `duration_sigma` per swing, within a quarter to twice the demonstration's): a slow arm's
     /// generated demonstration is slowed to half its joints' speed limits, and the learner can
@@ -120,8 +130,10 @@ impl BaseballExperiment {
                 seed: 1,
                 evaluation_rollouts: 1,
                 step_halving: !algorithm.needs_parameter_exploration(),
+                exploration_backoff: None,
             },
             record_every: 10,
+            learn_sigma: false,
             learn_duration: None,
             duration_sigma: 0.1,
         }
@@ -166,7 +178,17 @@ impl BaseballExperiment {
         let dmp = &setup.dmp;
         let sigma = self.effective_sigma(setup);
         let exploration = match self.exploration {
+            ExplorationKind::Parameter if self.learn_sigma => Exploration::LearnedParameter {
+                min: sigma * LEARNED_SIGMA_RANGE[0],
+                max: sigma * LEARNED_SIGMA_RANGE[1],
+            },
             ExplorationKind::Parameter => Exploration::Parameter { sigma: vec![sigma] },
+            ExplorationKind::Action if self.learn_sigma => Exploration::Action {
+                sigma: Sigma::PerAction {
+                    min: sigma * LEARNED_SIGMA_RANGE[0],
+                    max: sigma * LEARNED_SIGMA_RANGE[1],
+                },
+            },
             ExplorationKind::Action => Exploration::Action {
                 sigma: Sigma::Fixed { sigma },
             },
@@ -176,7 +198,7 @@ impl BaseballExperiment {
             dmp.basis.len(),
             dmp.param_vector(),
             exploration,
-            0.0,
+            sigma,
         )?;
         if self.learns_duration(setup) {
             policy.with_episodic(vec![0.0], vec![self.duration_sigma])
@@ -265,6 +287,15 @@ impl Experiment for BaseballExperiment {
                 "exploration",
                 format!(
                     "{} learns from parameter draws: use parameter exploration",
+                    self.learner.algorithm.name()
+                ),
+            ));
+        }
+        if self.learn_sigma && self.learner.algorithm.needs_parameter_exploration() {
+            return Err(Error::invalid(
+                "learn_sigma",
+                format!(
+                    "{} adapts its own exploration: set it false",
                     self.learner.algorithm.name()
                 ),
             ));

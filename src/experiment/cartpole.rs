@@ -88,6 +88,7 @@ impl CartPoleExperiment {
                 seed: 1,
                 evaluation_rollouts: 1,
                 step_halving: false,
+                exploration_backoff: None,
             },
             tolerance: 0.05,
         }

@@ -62,6 +62,7 @@ impl LqrExperiment {
                 seed: 1,
                 evaluation_rollouts: 50,
                 step_halving: false,
+                exploration_backoff: None,
             },
         }
     }

@@ -57,6 +57,7 @@ impl ToyExperiment {
                 seed: 1,
                 evaluation_rollouts: 1,
                 step_halving: false,
+                exploration_backoff: None,
             },
             threshold: 0.05,
         }

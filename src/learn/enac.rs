@@ -216,6 +216,12 @@ impl Learner for Enac {
         Ok(())
     }
 
+    /// Drops the regression's rows: they were taken at policies the run has left.
+    fn rejected(&mut self) {
+        self.statistics = EnacStatistics::default();
+        self.history.clear();
+    }
+
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {
         check_batch("enac", batch, 1)?;
         for t in batch {

@@ -272,6 +272,10 @@ pub trait Learner: Send {
     fn start(&mut self, _policy: &crate::policy::Policy) -> Result<()> {
         Ok(())
     }
+    /// The run went back to an earlier policy (step halving rejected the current one): what the
+    /// learner carries from rollouts of policies since then no longer describes the policy it
+    /// will step. Default: nothing to drop.
+    fn rejected(&mut self) {}
     /// Whether its updates are steps along an estimate, which may be scaled (gradient learners),
     /// rather than moves of its own search distribution (PoWER, CMA-ES). Default true.
     fn takes_steps(&self) -> bool {

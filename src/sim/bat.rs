@@ -1,6 +1,6 @@
 //! Bats: the bat an arm holds, made to measure from its length, mass, barrel radius and balance
 //! point ([`BatSpec`], with sourced presets [`BatPreset`]) or modelled by the robot's own URDF
-//! ([`BatChoice::EndLink`]); and the bat as the impact sees it ([`BatModel`]): the bat link's own
+//! ([`BatName::EndLink`]); and the bat as the impact sees it ([`BatModel`]): the bat link's own
 //! mass properties (the hands play no part in the ~1 ms collision) and its long axis from knob to
 //! tip.
 //!

@@ -42,6 +42,12 @@ pub struct TrainConfig {
     /// learner's own, after each improvement). For deterministic evaluations (the swing), where
     /// a worse evaluation is a worse policy; gradient learners only. Default false.
     pub step_halving: bool,
+    /// Under step halving, also scale the exploration's σ by this factor (in (0, 1)) at each
+    /// rejection, and have the learner drop what it carries (rows taken at the rejected policies
+    /// and at the old σ): exploration that narrows where exploring swings fall off a cliff
+    /// beside the best policy (issue 20's tee). Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exploration_backoff: Option<f64>,
 }
 
 impl Default for TrainConfig {
@@ -52,6 +58,7 @@ impl Default for TrainConfig {
             seed: 1,
             evaluation_rollouts: 1,
             step_halving: false,
+            exploration_backoff: None,
         }
     }
 }
@@ -85,6 +92,15 @@ impl TrainConfig {
                 "step_halving",
                 "needs evaluation rollouts to compare policies",
             ));
+        }
+        if let Some(factor) = self.exploration_backoff {
+            check_range("exploration_backoff", factor, 1e-3, 0.999)?;
+            if !self.step_halving {
+                return Err(Error::invalid(
+                    "exploration_backoff",
+                    "acts on step halving's rejections: turn step_halving on",
+                ));
+            }
         }
         if self.step_halving && !learner.takes_steps() {
             return Err(Error::invalid(
@@ -359,6 +375,13 @@ impl<S: TaskStats> Run<S> {
         match &self.best {
             Some((best, best_r)) if config.step_halving && (r.is_nan() || r < *best_r) => {
                 self.policy = best.clone();
+                if let Some(factor) = config.exploration_backoff {
+                    self.policy.scale_exploration(factor);
+                    if let Some((best, _)) = self.best.as_mut() {
+                        best.scale_exploration(factor);
+                    }
+                    self.learner.rejected();
+                }
                 self.step_scale = (self.step_scale * 0.5).max(MIN_STEP_SCALE);
                 Ok((self.evaluate(task, config, pool)?, Some(r)))
             }

@@ -243,6 +243,21 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         r#"{"swing": {"scene": {"tee_height": 30}}}"#,
     )
     .unwrap();
+    fs::write(
+        p.join("backoff.json"),
+        r#"{"train": {"exploration_backoff": 1.5}}"#,
+    )
+    .unwrap();
+    fs::write(
+        p.join("backoff_without_halving.json"),
+        r#"{"train": {"exploration_backoff": 0.5, "step_halving": false}}"#,
+    )
+    .unwrap();
+    fs::write(
+        p.join("power_sigma.json"),
+        r#"{"learner": {"algorithm": "power"}, "learn_sigma": true}"#,
+    )
+    .unwrap();
     let mut cases: Vec<(Vec<String>, String)> = Vec::new();
     for (file, culprit) in &urdfs {
         cases.push((
@@ -274,6 +289,18 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             vec!["baseball", "--config", "range.json"],
             "invalid swing.scene.tee_height",
+        ),
+        (
+            vec!["baseball", "--config", "backoff.json"],
+            "invalid train.exploration_backoff",
+        ),
+        (
+            vec!["baseball", "--config", "backoff_without_halving.json"],
+            "turn step_halving on",
+        ),
+        (
+            vec!["baseball", "--config", "power_sigma.json"],
+            "invalid learn_sigma",
         ),
         (vec!["baseball", "--resume", "no_such_run"], "no_such_run"),
         (

@@ -342,7 +342,8 @@ fn path_strike(
 
 /// Generates a demonstration for `robot` mounted as `config` says and checks it in simulation:
 /// the first arc whose planned path strikes nothing, refined in closed loop until its swing meets
-/// the ball on the sweet spot; else the best candidate found (see [`GeneratedDemo::better_than`]).
+/// the ball on the sweet spot; else the best candidate found (with contact first, then nearest
+/// the sweet spot, then the closest miss).
 pub fn generate(config: &SwingConfig, robot: &LoadedRobot) -> Result<GeneratedDemo> {
     let scene = &config.scene;
     let mount = scene.mount();
