@@ -34,10 +34,12 @@
 //! (Rapier's), learning in f64. Every random draw comes from a seeded stream ([`rng`]).
 //!
 //! ## Limitations
-//! An arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind; the arm's
-//! recoil from the impact is not applied; collision meshes collide as their convex hulls;
-//! prismatic joints are held at zero by their motors, `<mimic>` joints locked, floating and
-//! planar joints rejected; only DMP weights are learned; LSTD-Q's actor steps between batches.
+//! The shipped arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind;
+//! the arm's recoil from the impact is not applied; concave collision meshes collide as convex
+//! parts (V-HACD); prismatic joints are held at zero by their motors, `<mimic>` joints locked,
+//! floating and planar joints rejected; the primitive's goal is not learned (its weights are,
+//! and its duration for a generated demonstration); eNAC stalls at 18 m on the baseball task
+//! (README, "Why eNAC stops at 18 m"); LSTD-Q's actor steps between batches.
 
 pub mod assets;
 pub mod compare;

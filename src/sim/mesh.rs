@@ -4,8 +4,9 @@
 //! `scale`.
 //!
 //! Collisions use the convex hull of a mesh's vertices (parry's quickhull, computed once per
-//! mesh when the scene is built): exact for convex links, an over-approximation for concave ones
-//! (documented in the README). Visuals draw the triangles.
+//! mesh when the scene is built), exact for convex links; a concave mesh (volume under
+//! [`CONCAVE_BELOW`] of its hull's) collides as a V-HACD convex decomposition instead. Visuals
+//! draw the triangles.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

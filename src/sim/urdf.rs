@@ -10,7 +10,7 @@
 //! (prismatic and `<mimic>` joints are read here and held by the model); box, cylinder, capsule
 //! and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ and
 //! COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
-//! colliding as their convex hulls and drawn as triangles. Floating and planar joints are refused.
+//! colliding as their convex hulls (or convex parts, [`crate::sim::mesh`]) and drawn as triangles. Floating and planar joints are refused.
 //! Tags that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are
 //! SI: metres, kilograms, radians, N·m, N·m·s/rad.
 
@@ -49,7 +49,8 @@ pub enum Geometry {
         /// Radius (m).
         radius: f64,
     },
-    /// A triangle mesh read from a file; it collides as its convex hull.
+    /// A triangle mesh read from a file; it collides as its convex hull, or as convex parts when
+    /// concave ([`crate::sim::mesh`]).
     Mesh {
         /// The mesh, shared by every copy of the model.
         mesh: std::sync::Arc<MeshData>,
