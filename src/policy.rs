@@ -159,25 +159,11 @@ impl Policy {
                     theta.push((1.0 / excess - 1.0).ln());
                 }
                 Sigma::PerAction { min, max } => {
-                    positive("exploration.min", *min)?;
-                    if !(max.is_finite() && max >= min && sigma0 >= *min && sigma0 <= *max) {
-                        return Err(Error::invalid(
-                            "sigma",
-                            format!("initial σ {sigma0} must lie in [{min}, {max}]"),
-                        ));
-                    }
-                    theta.extend(std::iter::repeat_n(sigma0.ln(), action_dim));
+                    theta.extend(log_sigmas(*min, *max, sigma0, action_dim)?);
                 }
             },
             Exploration::LearnedParameter { min, max } => {
-                positive("exploration.min", *min)?;
-                if !(max.is_finite() && max >= min && sigma0 >= *min && sigma0 <= *max) {
-                    return Err(Error::invalid(
-                        "sigma",
-                        format!("initial σ {sigma0} must lie in [{min}, {max}]"),
-                    ));
-                }
-                theta.extend(std::iter::repeat_n(sigma0.ln(), action_dim));
+                theta.extend(log_sigmas(*min, *max, sigma0, action_dim)?);
             }
             Exploration::Parameter { sigma } => {
                 if sigma.len() != 1 && sigma.len() != theta.len() {
@@ -537,6 +523,19 @@ impl Policy {
         }
         Ok(())
     }
+}
+
+/// `count` learned log σ, each starting at ln `sigma0`, after checking that `sigma0` lies in the
+/// learned range [`min`, `max`] (`min` > 0).
+fn log_sigmas(min: f64, max: f64, sigma0: f64, count: usize) -> Result<Vec<f64>> {
+    positive("exploration.min", min)?;
+    if !(max.is_finite() && max >= min && sigma0 >= min && sigma0 <= max) {
+        return Err(Error::invalid(
+            "sigma",
+            format!("initial σ {sigma0} must lie in [{min}, {max}]"),
+        ));
+    }
+    Ok(vec![sigma0.ln(); count])
 }
 
 fn positive(field: &str, v: f64) -> Result<()> {

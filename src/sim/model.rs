@@ -493,8 +493,9 @@ impl RobotModel {
     }
 }
 
-/// The mass, centre of mass (body frame) and inertia about it of body `links` of `groups`.
-fn body_mass(
+/// The mass (kg), centre of mass (body frame, m) and inertia about it (kg·m²) of the body made
+/// of links `body` of `groups`, summed in f64; zeros for a massless body.
+pub(crate) fn body_mass(
     links: &[Link],
     groups: &BodyGroups,
     body: &[usize],

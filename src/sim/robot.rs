@@ -11,14 +11,14 @@
 //! for exact geometric queries (the bat's time of impact with the ball, strikes of the body, the
 //! ground and the tee, [`crate::sim::strikes`]).
 
-use nalgebra::{Isometry3, Matrix3, SymmetricEigen, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, SymmetricEigen, UnitQuaternion, Vector3};
 use parry3d::shape::SharedShape;
 use rapier3d::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::sim::actuator::MotorCommand;
 use crate::sim::convert::{from_pose, to_pose, to_vec};
-use crate::sim::model::{BodyGroups, RobotModel};
+use crate::sim::model::{self, BodyGroups, RobotModel};
 use crate::sim::urdf::{Geometry, Joint, JointKind, Shape};
 
 /// One collision shape of the robot, placed in its body.
@@ -246,28 +246,10 @@ fn insert_bodies(
 /// small gripper jaw's, which then tumbles the wrist (found against Pinocchio, see
 /// `tests/it/passive_dynamics.rs`).
 fn body_mass(model: &RobotModel, groups: &BodyGroups, links: &[usize]) -> MassProperties {
-    let parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = links
-        .iter()
-        .filter_map(|&l| {
-            let inertial = model.links()[l].inertial.as_ref()?;
-            let frame = groups.link_in_body[l].1 * inertial.origin;
-            let r = frame.rotation.to_rotation_matrix();
-            let tensor = r.matrix() * inertial.inertia * r.matrix().transpose();
-            Some((inertial.mass, frame.translation.vector, tensor))
-        })
-        .collect();
-    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    let (mass, com, tensor) = model::body_mass(model.links(), groups, links);
     if mass <= 0.0 {
         return MassProperties::default();
     }
-    let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
-    let tensor: Matrix3<f64> = parts
-        .iter()
-        .map(|(m, c, i)| {
-            let d = c - com;
-            i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m
-        })
-        .sum();
     let eigen = SymmetricEigen::new(0.5 * (tensor + tensor.transpose()));
     let mut axes = eigen.eigenvectors;
     let mut moments = eigen.eigenvalues;

@@ -10,33 +10,14 @@
 //! With `NAC_SIM_LONG=1` each also learns for 300 episodes with the default settings, and the
 //! table of the README ("Bring your own arm") is printed (about 5 minutes on 2 cores).
 
-use crate::common;
+use crate::common::{self, robot_data};
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nac_sim::sim::mesh::PackagePaths;
 use nac_sim::sim::model::RegularizedKind;
 use nac_sim::tasks::baseball::SwingConfig;
 use nac_sim::tasks::baseball::demo::{SWEET_SPOT_TOLERANCE, load_and_generate};
-
-/// The `example-robot-data` share folder, or `None` (with a note) where it was not fetched.
-pub fn robot_data() -> Option<PathBuf> {
-    let dir = std::env::var_os("NAC_SIM_ROBOT_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| common::root().join("target/robot-data/example-robot-data"));
-    if dir.join("robots/human_description").is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("NAC_SIM_REQUIRE_ROBOT_DATA").is_none(),
-        "NAC_SIM_REQUIRE_ROBOT_DATA is set but {} holds no robots",
-        dir.display()
-    );
-    eprintln!(
-        "note: real robot descriptions not fetched (scripts/fetch-robot-data.sh target/robot-data); skipped"
-    );
-    None
-}
 
 /// An arm of the set: its name, URDF (relative to the share folder) and end link.
 pub const ARMS: [(&str, &str, &str); 10] = [

@@ -42,3 +42,27 @@ pub fn send_signal(child: &std::process::Child, signal: i32) -> bool {
     let status = unsafe { libc::kill(child.id() as i32, signal) };
     status == 0
 }
+
+/// The `example-robot-data` share folder (`NAC_SIM_ROBOT_DATA`, by default
+/// `target/robot-data/example-robot-data`), or `None` (with a note) where it was not fetched;
+/// a test failure instead where `NAC_SIM_REQUIRE_ROBOT_DATA` is set.
+pub fn robot_data() -> Option<PathBuf> {
+    let dir = std::env::var_os("NAC_SIM_ROBOT_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target/robot-data/example-robot-data"));
+    if ["ur_description", "human_description"]
+        .iter()
+        .all(|robot| dir.join("robots").join(robot).is_dir())
+    {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("NAC_SIM_REQUIRE_ROBOT_DATA").is_none(),
+        "NAC_SIM_REQUIRE_ROBOT_DATA is set but {} holds no robots",
+        dir.display()
+    );
+    eprintln!(
+        "note: real robot descriptions not fetched (scripts/fetch-robot-data.sh target/robot-data); skipped"
+    );
+    None
+}

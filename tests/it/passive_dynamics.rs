@@ -14,8 +14,8 @@
 //! (`.ci/run` makes a virtual environment and sets it, and `NAC_SIM_REQUIRE_PINOCCHIO=1`);
 //! without it the test says so and passes, unless required.
 
-use crate::any_arm::{config, robot_data};
-use crate::common;
+use crate::any_arm::config;
+use crate::common::{self, robot_data};
 
 use nac_sim::sim::model::{Drive, RobotModel};
 use nac_sim::sim::robot::Robot;

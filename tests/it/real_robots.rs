@@ -8,10 +8,10 @@
 //! `NAC_SIM_ROBOT_DATA=DIR/example-robot-data` and `NAC_SIM_REQUIRE_ROBOT_DATA=1`). Without them
 //! the tests say so and pass, unless required.
 
-use crate::common;
+use crate::common::{self, robot_data};
 
 use std::f64::consts::{FRAC_PI_2, PI};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use nac_sim::rng::{Purpose, stream, uniform};
 use nac_sim::sim::mesh::PackagePaths;
@@ -20,25 +20,6 @@ use nac_sim::sim::srdf::Unchecked;
 use nac_sim::tasks::baseball::SwingConfig;
 use nac_sim::tasks::baseball::demo::{DEMO_MAX_SPEED_RATIO, load_and_generate};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-
-/// The `example-robot-data` share folder, or `None` (with a note) where it was not fetched.
-fn robot_data() -> Option<PathBuf> {
-    let dir = std::env::var_os("NAC_SIM_ROBOT_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| common::root().join("target/robot-data/example-robot-data"));
-    if dir.join("robots/ur_description").is_dir() {
-        return Some(dir);
-    }
-    assert!(
-        std::env::var_os("NAC_SIM_REQUIRE_ROBOT_DATA").is_none(),
-        "NAC_SIM_REQUIRE_ROBOT_DATA is set but {} holds no robots",
-        dir.display()
-    );
-    eprintln!(
-        "note: real robot descriptions not fetched (scripts/fetch-robot-data.sh target/robot-data); skipped"
-    );
-    None
-}
 
 /// One arm of the set: URDF, end link, SRDF (relative to the share folder).
 struct Arm {
