@@ -15,8 +15,11 @@
 //! eccentrically; 1 is the conservative choice). `linear` derating, τ₀ (1 − |ω|/ω_max), the usual
 //! model of an electric motor, and `constant` (τ₀ at any speed) are also available.
 //!
-//! Rapier's implicit PD motor caps its torque symmetrically, so the cap is set every physics step
-//! from the state at the step's start and the sign of the torque the PD law asks for.
+//! The cap is set every physics step from the state at the step's start and the sign of the
+//! torque the PD law asks for. The PD law reaches the multibody by one of two [`Drive`]s: by
+//! default as Rapier's motor constraint rows, which cap their impulse symmetrically in every
+//! substep, or inside the mass matrix (a joint spring and damping, backward Euler in the step,
+//! the cap as an explicit torque on a step predicted to saturate at its midpoint).
 //!
 //! The URDF's velocity limit is enforced as a constraint, like its position limits: the whip of
 //! the arm can drive a joint faster than its own muscles ever could (an elbow reaches 2500 °/s in
@@ -46,6 +49,28 @@ pub enum TorqueVelocity {
     Constant,
 }
 
+/// How the PD law's torque reaches the multibody.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Drive {
+    /// Rapier's implicit motor: one constraint row per joint, solved with an LU solve in every
+    /// solver substep, capped symmetrically at the step's cap (the drive before issue 21; it
+    /// needs 4 substeps for the default accuracy, 64 to follow Pinocchio's continuous law to
+    /// 0.003 rad).
+    #[default]
+    MotorRows,
+    /// The PD law in the multibody's mass matrix: stiffness kp as a joint spring about the
+    /// target shifted by (kd/kp)·q̇_des, damping kd added to the joint's own (backward Euler in
+    /// the step, as MuJoCo's `implicitfast` integrates a PD actuator); a joint whose PD torque at
+    /// the step's start exceeds its cap is driven by the cap as a torque instead. No constraint
+    /// row, and limit rows only near a limit ([`crate::sim::robot::Robot::set_implicit_drives`]).
+    /// Whether the step saturates is decided at its predicted midpoint; a step in which a joint
+    /// strikes its stop is driven by motor rows. Up to the impact it is as accurate at 1 substep
+    /// as motor rows at 4, three times faster; not the default because a joint resting on its
+    /// stop chatters at 1 or 2 substeps in the follow-through (issue 21).
+    ImplicitPd,
+}
+
 /// The actuator model of every joint.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -54,6 +79,8 @@ pub struct ActuatorConfig {
     pub torque_velocity: TorqueVelocity,
     /// Braking (eccentric) and holding torque as a multiple of τ₀. Default 1.
     pub braking_factor: f64,
+    /// How the PD law is integrated. Default `motor_rows`.
+    pub drive: Drive,
 }
 
 impl Default for ActuatorConfig {
@@ -61,6 +88,7 @@ impl Default for ActuatorConfig {
         Self {
             torque_velocity: TorqueVelocity::Hill { curvature: 0.25 },
             braking_factor: 1.0,
+            drive: Drive::default(),
         }
     }
 }
@@ -102,6 +130,53 @@ pub struct MotorCommand {
     pub damping: f64,
     /// Torque cap (N·m).
     pub max_torque: f64,
+}
+
+/// One physics step's drive of one joint under [`Drive::ImplicitPd`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ImplicitDrive {
+    /// The PD law inside the mass matrix: a joint spring of `stiffness` (N·m/rad) about `rest`
+    /// (rad) and `damping` (N·m·s/rad) added to the joint's own.
+    Spring {
+        /// kp (N·m/rad).
+        stiffness: f64,
+        /// The target angle shifted by (kd/kp)·target speed (rad): kp·(rest − q) − kd·q̇ is
+        /// kp·(q_des − q) + kd·(q̇_des − q̇).
+        rest: f64,
+        /// kd (N·m·s/rad).
+        damping: f64,
+    },
+    /// The cap as a torque (N·m), signed as the PD law asks.
+    Torque(f64),
+}
+
+impl MotorCommand {
+    /// The PD torque (N·m) this command asks for at (`q`, `qd`), before its cap.
+    pub fn pd_torque(&self, q: f64, qd: f64) -> f64 {
+        self.stiffness * (self.target_pos - q) + self.damping * (self.target_vel - qd)
+    }
+
+    /// The PD torque at (`q`, `qd`) clamped to the cap (N·m).
+    pub fn capped_torque(&self, q: f64, qd: f64) -> f64 {
+        self.pd_torque(q, qd)
+            .clamp(-self.max_torque, self.max_torque)
+    }
+
+    /// This command as an [`ImplicitDrive`] for a step whose state half-way through is predicted
+    /// at (`q_mid`, `qd_mid`): the implicit PD while the PD torque there is within the cap, the cap
+    /// as a torque beyond it (the midpoint rule for the step's saturation).
+    pub fn implicit(&self, q_mid: f64, qd_mid: f64) -> ImplicitDrive {
+        let tau = self.pd_torque(q_mid, qd_mid);
+        if tau.abs() <= self.max_torque && self.stiffness > 0.0 {
+            ImplicitDrive::Spring {
+                stiffness: self.stiffness,
+                rest: self.target_pos + self.damping / self.stiffness * self.target_vel,
+                damping: self.damping,
+            }
+        } else {
+            ImplicitDrive::Torque(self.max_torque.copysign(tau))
+        }
+    }
 }
 
 /// One joint's actuator: its limits and the PD gains that drive it.

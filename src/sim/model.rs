@@ -83,6 +83,16 @@ impl BodyGroups {
         Self::of_tree(model.links().len(), model.joints())
     }
 
+    /// The mass (kg), centre of mass (m) and inertia about it (kg·m²) of body `body` of
+    /// `model`, in the body's frame (its reference link's), as the simulation builds the body.
+    pub fn mass_properties(
+        &self,
+        model: &RobotModel,
+        body: usize,
+    ) -> (f64, Vector3<f64>, Matrix3<f64>) {
+        body_mass(model.links(), self, &self.body_links[body])
+    }
+
     /// The grouping of `links` links joined by `joints` (in topological order).
     fn of_tree(links: usize, joints: &[Joint]) -> Self {
         let mut link_in_body = vec![(0usize, Isometry3::identity()); links];

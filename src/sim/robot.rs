@@ -16,7 +16,7 @@ use parry3d::shape::SharedShape;
 use rapier3d::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::sim::actuator::MotorCommand;
+use crate::sim::actuator::{ImplicitDrive, MotorCommand};
 use crate::sim::convert::{from_pose, to_pose, to_vec};
 use crate::sim::model::{self, BodyGroups, RobotModel};
 use crate::sim::urdf::{Geometry, Joint, JointKind, Shape};
@@ -51,6 +51,8 @@ pub struct Robot {
     pub velocity: Vec<f64>,
     /// Position limits of each actuated joint (rad; infinite for continuous joints).
     pub limits: Vec<(f64, f64)>,
+    /// URDF viscous damping of each actuated joint (N·m·s/rad).
+    pub damping: Vec<f64>,
     /// The multibody.
     pub multibody: MultibodyIndex,
     /// Every collision shape of the robot.
@@ -62,6 +64,10 @@ pub struct Robot {
     /// The bat (end) link.
     pub end_link: usize,
 }
+
+/// Distance from a position limit (rad) within which a joint driven by
+/// [`Robot::set_implicit_drives`] keeps its limit row, before the step's own travel is added.
+pub const LIMIT_ROW_MARGIN: f64 = 0.05;
 
 impl Robot {
     /// Inserts `model` into `world` with its root link at `mount` (world frame), joint angles `q0`
@@ -117,6 +123,7 @@ impl Robot {
             effort: actuated.iter().map(|j| j.effort).collect(),
             velocity: actuated.iter().map(|j| j.velocity).collect(),
             limits: actuated.iter().map(|j| (j.lower, j.upper)).collect(),
+            damping: actuated.iter().map(|j| j.damping).collect(),
             multibody,
             shapes,
             end_shapes,
@@ -141,13 +148,30 @@ impl Robot {
         }
     }
 
-    /// Sets each joint's motor to its command for the next physics step.
+    /// Sets each joint's motor to its command for the next physics step (a motor constraint row
+    /// per joint, its limit row whenever it has limits), undoing what
+    /// [`Self::set_implicit_drives`] set: no joint spring, the URDF damping, no joint torque.
     pub fn set_motors(&self, world: &mut PhysicsWorld, commands: &[MotorCommand]) {
-        let Some(mb) = world.multibody_joints.get_multibody_mut(self.multibody) else {
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = world;
+        let Some(mb) = multibody_joints.get_multibody_mut(self.multibody) else {
             return;
         };
-        for (&id, c) in self.joint_links.iter().zip(commands) {
+        clear_torques(mb, bodies);
+        for (k, (&id, c)) in self.joint_links.iter().zip(commands).enumerate() {
+            let Some(a) = mb.link(id).map(|l| l.assembly_id()) else {
+                continue;
+            };
+            mb.damping_mut()[a] = self.damping[k] as f32;
             if let Some(link) = mb.link_mut(id) {
+                link.joint.set_spring(3, 0.0, 0.0);
+                let (lower, upper) = self.limits[k];
+                if lower.is_finite() && upper.is_finite() {
+                    link.joint.data.limit_axes.insert(JointAxesMask::ANG_X);
+                }
                 link.joint
                     .data
                     .set_motor(
@@ -158,6 +182,77 @@ impl Robot {
                         c.damping as f32,
                     )
                     .set_motor_max_force(JointAxis::AngX, c.max_torque as f32);
+            }
+        }
+    }
+
+    /// Drives each joint for the next physics step of `dt` seconds by its [`ImplicitDrive`], with
+    /// no motor constraint row: a PD law becomes a joint spring and extra damping in the
+    /// multibody's mass matrix (implicit in the step, as MuJoCo's `implicitfast` integrates a PD
+    /// actuator), a saturated joint gets its cap as a torque applied between its body and its
+    /// parent's. A joint's limit row exists only while the joint, at angle `q[k]` (rad) and speed
+    /// `qd[k]` (rad/s), is within [`LIMIT_ROW_MARGIN`] + 4·|q̇|·dt of a limit: Rapier builds and
+    /// solves a limit row every substep whenever the limit is set, active or not.
+    pub fn set_implicit_drives(
+        &self,
+        world: &mut PhysicsWorld,
+        drives: &[ImplicitDrive],
+        q: &[f64],
+        qd: &[f64],
+        dt: f64,
+    ) {
+        let PhysicsWorld {
+            bodies,
+            multibody_joints,
+            ..
+        } = world;
+        let Some(mb) = multibody_joints.get_multibody_mut(self.multibody) else {
+            return;
+        };
+        clear_torques(mb, bodies);
+        for k in 0..self.joint_links.len() {
+            let Some(link) = mb.link(self.joint_links[k]) else {
+                continue;
+            };
+            let (a, child) = (link.assembly_id(), link.rigid_body_handle());
+            let parent = link
+                .parent_id()
+                .and_then(|p| mb.link(p))
+                .map(|p| p.rigid_body_handle());
+            let (lower, upper) = self.limits[k];
+            let margin = LIMIT_ROW_MARGIN + 4.0 * qd[k].abs() * dt;
+            let near_limit = q[k] - lower < margin || upper - q[k] < margin;
+            let (stiffness, rest, damping, torque) = match drives[k] {
+                ImplicitDrive::Spring {
+                    stiffness,
+                    rest,
+                    damping,
+                } => (stiffness, rest, damping, 0.0),
+                ImplicitDrive::Torque(torque) => (0.0, 0.0, 0.0, torque),
+            };
+            mb.damping_mut()[a] = (self.damping[k] + damping) as f32;
+            let Some(link) = mb.link_mut(self.joint_links[k]) else {
+                continue;
+            };
+            let axis = link.local_to_world().rotation
+                * (link.joint.data.local_frame2.rotation * Vector::X);
+            let data = &mut link.joint.data;
+            data.motor_axes.remove(JointAxesMask::ANG_X);
+            if near_limit {
+                data.limit_axes.insert(JointAxesMask::ANG_X);
+            } else {
+                data.limit_axes.remove(JointAxesMask::ANG_X);
+            }
+            link.joint.set_spring(3, stiffness as f32, rest as f32);
+            // The joint's torque acts on its body and, reversed, on its parent's: together a
+            // generalized force on this joint's coordinate only.
+            if torque != 0.0 {
+                if let Some(rb) = bodies.get_mut(child) {
+                    rb.add_torque(axis * torque as f32, false);
+                }
+                if let Some(rb) = parent.and_then(|p| bodies.get_mut(p)) {
+                    rb.add_torque(-axis * torque as f32, false);
+                }
             }
         }
     }
@@ -237,6 +332,21 @@ fn insert_bodies(
             world.insert_body(builder.pose(pose))
         })
         .collect()
+}
+
+/// Clears the joint torques [`Robot::set_implicit_drives`] left on the bodies of `mb`; only
+/// bodies that carry one are touched (a mutable borrow marks a body modified).
+fn clear_torques(mb: &Multibody, bodies: &mut RigidBodySet) {
+    for link in mb.links() {
+        let handle = link.rigid_body_handle();
+        if bodies
+            .get(handle)
+            .is_some_and(|rb| rb.user_torque() != Vector::ZERO)
+            && let Some(rb) = bodies.get_mut(handle)
+        {
+            rb.reset_torques(false);
+        }
+    }
 }
 
 /// The mass properties of the links `links` (of one body), in the body's frame: summed in f64

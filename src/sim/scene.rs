@@ -83,7 +83,8 @@ pub struct SceneConfig {
     pub ball_radius: f64,
     /// Physics time step (s). Default 0.001.
     pub dt: f64,
-    /// Solver iterations per step. Default 4.
+    /// Rapier's solver substeps per physics step. Default 4 (the motor-row drive's error falls
+    /// about linearly with them; the implicit PD drive is as accurate at 1, `bench accuracy`).
     pub solver_iterations: usize,
     /// Projected Gauss–Seidel sweeps within each solver iteration. Default 1.
     pub pgs_iterations: usize,

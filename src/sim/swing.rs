@@ -29,7 +29,9 @@ use parry3d::shape::{Ball as Sphere, Shape};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_range};
-use crate::sim::actuator::{Actuator, ActuatorConfig, JointUse, MotorCommand};
+use crate::sim::actuator::{
+    Actuator, ActuatorConfig, Drive, ImplicitDrive, JointUse, MotorCommand,
+};
 use crate::sim::convert::{to_pose, to_vec};
 use crate::sim::flight::{
     Field, FlightSample, FlightState, Landing, Launch, Projectile, fly_to_ground,
@@ -287,6 +289,10 @@ pub struct SwingTrace {
     pub q: Vec<Vec<f64>>,
     /// Desired joint angles per row (rad).
     pub q_des: Vec<Vec<f64>>,
+    /// Measured joint speeds per row (rad/s).
+    pub qd: Vec<Vec<f64>>,
+    /// Desired joint speeds per row (rad/s).
+    pub qd_des: Vec<Vec<f64>>,
     /// The ball's flight from the impact (times those of the swing), ending at the landing.
     pub flight: Vec<FlightSample>,
 }
@@ -334,6 +340,12 @@ enum Ball {
     Struck(Strike),
 }
 
+/// Speed (rad/s) above which a joint reaching its limit within a step is a strike of the stop
+/// ([`Drive::ImplicitPd`] drives such steps by motor rows, at [`STRIKE_SUBSTEPS`] at least).
+pub const LIMIT_STRIKE_SPEED: f64 = 0.5;
+/// Solver substeps of a step in which a joint strikes its stop under [`Drive::ImplicitPd`].
+pub const STRIKE_SUBSTEPS: usize = 16;
+
 /// Largest joint speed (rad/s) that is not taken as a diverged simulation.
 const DIVERGENCE_SPEED: f64 = 1000.0;
 /// RK4 step for the free flight (s).
@@ -352,10 +364,14 @@ pub struct SwingSim {
     dt: f64,
     /// Physics steps per control period.
     steps_per_period: usize,
+    /// Rapier's solver substeps per physics step, as configured.
+    substeps: usize,
     /// The actuators' torque–speed model.
     actuation: ActuatorConfig,
     actuators: Vec<Actuator>,
     commands: Vec<MotorCommand>,
+    /// This step's drives under [`Drive::ImplicitPd`].
+    drives: Vec<ImplicitDrive>,
     joints: Vec<JointUse>,
     on_limit: Vec<bool>,
     steps: usize,
@@ -404,8 +420,10 @@ impl SwingSim {
             field: config.field(),
             dt: config.dt,
             steps_per_period: control.physics_steps_per_period(config.dt),
+            substeps: config.solver_iterations,
             actuation: config.actuators,
             commands: Vec::with_capacity(dof),
+            drives: Vec::with_capacity(dof),
             joints: vec![JointUse::default(); dof],
             on_limit: vec![false; dof],
             actuators,
@@ -430,7 +448,8 @@ impl SwingSim {
         sim.scene.robot.body_poses(&sim.scene.world, &mut sim.after);
         sim.bat_velocity_after = sim.bat_velocity();
         sim.bat_reach = sim.bat_reach();
-        sim.snapshot(&vec![f64::NAN; dof]);
+        let unset = vec![f64::NAN; dof];
+        sim.snapshot(&unset, &unset);
         sim
     }
 
@@ -555,13 +574,14 @@ impl SwingSim {
         }
         for _ in 0..self.steps_per_period {
             self.physics_step(q_des, qd_des)?;
-            self.snapshot(q_des);
+            self.snapshot(q_des, qd_des);
         }
         Ok(())
     }
 
     fn physics_step(&mut self, q_des: &[f64], qd_des: &[f64]) -> Result<()> {
         self.commands.clear();
+        self.drives.clear();
         for (k, a) in self.actuators.iter().enumerate() {
             // The speed half-way through the step, from the last step's change (`qd0` still holds
             // the last step's start speed here).
@@ -575,15 +595,36 @@ impl SwingSim {
                 mid,
                 self.dt,
             );
-            self.torque0[k] = (c.stiffness * (c.target_pos - self.q[k])
-                + c.damping * (c.target_vel - self.qd[k]))
-                .clamp(-c.max_torque, c.max_torque);
+            self.torque0[k] = c.capped_torque(self.q[k], self.qd[k]);
+            if self.actuation.drive == Drive::ImplicitPd {
+                self.drives
+                    .push(c.implicit(self.q[k] + 0.5 * self.dt * self.qd[k], mid));
+            }
             self.commands.push(c);
         }
         self.qd0.copy_from_slice(&self.qd);
-        self.scene
-            .robot
-            .set_motors(&mut self.scene.world, &self.commands);
+        let substeps = self.substeps;
+        let implicit = self.actuation.drive == Drive::ImplicitPd;
+        let strike = implicit && self.strikes_a_limit();
+        if implicit && !strike {
+            self.scene.robot.set_implicit_drives(
+                &mut self.scene.world,
+                &self.drives,
+                &self.q,
+                &self.qd,
+                self.dt,
+            );
+        } else {
+            self.scene
+                .robot
+                .set_motors(&mut self.scene.world, &self.commands);
+        }
+        let params = &mut self.scene.world.integration_parameters;
+        params.num_solver_iterations = if strike {
+            substeps.max(STRIKE_SUBSTEPS)
+        } else {
+            substeps
+        };
         std::mem::swap(&mut self.before, &mut self.after);
         self.scene.world.step();
         self.steps += 1;
@@ -611,6 +652,21 @@ impl SwingSim {
             self.meet_the_ball();
         }
         Ok(())
+    }
+
+    /// Whether a joint reaches a position limit within this step at more than
+    /// [`LIMIT_STRIKE_SPEED`]: an impulsive stop, which the implicit PD would resist in every
+    /// other joint with its springs and damping uncapped for the length of the impulse. Such a
+    /// step is driven by motor rows instead, whose impulses keep to each joint's cap.
+    fn strikes_a_limit(&self) -> bool {
+        let robot = &self.scene.robot;
+        (0..self.q.len()).any(|k| {
+            let (lower, upper) = robot.limits[k];
+            let (q, qd) = (self.q[k], self.qd[k]);
+            let ahead = q + qd * self.dt;
+            qd.abs() > LIMIT_STRIKE_SPEED
+                && ((qd > 0.0 && ahead >= upper) || (qd < 0.0 && ahead <= lower))
+        })
     }
 
     /// Accumulates what this step asked of the joints: the actuator's torque and power at the
@@ -820,7 +876,7 @@ impl SwingSim {
             .fold(f64::INFINITY, |m, d| m.min(d as f64))
     }
 
-    fn snapshot(&mut self, q_des: &[f64]) {
+    fn snapshot(&mut self, q_des: &[f64], qd_des: &[f64]) {
         let Some(trace) = &mut self.trace else { return };
         let t = self.steps as f64 * self.dt;
         trace.time.push(t);
@@ -832,6 +888,8 @@ impl SwingSim {
         trace.ball.push(ball);
         trace.q.push(self.q.clone());
         trace.q_des.push(q_des.to_vec());
+        trace.qd.push(self.qd.clone());
+        trace.qd_des.push(qd_des.to_vec());
     }
 
     /// Ends the swing and scores it.

@@ -66,3 +66,25 @@ pub fn robot_data() -> Option<PathBuf> {
     );
     None
 }
+
+/// The Python interpreter with Pinocchio, or `None` (with a note).
+pub fn pinocchio() -> Option<String> {
+    let python = std::env::var("NAC_SIM_PINOCCHIO_PYTHON").ok();
+    let works = python.as_ref().is_some_and(|p| {
+        std::process::Command::new(p)
+            .args(["-c", "import pinocchio"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    if works {
+        return python;
+    }
+    assert!(
+        std::env::var_os("NAC_SIM_REQUIRE_PINOCCHIO").is_none(),
+        "NAC_SIM_REQUIRE_PINOCCHIO is set but {python:?} cannot import pinocchio"
+    );
+    eprintln!(
+        "note: no Python with Pinocchio (NAC_SIM_PINOCCHIO_PYTHON); the Pinocchio reference tests skip"
+    );
+    None
+}

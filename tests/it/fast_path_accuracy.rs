@@ -6,6 +6,7 @@
 
 use crate::common;
 
+use nac_sim::sim::actuator::Drive;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup};
 
@@ -13,6 +14,42 @@ fn with_substeps(n: usize) -> std::sync::Arc<SwingSetup> {
     let mut config = SwingConfig::default();
     config.scene.solver_iterations = n;
     SwingSetup::load(config).unwrap()
+}
+
+/// The implicit PD drive at one substep is at least as close to the converged swing as the
+/// default (measured: joint 0.009 rad, bat speed 0.057 m/s, exit speed 0.26 m/s, launch 1.1°,
+/// backspin 53 rpm, distance 0.30 m; tolerances about twice that), and four substeps halve it.
+#[test]
+fn the_implicit_pd_drive_at_one_substep_is_within_the_default_tolerances() {
+    let implicit = |n: usize| {
+        let mut config = SwingConfig::default();
+        config.scene.actuators.drive = Drive::ImplicitPd;
+        config.scene.solver_iterations = n;
+        SwingSetup::load(config).unwrap()
+    };
+    let reference = with_substeps(64);
+    let swings = swing_set(&reference, 8, 10.0, 7);
+    let e = swing_errors(&implicit(1), &reference, &swings).unwrap();
+    assert_eq!(e.contact_mismatches, 0, "{e:?}");
+    for (name, value, tolerance) in [
+        ("joint angle (rad)", e.joint_rad, 0.02),
+        ("bat speed (m/s)", e.bat_speed_mps, 0.12),
+        ("exit speed (m/s)", e.exit_speed_mps, 0.55),
+        ("launch angle (deg)", e.launch_angle_deg, 2.2),
+        ("backspin (rpm)", e.backspin_rpm, 110.0),
+        ("distance (m)", e.distance_m, 0.6),
+    ] {
+        assert!(value <= tolerance, "{name}: {value} > {tolerance}; {e:?}");
+    }
+    let finer = swing_errors(&implicit(4), &reference, &swings).unwrap();
+    for (coarse, fine) in [
+        (e.joint_rad, finer.joint_rad),
+        (e.exit_speed_mps, finer.exit_speed_mps),
+        (e.launch_angle_deg, finer.launch_angle_deg),
+        (e.distance_m, finer.distance_m),
+    ] {
+        assert!(fine <= coarse / 2.0, "{e:?}\n{finer:?}");
+    }
 }
 
 #[test]

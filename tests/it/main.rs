@@ -7,6 +7,7 @@ mod baseball;
 mod common;
 mod compare;
 mod credible_physics;
+mod driven_dynamics;
 mod enac_stall;
 mod experiments_cli;
 mod fast_path_accuracy;

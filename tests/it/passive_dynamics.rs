@@ -15,7 +15,7 @@
 //! without it the test says so and passes, unless required.
 
 use crate::any_arm::config;
-use crate::common::{self, robot_data};
+use crate::common::{self, pinocchio, robot_data};
 
 use nac_sim::sim::model::{Drive, RobotModel};
 use nac_sim::sim::robot::Robot;
@@ -34,28 +34,6 @@ const TOLERANCE: f64 = 0.005;
 /// rows act a step before a fast joint reaches its limit and so bend the chain's motion slightly
 /// early; 0.05 rad is 5 ms at the SO-101's fastest joint (10 rad/s).
 const CLEARANCE: f64 = 0.05;
-
-/// The Python interpreter with Pinocchio, or `None` (with a note).
-fn pinocchio() -> Option<String> {
-    let python = std::env::var("NAC_SIM_PINOCCHIO_PYTHON").ok();
-    let works = python.as_ref().is_some_and(|p| {
-        std::process::Command::new(p)
-            .args(["-c", "import pinocchio"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    });
-    if works {
-        return python;
-    }
-    assert!(
-        std::env::var_os("NAC_SIM_REQUIRE_PINOCCHIO").is_none(),
-        "NAC_SIM_REQUIRE_PINOCCHIO is set but {python:?} cannot import pinocchio"
-    );
-    eprintln!(
-        "note: no Python with Pinocchio (NAC_SIM_PINOCCHIO_PYTHON); passive-dynamics test skipped"
-    );
-    None
-}
 
 /// The joint angles of nac-sim's free fall of `model` from `q0`, one row per ms for `ms` ms.
 fn fall(model: &RobotModel, end: usize, q0: &[f64], ms: usize) -> Vec<Vec<f64>> {

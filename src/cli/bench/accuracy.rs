@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use nac_sim::sim::actuator::Drive;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 use nac_sim::{Error, Result};
@@ -17,19 +18,30 @@ const SET_SIZE: usize = 8;
 const SET_SCALE: f64 = 10.0;
 const SET_SEED: u64 = 7;
 
-fn setup_with(substeps: usize) -> Result<std::sync::Arc<SwingSetup>> {
+fn setup_with(drive: Drive, substeps: usize) -> Result<std::sync::Arc<SwingSetup>> {
     let mut config = SwingConfig::default();
+    config.scene.actuators.drive = drive;
     config.scene.solver_iterations = substeps;
     SwingSetup::load(config)
 }
 
-/// For 2, 4 (the default), 8 and 16 substeps: the cost of one rollout and the largest errors over
-/// the swing set against 64 substeps.
+/// For each drive and its substeps (motor rows: 2, 4, 8, 16; implicit PD: 1, 2, 4): the cost of
+/// one rollout and the largest errors over the swing set against motor rows at 64 substeps (which
+/// follows Pinocchio's continuous-law reference to 0.003 rad, `tests/it/driven_dynamics.rs`).
 pub fn accuracy(repeats: usize, figures: &mut Figures) -> Result<()> {
-    let reference = setup_with(REFERENCE_SUBSTEPS)?;
+    let reference = setup_with(Drive::MotorRows, REFERENCE_SUBSTEPS)?;
     let swings = swing_set(&reference, SET_SIZE, SET_SCALE, SET_SEED);
-    for substeps in [2, 4, 8, 16] {
-        let setup = setup_with(substeps)?;
+    let settings = [
+        (Drive::MotorRows, 2),
+        (Drive::MotorRows, 4),
+        (Drive::MotorRows, 8),
+        (Drive::MotorRows, 16),
+        (Drive::ImplicitPd, 1),
+        (Drive::ImplicitPd, 2),
+        (Drive::ImplicitPd, 4),
+    ];
+    for (drive, substeps) in settings {
+        let setup = setup_with(drive, substeps)?;
         let params = setup.dmp.param_vector();
         let mut ms = Vec::with_capacity(repeats);
         for _ in 0..repeats {
@@ -37,8 +49,12 @@ pub fn accuracy(repeats: usize, figures: &mut Figures) -> Result<()> {
             r?;
             ms.push(s * 1e3);
         }
-        let name = format!("accuracy.substeps_{substeps}");
-        println!("  {substeps} substeps per 1 ms step:");
+        let (key, label) = match drive {
+            Drive::MotorRows => ("motor_rows", "motor rows"),
+            Drive::ImplicitPd => ("implicit_pd", "implicit PD"),
+        };
+        let name = format!("accuracy.{key}.substeps_{substeps}");
+        println!("  {label}, {substeps} substeps per 1 ms step:");
         figures.samples(
             &format!("{name}.rollout_ms"),
             "    one rollout (the imitation swing)",
@@ -85,7 +101,7 @@ pub fn accuracy(repeats: usize, figures: &mut Figures) -> Result<()> {
 /// on the same arm, targets, step and rollout length: cost per rollout and per step, and each
 /// engine's joint error against its own much finer step.
 pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()> {
-    let setup = setup_with(4)?;
+    let setup = SwingSetup::load(SwingConfig::default())?;
     let params = setup.dmp.param_vector();
     let result = run_swing(&setup, &params, true)?;
     // A recorded swing runs on to the landing; an unrecorded one stops once the ball is hit.
@@ -98,7 +114,7 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
     }
     let rollout = figures.samples(
         "mujoco.nac_sim_rollout_ms",
-        "nac-sim (Rapier, 4 substeps): one rollout",
+        "nac-sim (Rapier, the default drive and substeps): one rollout",
         "ms",
         ms,
     );
@@ -108,11 +124,11 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
         "µs",
         rollout * 1e3 / steps as f64,
     );
-    let reference = setup_with(REFERENCE_SUBSTEPS)?;
+    let reference = setup_with(Drive::MotorRows, REFERENCE_SUBSTEPS)?;
     let e = swing_errors(&setup, &reference, &[params])?;
     figures.single(
         "mujoco.nac_sim_joint_error_rad",
-        "nac-sim: joint error vs 64 substeps, to the impact",
+        "nac-sim: joint error vs motor rows at 64 substeps, to the impact",
         "rad",
         e.joint_rad,
     );

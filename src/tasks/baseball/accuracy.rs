@@ -3,8 +3,9 @@
 //! their outcomes and joint trajectories.
 //!
 //! Rapier integrates the arm with `scene.solver_iterations` substeps per physics step; its error
-//! falls about linearly with the substep (README, "Speed and accuracy"), so a reference with 16
-//! times the substeps stands for the converged swing.
+//! falls with the substep (README, "Speed and accuracy"), and the motor-row drive at 64 substeps
+//! follows Pinocchio's continuous-law reference to 0.003 rad (`tests/it/driven_dynamics.rs`), so
+//! it stands for the converged swing.
 
 use std::sync::Arc;
 
