@@ -9,12 +9,13 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// The file.
         path: PathBuf,
-        /// What the operating system said.
-        source: std::io::Error,
+        /// What the operating system said (in the message, not a separate source, so that the
+        /// one-line report does not say it twice).
+        error: std::io::Error,
     },
     /// A URDF file is malformed or describes a robot nac-sim cannot simulate.
     #[error("URDF {path}: {message}")]
@@ -96,7 +97,7 @@ impl Error {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error: source,
         }
     }
 
@@ -117,7 +118,7 @@ impl Error {
             | Error::Srdf { .. }
             | Error::Json { .. }
             | Error::Invalid { .. } => 2,
-            Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => 2,
+            Error::Io { error, .. } if error.kind() == std::io::ErrorKind::NotFound => 2,
             Error::Interrupted(_) => 130,
             _ => 1,
         }

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_range};
 use crate::sim::actuator::{
-    Actuator, ActuatorConfig, Drive, ImplicitDrive, JointUse, MotorCommand,
+    Actuator, ActuatorConfig, Drive, ImplicitDrive, JointUse, LIMIT_RELEASE, MotorCommand,
 };
 use crate::sim::convert::{to_pose, to_vec};
 use crate::sim::flight::{
@@ -343,7 +343,8 @@ enum Ball {
 /// Speed (rad/s) above which a joint reaching its limit within a step is a strike of the stop
 /// ([`Drive::ImplicitPd`] drives such steps by motor rows, at [`STRIKE_SUBSTEPS`] at least).
 pub const LIMIT_STRIKE_SPEED: f64 = 0.5;
-/// Solver substeps of a step in which a joint strikes its stop under [`Drive::ImplicitPd`].
+/// Solver substeps of a step in which a joint strikes its stop, or starts on it, under
+/// [`Drive::ImplicitPd`].
 pub const STRIKE_SUBSTEPS: usize = 16;
 
 /// Largest joint speed (rad/s) that is not taken as a diverged simulation.
@@ -619,8 +620,9 @@ impl SwingSim {
                 .robot
                 .set_motors(&mut self.scene.world, &self.commands);
         }
+        let on_stop = implicit && self.rests_on_a_stop();
         let params = &mut self.scene.world.integration_parameters;
-        params.num_solver_iterations = if strike {
+        params.num_solver_iterations = if strike || on_stop {
             substeps.max(STRIKE_SUBSTEPS)
         } else {
             substeps
@@ -666,6 +668,17 @@ impl SwingSim {
             let ahead = q + qd * self.dt;
             qd.abs() > LIMIT_STRIKE_SPEED
                 && ((qd > 0.0 && ahead >= upper) || (qd < 0.0 && ahead <= lower))
+        })
+    }
+
+    /// Whether a joint starts this step within [`LIMIT_RELEASE`] of a position limit: its limit
+    /// row is then solved at [`STRIKE_SUBSTEPS`] under [`Drive::ImplicitPd`] (at one substep a
+    /// wrist resting on its stop under the implicit springs chatters off it).
+    fn rests_on_a_stop(&self) -> bool {
+        let robot = &self.scene.robot;
+        (0..self.q.len()).any(|k| {
+            let (lower, upper) = robot.limits[k];
+            self.q[k] - lower < LIMIT_RELEASE || upper - self.q[k] < LIMIT_RELEASE
         })
     }
 

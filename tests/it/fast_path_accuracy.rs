@@ -8,7 +8,7 @@ use crate::common;
 
 use nac_sim::sim::actuator::Drive;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
-use nac_sim::tasks::baseball::{SwingConfig, SwingSetup};
+use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 
 fn with_substeps(n: usize) -> std::sync::Arc<SwingSetup> {
     let mut config = SwingConfig::default();
@@ -80,4 +80,34 @@ fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
     ] {
         assert!(fine <= coarse / 2.0, "{e:?}\n{finer:?}");
     }
+}
+
+/// The follow-through too: after the imitation swing's wrist strikes its stop and rests on it,
+/// the implicit PD drive at one substep stays at least as close to the converged swing as the
+/// default over the whole recorded swing (measured: 0.28 rad against the default's 0.37; without
+/// the stop rule, 2.2 rad).
+#[test]
+fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_the_default() {
+    let mut config = SwingConfig::default();
+    config.scene.actuators.drive = Drive::ImplicitPd;
+    config.scene.solver_iterations = 1;
+    let implicit = SwingSetup::load(config).unwrap();
+    let default = common::default_setup();
+    let reference = with_substeps(64);
+    let params = default.dmp.param_vector();
+    let q = |setup: &std::sync::Arc<SwingSetup>| {
+        run_swing(setup, &params, true).unwrap().trace.unwrap().q
+    };
+    let (fine, ours, theirs) = (q(&reference), q(&implicit), q(&default));
+    let worst = |a: &[Vec<f64>]| {
+        a.iter()
+            .zip(&fine)
+            .flat_map(|(x, y)| x.iter().zip(y).map(|(u, v)| (u - v).abs()))
+            .fold(0.0f64, f64::max)
+    };
+    let (ours, theirs) = (worst(&ours), worst(&theirs));
+    assert!(
+        ours <= theirs,
+        "implicit PD {ours} rad, default {theirs} rad"
+    );
 }
