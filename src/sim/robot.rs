@@ -148,16 +148,25 @@ impl Robot {
         }
     }
 
-    /// Sets each joint's motor to its command for the next physics step (a motor constraint row
-    /// per joint, its limit row whenever it has limits), undoing what
-    /// [`Self::set_implicit_drives`] set: no joint spring, the URDF damping, no joint torque.
-    pub fn set_motors(&self, world: &mut PhysicsWorld, commands: &[MotorCommand]) {
+    /// The robot's multibody and the world's rigid bodies, borrowed together.
+    fn multibody_and_bodies<'w>(
+        &self,
+        world: &'w mut PhysicsWorld,
+    ) -> Option<(&'w mut Multibody, &'w mut RigidBodySet)> {
         let PhysicsWorld {
             bodies,
             multibody_joints,
             ..
         } = world;
-        let Some(mb) = multibody_joints.get_multibody_mut(self.multibody) else {
+        let mb = multibody_joints.get_multibody_mut(self.multibody)?;
+        Some((mb, bodies))
+    }
+
+    /// Sets each joint's motor to its command for the next physics step (a motor constraint row
+    /// per joint, its limit row whenever it has limits), undoing what
+    /// [`Self::set_implicit_drives`] set: no joint spring, the URDF damping, no joint torque.
+    pub fn set_motors(&self, world: &mut PhysicsWorld, commands: &[MotorCommand]) {
+        let Some((mb, bodies)) = self.multibody_and_bodies(world) else {
             return;
         };
         clear_torques(mb, bodies);
@@ -201,12 +210,7 @@ impl Robot {
         qd: &[f64],
         dt: f64,
     ) {
-        let PhysicsWorld {
-            bodies,
-            multibody_joints,
-            ..
-        } = world;
-        let Some(mb) = multibody_joints.get_multibody_mut(self.multibody) else {
+        let Some((mb, bodies)) = self.multibody_and_bodies(world) else {
             return;
         };
         clear_torques(mb, bodies);

@@ -16,6 +16,48 @@ fn with_substeps(n: usize) -> std::sync::Arc<SwingSetup> {
     SwingSetup::load(config).unwrap()
 }
 
+/// Asserts that `setup` is within `tolerances` (joint rad, bat speed m/s, exit speed m/s, launch
+/// deg, backspin rpm, distance m) of `reference` over the swing set, and that `finer` (four times
+/// the substeps) has at most half its error in joint angle, exit speed, launch and distance.
+fn assert_converging(
+    setup: &std::sync::Arc<SwingSetup>,
+    finer: &std::sync::Arc<SwingSetup>,
+    reference: &std::sync::Arc<SwingSetup>,
+    tolerances: [f64; 6],
+) {
+    let swings = swing_set(reference, 8, 10.0, 7);
+    let e = swing_errors(setup, reference, &swings).unwrap();
+    assert_eq!(e.contact_mismatches, 0, "{e:?}");
+    let names = [
+        "joint angle (rad)",
+        "bat speed (m/s)",
+        "exit speed (m/s)",
+        "launch angle (deg)",
+        "backspin (rpm)",
+        "distance (m)",
+    ];
+    let values = [
+        e.joint_rad,
+        e.bat_speed_mps,
+        e.exit_speed_mps,
+        e.launch_angle_deg,
+        e.backspin_rpm,
+        e.distance_m,
+    ];
+    for ((name, value), tolerance) in names.iter().zip(values).zip(tolerances) {
+        assert!(value <= tolerance, "{name}: {value} > {tolerance}; {e:?}");
+    }
+    let f = swing_errors(finer, reference, &swings).unwrap();
+    for (coarse, fine) in [
+        (e.joint_rad, f.joint_rad),
+        (e.exit_speed_mps, f.exit_speed_mps),
+        (e.launch_angle_deg, f.launch_angle_deg),
+        (e.distance_m, f.distance_m),
+    ] {
+        assert!(fine <= coarse / 2.0, "{e:?}\n{f:?}");
+    }
+}
+
 /// The implicit PD drive at one substep is at least as close to the converged swing as the
 /// default (measured: joint 0.009 rad, bat speed 0.057 m/s, exit speed 0.26 m/s, launch 1.1°,
 /// backspin 53 rpm, distance 0.30 m; tolerances about twice that), and four substeps halve it.
@@ -28,58 +70,25 @@ fn the_implicit_pd_drive_at_one_substep_is_within_the_default_tolerances() {
         SwingSetup::load(config).unwrap()
     };
     let reference = with_substeps(64);
-    let swings = swing_set(&reference, 8, 10.0, 7);
-    let e = swing_errors(&implicit(1), &reference, &swings).unwrap();
-    assert_eq!(e.contact_mismatches, 0, "{e:?}");
-    for (name, value, tolerance) in [
-        ("joint angle (rad)", e.joint_rad, 0.02),
-        ("bat speed (m/s)", e.bat_speed_mps, 0.12),
-        ("exit speed (m/s)", e.exit_speed_mps, 0.55),
-        ("launch angle (deg)", e.launch_angle_deg, 2.2),
-        ("backspin (rpm)", e.backspin_rpm, 110.0),
-        ("distance (m)", e.distance_m, 0.6),
-    ] {
-        assert!(value <= tolerance, "{name}: {value} > {tolerance}; {e:?}");
-    }
-    let finer = swing_errors(&implicit(4), &reference, &swings).unwrap();
-    for (coarse, fine) in [
-        (e.joint_rad, finer.joint_rad),
-        (e.exit_speed_mps, finer.exit_speed_mps),
-        (e.launch_angle_deg, finer.launch_angle_deg),
-        (e.distance_m, finer.distance_m),
-    ] {
-        assert!(fine <= coarse / 2.0, "{e:?}\n{finer:?}");
-    }
+    assert_converging(
+        &implicit(1),
+        &implicit(4),
+        &reference,
+        [0.02, 0.12, 0.55, 2.2, 110.0, 0.6],
+    );
 }
 
 #[test]
 fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
     let default = common::default_setup();
     assert_eq!(default.config.scene.solver_iterations, 4);
-    let reference = with_substeps(64);
-    let swings = swing_set(&default, 8, 10.0, 7);
-    let e = swing_errors(&default, &reference, &swings).unwrap();
-    assert_eq!(e.contact_mismatches, 0, "{e:?}");
-    for (name, value, tolerance) in [
-        ("joint angle (rad)", e.joint_rad, 0.05),
-        ("bat speed (m/s)", e.bat_speed_mps, 0.25),
-        ("exit speed (m/s)", e.exit_speed_mps, 1.0),
-        ("launch angle (deg)", e.launch_angle_deg, 3.0),
-        ("backspin (rpm)", e.backspin_rpm, 120.0),
-        ("distance (m)", e.distance_m, 1.2),
-    ] {
-        assert!(value <= tolerance, "{name}: {value} > {tolerance}; {e:?}");
-    }
-    // Four times the substeps: at most half the error in every figure.
-    let finer = swing_errors(&with_substeps(16), &reference, &swings).unwrap();
-    for (coarse, fine) in [
-        (e.joint_rad, finer.joint_rad),
-        (e.exit_speed_mps, finer.exit_speed_mps),
-        (e.launch_angle_deg, finer.launch_angle_deg),
-        (e.distance_m, finer.distance_m),
-    ] {
-        assert!(fine <= coarse / 2.0, "{e:?}\n{finer:?}");
-    }
+    // Four times the substeps: at most half the error.
+    assert_converging(
+        &default,
+        &with_substeps(16),
+        &with_substeps(64),
+        [0.05, 0.25, 1.0, 3.0, 120.0, 1.2],
+    );
 }
 
 /// The follow-through too: after the imitation swing's wrist strikes its stop and rests on it,
