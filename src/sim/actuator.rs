@@ -17,9 +17,9 @@
 //!
 //! The cap is set every physics step from the state at the step's start and the sign of the
 //! torque the PD law asks for. The PD law reaches the multibody by one of two [`Drive`]s: by
-//! default as Rapier's motor constraint rows, which cap their impulse symmetrically in every
-//! substep, or inside the mass matrix (a joint spring and damping, backward Euler in the step,
-//! the cap as an explicit torque on a step predicted to saturate at its midpoint).
+//! default inside the mass matrix (a joint spring and damping, backward Euler in the step, the
+//! cap as an explicit torque on a step predicted to saturate at its midpoint), or as Rapier's
+//! motor constraint rows, which cap their impulse symmetrically in every substep.
 //!
 //! The URDF's velocity limit is enforced as a constraint, like its position limits: the whip of
 //! the arm can drive a joint faster than its own muscles ever could (an elbow reaches 2500 °/s in
@@ -57,7 +57,6 @@ pub enum Drive {
     /// solver substep, capped symmetrically at the step's cap (the drive before issue 21; it
     /// needs 4 substeps for the default accuracy, 64 to follow Pinocchio's continuous law to
     /// 0.003 rad).
-    #[default]
     MotorRows,
     /// The PD law in the multibody's mass matrix: stiffness kp as a joint spring about the
     /// target shifted by (kd/kp)·q̇_des, damping kd added to the joint's own (backward Euler in
@@ -67,7 +66,8 @@ pub enum Drive {
     /// Whether the step saturates is decided at its predicted midpoint; a step in which a joint
     /// strikes its stop is driven by motor rows, and one that starts on a stop is solved at 16
     /// substeps. At 1 substep it is closer to the converged swing than motor rows at 4, three
-    /// times faster (`bench accuracy`); not yet the default, whose figures the README quotes.
+    /// times faster (`bench accuracy`).
+    #[default]
     ImplicitPd,
 }
 
@@ -79,7 +79,7 @@ pub struct ActuatorConfig {
     pub torque_velocity: TorqueVelocity,
     /// Braking (eccentric) and holding torque as a multiple of τ₀. Default 1.
     pub braking_factor: f64,
-    /// How the PD law is integrated. Default `motor_rows`.
+    /// How the PD law is integrated. Default `implicit_pd`.
     pub drive: Drive,
 }
 

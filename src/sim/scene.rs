@@ -83,8 +83,8 @@ pub struct SceneConfig {
     pub ball_radius: f64,
     /// Physics time step (s). Default 0.001.
     pub dt: f64,
-    /// Rapier's solver substeps per physics step. Default 4 (the motor-row drive's error falls
-    /// about linearly with them; the implicit PD drive is as accurate at 1, `bench accuracy`).
+    /// Rapier's solver substeps per physics step. Default 1: the default implicit PD drive is
+    /// closer to the converged swing at 1 than the motor-row drive at 4 (`bench accuracy`).
     pub solver_iterations: usize,
     /// Projected Gauss–Seidel sweeps within each solver iteration. Default 1.
     pub pgs_iterations: usize,
@@ -114,7 +114,7 @@ impl Default for SceneConfig {
             ball_mass: 0.145,
             ball_radius: 0.0366,
             dt: 0.001,
-            solver_iterations: 4,
+            solver_iterations: 1,
             pgs_iterations: 1,
             actuators: ActuatorConfig::default(),
             impact: ImpactConfig::default(),

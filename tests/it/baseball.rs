@@ -43,12 +43,13 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 
 /// Final distance of the short run (m), measured when the test was written (default
 /// configuration, 20 updates × 10 rollouts, seed 1; eNAC carrying its statistics with β = 0.9,
-/// step halving). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 18.0144;
+/// step halving; 18.0144 m under the motor-row drive before issue 21). Change it only
+/// deliberately, saying why.
+const GOLDEN_FINAL_DISTANCE_M: f64 = 17.3989;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
-/// reached after 3000 episodes (m, commit b81a573's physics); the default must get there within
-/// 600, as the paper's few hundred episodes.
-const OLD_DEFAULT_AT_3000_M: f64 = 17.73;
+/// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
+/// must get there within 600, as the paper's few hundred episodes.
+const OLD_DEFAULT_AT_3000_M: f64 = 16.73;
 /// Tolerance (m). A learning run chains contact physics in f32, regressions and steps, and a
 /// strike is a cliff in an exploring swing's return (−10 m instead of its distance): perturbing
 /// the demonstration by 1e-14 or 1e-11 (relative) flips single swings of a batch and moved this
@@ -101,7 +102,7 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     let initial = one["initial_distance_m"].as_f64().unwrap();
     let last = one["final_distance_m"].as_f64().unwrap();
     assert!(
-        (initial - 6.5329).abs() < 1e-2,
+        (initial - 6.8180).abs() < 1e-2,
         "starts from the imitation swing: {initial}"
     );
     assert!(

@@ -1,8 +1,8 @@
-//! The default physics settings against a converged reference: eight swings (the imitation and
-//! seven around it) at Rapier's default 4 solver substeps per 1 ms step and at 64. The stated
-//! tolerances are about twice the errors measured when this test was written (`bench accuracy`:
-//! joint 0.029 rad, bat speed 0.13 m/s, exit speed 0.51 m/s, launch 1.7°, backspin 62 rpm,
-//! distance 0.69 m); more substeps must come closer (the error falls about linearly).
+//! The physics settings against a converged reference (motor rows at 64 solver substeps per 1 ms
+//! step): eight swings, the imitation and seven around it, under the default (the implicit PD
+//! drive at one substep) and the motor-row drive at four. The stated tolerances are about twice
+//! the errors measured when each test was written (`bench accuracy`); more substeps must come
+//! closer.
 
 use crate::common;
 
@@ -10,10 +10,17 @@ use nac_sim::sim::actuator::Drive;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 
-fn with_substeps(n: usize) -> std::sync::Arc<SwingSetup> {
+fn with(drive: Drive, substeps: usize) -> std::sync::Arc<SwingSetup> {
     let mut config = SwingConfig::default();
-    config.scene.solver_iterations = n;
+    config.scene.actuators.drive = drive;
+    config.scene.solver_iterations = substeps;
     SwingSetup::load(config).unwrap()
+}
+
+/// The converged swing: motor rows at 64 substeps (within 0.003 rad of Pinocchio's continuous
+/// law, `tests/it/driven_dynamics.rs`).
+fn reference() -> std::sync::Arc<SwingSetup> {
+    with(Drive::MotorRows, 64)
 }
 
 /// Asserts that `setup` is within `tolerances` (joint rad, bat speed m/s, exit speed m/s, launch
@@ -58,51 +65,44 @@ fn assert_converging(
     }
 }
 
-/// The implicit PD drive at one substep is at least as close to the converged swing as the
-/// default (measured: joint 0.009 rad, bat speed 0.057 m/s, exit speed 0.26 m/s, launch 1.1°,
-/// backspin 53 rpm, distance 0.30 m; tolerances about twice that), and four substeps halve it.
+/// The default, the implicit PD drive at one substep (measured: joint 0.009 rad, bat speed
+/// 0.057 m/s, exit speed 0.26 m/s, launch 1.1°, backspin 53 rpm, distance 0.30 m; tolerances
+/// about twice that), and four substeps halve its error.
 #[test]
-fn the_implicit_pd_drive_at_one_substep_is_within_the_default_tolerances() {
-    let implicit = |n: usize| {
-        let mut config = SwingConfig::default();
-        config.scene.actuators.drive = Drive::ImplicitPd;
-        config.scene.solver_iterations = n;
-        SwingSetup::load(config).unwrap()
-    };
-    let reference = with_substeps(64);
+fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
+    let default = common::default_setup();
+    assert_eq!(default.config.scene.actuators.drive, Drive::ImplicitPd);
+    assert_eq!(default.config.scene.solver_iterations, 1);
     assert_converging(
-        &implicit(1),
-        &implicit(4),
-        &reference,
+        &default,
+        &with(Drive::ImplicitPd, 4),
+        &reference(),
         [0.02, 0.12, 0.55, 2.2, 110.0, 0.6],
     );
 }
 
+/// The motor-row drive at four substeps, the default before issue 21 (measured: joint 0.029 rad,
+/// bat speed 0.13 m/s, exit speed 0.51 m/s, launch 1.7°, backspin 62 rpm, distance 0.69 m), and
+/// sixteen substeps halve its error.
 #[test]
-fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
-    let default = common::default_setup();
-    assert_eq!(default.config.scene.solver_iterations, 4);
-    // Four times the substeps: at most half the error.
+fn the_motor_row_drive_at_four_substeps_is_within_its_stated_tolerances() {
     assert_converging(
-        &default,
-        &with_substeps(16),
-        &with_substeps(64),
+        &with(Drive::MotorRows, 4),
+        &with(Drive::MotorRows, 16),
+        &reference(),
         [0.05, 0.25, 1.0, 3.0, 120.0, 1.2],
     );
 }
 
 /// The follow-through too: after the imitation swing's wrist strikes its stop and rests on it,
-/// the implicit PD drive at one substep stays at least as close to the converged swing as the
-/// default over the whole recorded swing (measured: 0.28 rad against the default's 0.37; without
-/// the stop rule, 2.2 rad).
+/// the default implicit PD drive stays at least as close to the converged swing as motor rows at
+/// four substeps over the whole recorded swing (measured: 0.28 rad against 0.37; without the stop
+/// rules, 2.2 rad).
 #[test]
-fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_the_default() {
-    let mut config = SwingConfig::default();
-    config.scene.actuators.drive = Drive::ImplicitPd;
-    config.scene.solver_iterations = 1;
-    let implicit = SwingSetup::load(config).unwrap();
-    let default = common::default_setup();
-    let reference = with_substeps(64);
+fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {
+    let implicit = common::default_setup();
+    let default = with(Drive::MotorRows, 4);
+    let reference = reference();
     let params = default.dmp.param_vector();
     let q = |setup: &std::sync::Arc<SwingSetup>| {
         run_swing(setup, &params, true).unwrap().trace.unwrap().q
@@ -117,6 +117,6 @@ fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_the_default() 
     let (ours, theirs) = (worst(&ours), worst(&theirs));
     assert!(
         ours <= theirs,
-        "implicit PD {ours} rad, default {theirs} rad"
+        "implicit PD {ours} rad, motor rows at 4 substeps {theirs} rad"
     );
 }

@@ -321,7 +321,7 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
     );
 
     // It swings the default demonstration (same joint names) and hits the ball much as the
-    // primitive-shaped arm does (6.53 m; the 32-gon hulls are slightly smaller than the shapes).
+    // primitive-shaped arm does (6.82 m; the 32-gon hulls are slightly smaller than the shapes).
     let out = swing(tmp.path(), &urdf, Some(&package), &["--summary", "s.json"]);
     assert!(out.status.success(), "{}", common::stderr(&out));
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -330,7 +330,7 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
         serde_json::from_slice(&std::fs::read(tmp.path().join("s.json")).unwrap()).unwrap();
     assert_eq!(s["contact"], true, "{s}");
     let d = s["flight_distance_m"].as_f64().unwrap();
-    assert!((d - 6.53).abs() < 1.5, "distance {d} m");
+    assert!((d - 6.82).abs() < 1.5, "distance {d} m");
 
     // ROS_PACKAGE_PATH finds the package too, and a recording draws the meshes.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_nac-sim"))

@@ -351,7 +351,8 @@ fn diverging_swings_are_counted_and_never_poison_the_learner() {
     // An arm of dust: every link a milligram with no inertia to speak of, no collision shapes to
     // strike, no speed limit and a million N·m at any speed, swinging a 1 g bat: under
     // exploration its motors spin it past 1000 rad/s, which the simulator detects as divergence
-    // (mass floors keep the multibody itself well posed, so it takes all of this).
+    // (mass floors keep the multibody itself well posed, so it takes all of this). Driven by motor
+    // rows: the default implicit PD drive is unconditionally stable and tracks even this arm.
     let text = fs::read_to_string(common::arm_urdf()).unwrap();
     let mut feather = String::new();
     let mut rest = text.as_str();
@@ -393,7 +394,7 @@ fn diverging_swings_are_counted_and_never_poison_the_learner() {
     fs::write(p.join("feather.urdf"), feather).unwrap();
     fs::write(
         p.join("feather.json"),
-        r#"{"swing": {"scene": {"urdf": "feather.urdf", "bat": {"length": 0.84, "mass": 0.001, "barrel_radius": 0.033, "balance_point": 0.56, "transverse_moi": 1e-9, "roll_moi": 1e-12}, "actuators": {"torque_velocity": {"kind": "constant"}}}}}"#,
+        r#"{"swing": {"scene": {"urdf": "feather.urdf", "bat": {"length": 0.84, "mass": 0.001, "barrel_radius": 0.033, "balance_point": 0.56, "transverse_moi": 1e-9, "roll_moi": 1e-12}, "actuators": {"torque_velocity": {"kind": "constant"}, "drive": "motor_rows"}, "solver_iterations": 4}}}"#,
     )
     .unwrap();
     let out = common::nac_sim(
