@@ -11,9 +11,9 @@ use nac_sim::record::{
     Recorder, RecordingTarget, log_field, log_landings, log_track, paths, reach_for,
     send_flight_layout,
 };
-use nac_sim::sim::flight::{FOOT, Landing, Launch, fly_to_ground};
+use nac_sim::sim::flight::{FOOT, Landing, Launch, fly_adaptive};
 use nac_sim::sim::scene::SceneConfig;
-use nac_sim::sim::swing::{FLIGHT_DT, FLIGHT_SAMPLE_EVERY, MAX_FLIGHT_TIME};
+use nac_sim::sim::swing::{FLIGHT_SAMPLE_INTERVAL, MAX_FLIGHT_TIME};
 
 use super::{ConfigArgs, config, parse_finite, print_config};
 
@@ -92,12 +92,11 @@ pub fn run(args: FlightArgs) -> Result<()> {
         sidespin_rpm: args.sidespin_rpm,
     };
     let start = launch.state(scene.ball_rest());
-    let landing = fly_to_ground(
+    let landing = fly_adaptive(
         &scene.projectile(),
         start,
-        FLIGHT_DT,
         MAX_FLIGHT_TIME,
-        FLIGHT_SAMPLE_EVERY,
+        FLIGHT_SAMPLE_INTERVAL,
     );
     let (x, y) = (landing.point.x, landing.point.y);
     let carry = x.hypot(y);

@@ -64,8 +64,8 @@ pub enum Drive {
     /// the step's start exceeds its cap is driven by the cap as a torque instead. No constraint
     /// row, and limit rows only near a limit ([`crate::sim::robot::Robot::set_implicit_drives`]).
     /// Whether the step saturates is decided at its predicted midpoint; a step in which a joint
-    /// strikes its stop is driven by motor rows, and one that starts on a stop is solved at 16
-    /// substeps. At 1 substep it is closer to the converged swing than motor rows at 4, three
+    /// strikes its stop is driven by motor rows, and one that starts on a stop is solved at 8
+    /// substeps (a strike at 16). At 1 substep it is closer to the converged swing than motor rows at 4, three
     /// times faster (`bench accuracy`).
     #[default]
     ImplicitPd,

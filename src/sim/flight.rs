@@ -17,8 +17,9 @@
 //! calculator's default). Air density comes from temperature, pressure, humidity and elevation
 //! by the calculator's formula; its defaults (21.1 °C = 70 °F, 1013.25 hPa, 50 %, 4.6 m) give
 //! 1.194 kg/m³. Once the ball can touch nothing but the ground its flight is this ODE, integrated
-//! by classical RK4 at a fixed step until the ball's lowest point reaches z = 0; the landing is
-//! interpolated within the last step.
+//! by Dormand–Prince 5(4) with error control ([`fly_adaptive`]; classical RK4 at a fixed step,
+//! [`fly_to_ground`], is kept as its check) until the ball's lowest point reaches z = 0; the
+//! touchdown is solved for within the last step.
 //!
 //! Scoring ([`Field`]): the field direction is a horizontal unit vector from the tee (home plate).
 //! The flight distance is the landing point's displacement from the tee projected on the field
@@ -273,6 +274,219 @@ impl FlightSample {
     }
 }
 
+/// The adaptive integration's error tolerance per step (m of ball position; velocity and spin
+/// errors count by what they move the ball in 0.1 s).
+pub const FLIGHT_TOLERANCE: f64 = 1e-7;
+/// The adaptive integration's longest step (s).
+const FLIGHT_MAX_STEP: f64 = 0.1;
+/// The adaptive integration's first step (s).
+const FLIGHT_FIRST_STEP: f64 = 0.005;
+
+/// One Dormand–Prince 5(4) step of `h` seconds: the fifth-order state and the error estimate
+/// (the difference to the embedded fourth-order one), scaled to metres of ball position.
+fn dormand_prince(ball: &Projectile, s: &FlightState, h: f64) -> (FlightState, f64) {
+    type D = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+    let at = |coeffs: &[(f64, &D)]| {
+        let mut out = *s;
+        for (c, d) in coeffs {
+            out.position += d.0 * (c * h);
+            out.velocity += d.1 * (c * h);
+            out.spin += d.2 * (c * h);
+        }
+        out
+    };
+    let k1 = ball.derivative(s);
+    let k2 = ball.derivative(&at(&[(1.0 / 5.0, &k1)]));
+    let k3 = ball.derivative(&at(&[(3.0 / 40.0, &k1), (9.0 / 40.0, &k2)]));
+    let k4 = ball.derivative(&at(&[
+        (44.0 / 45.0, &k1),
+        (-56.0 / 15.0, &k2),
+        (32.0 / 9.0, &k3),
+    ]));
+    let k5 = ball.derivative(&at(&[
+        (19372.0 / 6561.0, &k1),
+        (-25360.0 / 2187.0, &k2),
+        (64448.0 / 6561.0, &k3),
+        (-212.0 / 729.0, &k4),
+    ]));
+    let k6 = ball.derivative(&at(&[
+        (9017.0 / 3168.0, &k1),
+        (-355.0 / 33.0, &k2),
+        (46732.0 / 5247.0, &k3),
+        (49.0 / 176.0, &k4),
+        (-5103.0 / 18656.0, &k5),
+    ]));
+    let next = at(&[
+        (35.0 / 384.0, &k1),
+        (500.0 / 1113.0, &k3),
+        (125.0 / 192.0, &k4),
+        (-2187.0 / 6784.0, &k5),
+        (11.0 / 84.0, &k6),
+    ]);
+    let k7 = ball.derivative(&next);
+    // Fifth minus fourth order weights.
+    let e = [
+        (71.0 / 57600.0, &k1),
+        (-71.0 / 16695.0, &k3),
+        (71.0 / 1920.0, &k4),
+        (-17253.0 / 339200.0, &k5),
+        (22.0 / 525.0, &k6),
+        (-1.0 / 40.0, &k7),
+    ];
+    let (mut dp, mut dv, mut dw) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+    for (c, d) in e {
+        dp += d.0 * (c * h);
+        dv += d.1 * (c * h);
+        dw += d.2 * (c * h);
+    }
+    let error = dp.norm() + 0.1 * dv.norm() + 0.1 * ball.radius * dw.norm();
+    (next, error)
+}
+
+/// The ball's height (m) and vertical speed (m/s) `tau` seconds into a step of `h` seconds from
+/// `a` to `b`, by the cubic Hermite interpolant of its height.
+fn hermite_height(a: &FlightState, b: &FlightState, h: f64, tau: f64) -> (f64, f64) {
+    let (z0, z1, v0, v1) = (a.position.z, b.position.z, a.velocity.z, b.velocity.z);
+    let u = tau / h;
+    let (h00, h10, h01, h11) = (
+        2.0 * u.powi(3) - 3.0 * u * u + 1.0,
+        u.powi(3) - 2.0 * u * u + u,
+        -2.0 * u.powi(3) + 3.0 * u * u,
+        u.powi(3) - u * u,
+    );
+    let z = h00 * z0 + h10 * h * v0 + h01 * z1 + h11 * h * v1;
+    let dz = ((6.0 * u * u - 6.0 * u) * z0
+        + (3.0 * u * u - 4.0 * u + 1.0) * h * v0
+        + (-6.0 * u * u + 6.0 * u) * z1
+        + (3.0 * u * u - 2.0 * u) * h * v1)
+        / h;
+    (z, dz)
+}
+
+/// The state `tau` seconds into a step of `h` seconds from `a` to `b`: position by the cubic
+/// Hermite interpolant, velocity and spin linearly (for the recorded path).
+fn hermite_state(a: &FlightState, b: &FlightState, h: f64, tau: f64) -> FlightState {
+    let u = tau / h;
+    let (h00, h10, h01, h11) = (
+        2.0 * u.powi(3) - 3.0 * u * u + 1.0,
+        u.powi(3) - 2.0 * u * u + u,
+        -2.0 * u.powi(3) + 3.0 * u * u,
+        u.powi(3) - u * u,
+    );
+    FlightState {
+        position: a.position * h00
+            + a.velocity * (h10 * h)
+            + b.position * h01
+            + b.velocity * (h11 * h),
+        velocity: a.velocity + (b.velocity - a.velocity) * u,
+        spin: a.spin + (b.spin - a.spin) * u,
+    }
+}
+
+/// Integrates a free flight from `start` with error-controlled Dormand–Prince 5(4) steps
+/// ([`FLIGHT_TOLERANCE`] per step, at most 0.1 s) until the ball touches the ground, or for at
+/// most `max_time` seconds (then the last state is returned as the landing). The touchdown is
+/// found within the last step by Newton's method on exact integrations from its start, the apex
+/// by the Hermite interpolant where the vertical speed changes sign; [`Landing::path`] holds a
+/// sample every `sample_interval` seconds (interpolated), the start and the landing.
+pub fn fly_adaptive(
+    ball: &Projectile,
+    start: FlightState,
+    max_time: f64,
+    sample_interval: f64,
+) -> Landing {
+    let mut s = start;
+    let mut path = vec![FlightSample::of(0.0, &s)];
+    let mut apex = s.position.z;
+    if s.position.z <= ball.radius {
+        return Landing {
+            point: s.position,
+            velocity: s.velocity,
+            time: 0.0,
+            apex,
+            path,
+        };
+    }
+    let (mut t, mut h) = (0.0, FLIGHT_FIRST_STEP);
+    let mut next_sample = sample_interval;
+    while t < max_time {
+        h = h.min(max_time - t).max(1e-9);
+        let (next, error) = dormand_prince(ball, &s, h);
+        let ratio = error / FLIGHT_TOLERANCE;
+        let grow = if ratio > 0.0 {
+            (0.9 * ratio.powf(-0.2)).clamp(0.2, 5.0)
+        } else {
+            5.0
+        };
+        if ratio > 1.0 && h > 1e-6 {
+            h *= grow;
+            continue;
+        }
+        if s.velocity.z > 0.0 && next.velocity.z <= 0.0 {
+            // The apex: where the interpolated vertical speed is zero.
+            let (mut lo, mut hi) = (0.0, h);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if hermite_height(&s, &next, h, mid).1 > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            apex = apex.max(hermite_height(&s, &next, h, lo).0);
+        }
+        apex = apex.max(next.position.z);
+        if next.position.z <= ball.radius {
+            // Touchdown within the step: Newton on the height of exact integrations from the
+            // step's start, from the interpolant's guess.
+            let mut tau = h * (s.position.z - ball.radius) / (s.position.z - next.position.z);
+            for _ in 0..4 {
+                let landing = dormand_prince(ball, &s, tau).0;
+                let dz = landing.velocity.z.min(-1e-9);
+                let step = (landing.position.z - ball.radius) / dz;
+                tau = (tau - step).clamp(0.0, h);
+                if step.abs() < 1e-12 {
+                    break;
+                }
+            }
+            let landing = dormand_prince(ball, &s, tau).0;
+            while next_sample < t + tau {
+                path.push(FlightSample::of(
+                    next_sample,
+                    &hermite_state(&s, &next, h, next_sample - t),
+                ));
+                next_sample += sample_interval;
+            }
+            path.push(FlightSample::of(t + tau, &landing));
+            return Landing {
+                point: Vector3::new(landing.position.x, landing.position.y, ball.radius),
+                velocity: landing.velocity,
+                time: t + tau,
+                apex,
+                path,
+            };
+        }
+        while next_sample < t + h {
+            path.push(FlightSample::of(
+                next_sample,
+                &hermite_state(&s, &next, h, next_sample - t),
+            ));
+            next_sample += sample_interval;
+        }
+        s = next;
+        t += h;
+        h = (h * grow).min(FLIGHT_MAX_STEP);
+    }
+    path.push(FlightSample::of(t, &s));
+    Landing {
+        point: s.position,
+        velocity: s.velocity,
+        time: t,
+        apex,
+        path,
+    }
+}
+
 /// Integrates a free flight from `start` with RK4 steps of `dt` seconds until the ball touches
 /// the ground, or for at most `max_time` seconds (then the last state is returned as the
 /// landing). Every `sample_every`-th state goes into [`Landing::path`].
@@ -463,6 +677,51 @@ mod tests {
             drag: false,
             lift: false,
             ..Aerodynamics::default()
+        }
+    }
+
+    /// The adaptive integration against the closed form in vacuum, and against fixed-step RK4 at
+    /// 0.1 ms with drag and lift over launches from grounders to pop-ups, with spin either way.
+    #[test]
+    fn adaptive_flight_matches_the_closed_form_and_fine_rk4() {
+        let ball = Projectile::new(0.145, 0.0366, vacuum());
+        let (h, v, angle) = (1.0, 30.0, 30f64.to_radians());
+        let start = FlightState {
+            position: Vector3::new(0.0, 0.0, h + ball.radius),
+            velocity: Vector3::new(v * angle.cos(), 0.0, v * angle.sin()),
+            spin: Vector3::new(0.0, -200.0, 0.0),
+        };
+        let landing = fly_adaptive(&ball, start, 20.0, 0.01);
+        let (vx, vz) = (v * angle.cos(), v * angle.sin());
+        let t = (vz + (vz * vz + 2.0 * GRAVITY * h).sqrt()) / GRAVITY;
+        assert!((landing.point.x - vx * t).abs() < 1e-6, "{landing:?}");
+        assert!((landing.time - t).abs() < 1e-7);
+        assert!((landing.apex - (h + ball.radius + vz * vz / (2.0 * GRAVITY))).abs() < 1e-6);
+        let ball = Projectile::new(0.145, 0.0366, Aerodynamics::default());
+        for (speed, deg, rpm) in [
+            (45.0, 28.0, -2000.0),
+            (20.0, 5.0, 1500.0),
+            (35.0, 70.0, -3000.0),
+        ] {
+            let a = f64::to_radians(deg);
+            let start = FlightState {
+                position: Vector3::new(0.0, 0.0, 0.7 + ball.radius),
+                velocity: Vector3::new(speed * a.cos(), 0.0, speed * a.sin()),
+                spin: Vector3::new(0.0, rpm * RPM, 300.0 * RPM),
+            };
+            let fine = fly_to_ground(&ball, start, 1e-4, 30.0, 100);
+            let fast = fly_adaptive(&ball, start, 30.0, 0.01);
+            assert!(
+                (fast.point - fine.point).norm() < 1e-4,
+                "{fast:?}\n{fine:?}"
+            );
+            assert!((fast.time - fine.time).abs() < 1e-5);
+            assert!((fast.apex - fine.apex).abs() < 1e-4);
+            // Samples every 10 ms, in order, ending at the landing.
+            let times: Vec<f64> = fast.path.iter().map(|p| p.time).collect();
+            assert!(times.windows(2).all(|w| w[1] > w[0]));
+            assert!(fast.path.len() as f64 >= fast.time / 0.01);
+            assert_eq!(fast.path.last().unwrap().time, fast.time);
         }
     }
 

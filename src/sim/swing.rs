@@ -34,7 +34,7 @@ use crate::sim::actuator::{
 };
 use crate::sim::convert::{to_pose, to_vec};
 use crate::sim::flight::{
-    Field, FlightSample, FlightState, Landing, Launch, Projectile, fly_to_ground,
+    Field, FlightSample, FlightState, Landing, Launch, Projectile, fly_adaptive,
 };
 use crate::sim::impact::{self, BallState, BatState, ContactGeometry, ImpactConfig};
 use crate::sim::motion::{Interpolated, segment_distance};
@@ -343,18 +343,24 @@ enum Ball {
 /// Speed (rad/s) above which a joint reaching its limit within a step is a strike of the stop
 /// ([`Drive::ImplicitPd`] drives such steps by motor rows, at [`STRIKE_SUBSTEPS`] at least).
 pub const LIMIT_STRIKE_SPEED: f64 = 0.5;
-/// Solver substeps of a step in which a joint strikes its stop, or starts on it, under
-/// [`Drive::ImplicitPd`].
+/// Solver substeps of a step in which a joint strikes its stop under [`Drive::ImplicitPd`].
 pub const STRIKE_SUBSTEPS: usize = 16;
+/// Solver substeps of a step that starts with a joint on its stop under [`Drive::ImplicitPd`]
+/// (of 2, 4, 8, 16: the imitation swing's follow-through departs from the converged one by 2.2,
+/// 1.9, 0.34 and 0.28 rad; motor rows at 4 substeps: 0.37).
+pub const RESTING_SUBSTEPS: usize = 8;
 
 /// Largest joint speed (rad/s) that is not taken as a diverged simulation.
 const DIVERGENCE_SPEED: f64 = 1000.0;
-/// RK4 step for the free flight (s).
+/// The free flight's step with fixed-step RK4 ([`crate::sim::flight::fly_to_ground`], the check
+/// on the adaptive integration) (s).
 pub const FLIGHT_DT: f64 = 1e-3;
 /// Longest free flight integrated (s).
 pub const MAX_FLIGHT_TIME: f64 = 30.0;
-/// Every how many RK4 steps the free flight's path is sampled for recordings.
+/// Every how many RK4 steps the fixed-step free flight's path is sampled for recordings.
 pub const FLIGHT_SAMPLE_EVERY: usize = 10;
+/// How often the free flight's path is sampled for recordings (s).
+pub const FLIGHT_SAMPLE_INTERVAL: f64 = FLIGHT_DT * FLIGHT_SAMPLE_EVERY as f64;
 
 /// A swing being simulated.
 pub struct SwingSim {
@@ -620,10 +626,12 @@ impl SwingSim {
                 .robot
                 .set_motors(&mut self.scene.world, &self.commands);
         }
-        let on_stop = implicit && self.rests_on_a_stop();
+        let resting = implicit && self.rests_on_a_stop();
         let params = &mut self.scene.world.integration_parameters;
-        params.num_solver_iterations = if strike || on_stop {
+        params.num_solver_iterations = if strike {
             substeps.max(STRIKE_SUBSTEPS)
+        } else if resting {
+            substeps.max(RESTING_SUBSTEPS)
         } else {
             substeps
         };
@@ -672,7 +680,7 @@ impl SwingSim {
     }
 
     /// Whether a joint starts this step within [`LIMIT_RELEASE`] of a position limit: its limit
-    /// row is then solved at [`STRIKE_SUBSTEPS`] under [`Drive::ImplicitPd`] (at one substep a
+    /// row is then solved at [`RESTING_SUBSTEPS`] under [`Drive::ImplicitPd`] (at one substep a
     /// wrist resting on its stop under the implicit springs chatters off it).
     fn rests_on_a_stop(&self) -> bool {
         let robot = &self.scene.robot;
@@ -861,12 +869,11 @@ impl SwingSim {
 
     /// The batted ball's flight from `start` to the ground (integrated at once).
     fn fly(&self, start: FlightState) -> Landing {
-        fly_to_ground(
+        fly_adaptive(
             &self.projectile,
             start,
-            FLIGHT_DT,
             MAX_FLIGHT_TIME,
-            FLIGHT_SAMPLE_EVERY,
+            FLIGHT_SAMPLE_INTERVAL,
         )
     }
 

@@ -8,10 +8,10 @@ use crate::common;
 use std::sync::Arc;
 
 use nac_sim::rng::{Purpose, standard_normal, stream};
-use nac_sim::sim::flight::{FOOT, Launch, fly_to_ground};
+use nac_sim::sim::flight::{FOOT, Launch, fly_adaptive};
 use nac_sim::sim::scene::{Scene, SceneConfig};
 use nac_sim::sim::swing::{
-    ControlConfig, FLIGHT_DT, FLIGHT_SAMPLE_EVERY, MAX_FLIGHT_TIME, SwingOutcome, SwingSim,
+    ControlConfig, FLIGHT_SAMPLE_INTERVAL, MAX_FLIGHT_TIME, SwingOutcome, SwingSim,
 };
 use nac_sim::tasks::baseball::{SwingConfig, SwingEpisode, SwingSetup, run_swing};
 
@@ -263,12 +263,11 @@ fn carry_ft(mph: f64, angle: f64, scene: &SceneConfig) -> f64 {
         backspin_rpm: -763.0 + 120.0 * angle,
         sidespin_rpm: 0.0,
     };
-    let landing = fly_to_ground(
+    let landing = fly_adaptive(
         &scene.projectile(),
         launch.state(scene.ball_rest()),
-        FLIGHT_DT,
         MAX_FLIGHT_TIME,
-        FLIGHT_SAMPLE_EVERY,
+        FLIGHT_SAMPLE_INTERVAL,
     );
     landing.point.x.hypot(landing.point.y) / FOOT
 }

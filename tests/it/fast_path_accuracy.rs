@@ -96,7 +96,7 @@ fn the_motor_row_drive_at_four_substeps_is_within_its_stated_tolerances() {
 
 /// The follow-through too: after the imitation swing's wrist strikes its stop and rests on it,
 /// the default implicit PD drive stays at least as close to the converged swing as motor rows at
-/// four substeps over the whole recorded swing (measured: 0.28 rad against 0.37; without the stop
+/// four substeps over the whole recorded swing (measured: 0.34 rad against 0.37; without the stop
 /// rules, 2.2 rad).
 #[test]
 fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {

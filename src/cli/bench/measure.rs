@@ -14,9 +14,11 @@ use nac_sim::experiment::{self, Experiment, RunOptions, run_and_summarize};
 use nac_sim::learn::{Algorithm, StepRule};
 use nac_sim::record::{BaseballRecorder, Recorder, RecordingTarget, log_single_swing};
 use nac_sim::rng::Purpose;
-use nac_sim::sim::flight::{FlightState, RPM, fly_to_ground};
+use nac_sim::sim::flight::{FlightState, RPM, fly_adaptive, fly_to_ground};
 use nac_sim::sim::scene::Scene;
-use nac_sim::sim::swing::{FLIGHT_DT, FLIGHT_SAMPLE_EVERY, MAX_FLIGHT_TIME, SwingSim};
+use nac_sim::sim::swing::{
+    FLIGHT_DT, FLIGHT_SAMPLE_EVERY, FLIGHT_SAMPLE_INTERVAL, MAX_FLIGHT_TIME, SwingSim,
+};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 use nac_sim::train::{Observers, Streams, rollouts, thread_pool};
 
@@ -56,12 +58,19 @@ pub fn swing(repeats: usize, figures: &mut Figures) -> Result<()> {
         "steps",
         physics_steps as f64,
     );
-    let flight_ms = (0..repeats).map(|_| flight_ms(&setup)).collect();
+    let flight = (0..repeats).map(|_| flight_ms(&setup, true)).collect();
     figures.samples(
         "swing.flight_ms",
-        "free flight to the ground (40 m/s, 30°, 2000 rpm)",
+        "free flight to the ground (40 m/s, 30°, 2000 rpm), adaptive",
         "ms",
-        flight_ms,
+        flight,
+    );
+    let flight_rk4 = (0..repeats).map(|_| flight_ms(&setup, false)).collect();
+    figures.samples(
+        "swing.flight_rk4_ms",
+        "the same flight by fixed-step RK4 at 1 ms",
+        "ms",
+        flight_rk4,
     );
     let mut recorded_ms = Vec::with_capacity(repeats);
     for _ in 0..repeats {
@@ -104,23 +113,29 @@ fn held_step_rate(setup: &SwingSetup) -> Result<f64> {
     Ok(steps as f64 / s)
 }
 
-/// Milliseconds of one free flight to the ground (40 m/s, 30°, 2000 rpm of backspin).
-fn flight_ms(setup: &SwingSetup) -> f64 {
+/// Milliseconds of one free flight to the ground (40 m/s, 30°, 2000 rpm of backspin): with the
+/// adaptive integration the swing uses (`adaptive`) or fixed-step RK4 at 1 ms.
+fn flight_ms(setup: &SwingSetup, adaptive: bool) -> f64 {
     let scene = &setup.config.scene;
     let projectile = scene.projectile();
     let a = 30f64.to_radians();
+    let start = FlightState {
+        position: scene.ball_rest(),
+        velocity: Vector3::new(40.0 * a.cos(), 0.0, 40.0 * a.sin()),
+        spin: Vector3::new(0.0, -2000.0 * RPM, 0.0),
+    };
     let (s, landing) = timed(|| {
-        fly_to_ground(
-            &projectile,
-            FlightState {
-                position: scene.ball_rest(),
-                velocity: Vector3::new(40.0 * a.cos(), 0.0, 40.0 * a.sin()),
-                spin: Vector3::new(0.0, -2000.0 * RPM, 0.0),
-            },
-            FLIGHT_DT,
-            MAX_FLIGHT_TIME,
-            FLIGHT_SAMPLE_EVERY,
-        )
+        if adaptive {
+            fly_adaptive(&projectile, start, MAX_FLIGHT_TIME, FLIGHT_SAMPLE_INTERVAL)
+        } else {
+            fly_to_ground(
+                &projectile,
+                start,
+                FLIGHT_DT,
+                MAX_FLIGHT_TIME,
+                FLIGHT_SAMPLE_EVERY,
+            )
+        }
     });
     std::hint::black_box(landing);
     s * 1e3
