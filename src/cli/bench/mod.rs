@@ -59,8 +59,8 @@ enum BenchTarget {
     Baseball,
     /// A baseball run ten times the default length, recorded: peak memory and recording size.
     Long,
-    /// Rapier's solver substeps (2, 4, 8, 16 per 1 ms step): rollout cost and errors against a
-    /// 64-substep reference over eight swings.
+    /// Both drives at their solver substeps (implicit PD 1, 2, 4; motor rows 2, 4, 8, 16 per
+    /// 1 ms step): rollout cost and errors against motor rows at 64 over eight swings.
     Accuracy,
     /// The imitation swing in nac-sim and in MuJoCo side by side (needs python3 with mujoco).
     Mujoco,
