@@ -71,6 +71,16 @@ pub enum Error {
     /// The run was interrupted by a signal; its checkpoint and outputs were written.
     #[error("interrupted by a signal; the run can be resumed from {0}")]
     Interrupted(PathBuf),
+    /// Another process holds the run directory (see [`crate::files::RunLock`]).
+    #[error(
+        "run directory {dir} is in use by {holder}; wait for it to end or choose another --run-dir"
+    )]
+    RunLocked {
+        /// The run directory.
+        dir: PathBuf,
+        /// Who holds it: pid, host and start time, as it wrote them.
+        holder: String,
+    },
     /// The machine refused something nac-sim needs (threads, signal handlers), not bad input.
     #[error("{what}: {message}")]
     Environment {

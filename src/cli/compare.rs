@@ -75,6 +75,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         .unwrap_or_else(|| PathBuf::from(format!("compare_{}", args.task.name())));
     if !args.merge.is_empty() {
         let (spec, runs) = compare::merge(&args.merge)?;
+        compare::save_runs(&out, &runs)?;
         println!(
             "compare: merged {} runs of {} from {} folders",
             runs.len(),

@@ -12,7 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nac_sim::experiment::{
     self, Built, CheckpointOf, CheckpointTarget, Experiment, Finished, RunOptions, load_checkpoint,
 };
-use nac_sim::files::{self, RunOutputs, Summary, checkpoint_path};
+use nac_sim::files::{self, RunLock, RunOutputs, Summary, checkpoint_path};
 use nac_sim::record::{Recorder, RecordingTarget};
 use nac_sim::rollout::Task;
 use nac_sim::train::{
@@ -41,6 +41,8 @@ pub struct Command<'a> {
 /// A run ready to start: its configuration, its task built once, where it resumes from, and its
 /// outputs.
 pub struct Prepared<E: Experiment> {
+    /// The run directory's lock, held until the run's outputs are written.
+    _lock: RunLock,
     /// The effective configuration.
     pub config: E,
     /// The task and initial policy (taken by [`Prepared::execute`]).
@@ -59,6 +61,15 @@ pub struct Prepared<E: Experiment> {
     pub pool: rayon::ThreadPool,
 }
 
+/// Takes `dir`'s lock for this process, saying on stderr whose stale lock it took over.
+fn lock_run_dir(dir: &Path) -> Result<RunLock> {
+    let (lock, note) = RunLock::acquire(dir)?;
+    if let Some(note) = note {
+        eprintln!("note: {note}");
+    }
+    Ok(lock)
+}
+
 /// `baseball.rrd` → `baseball.from-update-7.rrd`.
 fn resumed_recording(rrd: &Path, update: usize) -> PathBuf {
     let stem = rrd
@@ -75,10 +86,18 @@ pub fn prepare<E: Experiment>(
     command: &Command<'_>,
     fresh: impl FnOnce() -> Result<E>,
 ) -> anyhow::Result<Option<Prepared<E>>> {
-    let (config, resume, run_dir) = match &command.run.resume {
+    // A resumed run locks its directory before reading the checkpoint, so that it never reads
+    // one that a live run is still writing to; a fresh run locks once it is sure to run.
+    let (config, resume, run_dir, lock) = match &command.run.resume {
         Some(dir) => {
+            let lock = lock_run_dir(dir)?;
             let checkpoint = load_checkpoint::<E>(dir)?;
-            (checkpoint.config.clone(), Some(checkpoint), dir.clone())
+            (
+                checkpoint.config.clone(),
+                Some(checkpoint),
+                dir.clone(),
+                Some(lock),
+            )
         }
         None => (
             fresh()?,
@@ -88,11 +107,16 @@ pub fn prepare<E: Experiment>(
                 .run_dir
                 .clone()
                 .unwrap_or_else(|| format!("{}_run", command.name).into()),
+            None,
         ),
     };
     if super::print_config(command.config, &config)? {
         return Ok(None);
     }
+    let lock = match lock {
+        Some(lock) => lock,
+        None => lock_run_dir(&run_dir)?,
+    };
     let built = experiment::build(&config)?;
     let record = command.record;
     let default_rrd = format!("{}.rrd", command.name);
@@ -138,6 +162,7 @@ pub fn prepare<E: Experiment>(
         });
     let pool = thread_pool(command.learn.threads)?;
     Ok(Some(Prepared {
+        _lock: lock,
         config,
         built: Some(built),
         resume,

@@ -254,6 +254,28 @@ fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
     Ok(file)
 }
 
+/// The file of `pair` that an earlier invocation of the comparison `spec` finished in `dir`, if
+/// any (a file of another spec, or one that does not load, is run again and overwritten).
+fn finished_before(spec: &CompareSpec, dir: &Path, pair: Pair) -> Option<PairFile> {
+    let path = pair_path(dir, pair.algorithm, pair.seed);
+    if !path.exists() {
+        return None;
+    }
+    let file: PairFile = files::load(&path).ok()?;
+    (file.spec == *spec && file.algorithm == pair.algorithm && file.seed == pair.seed)
+        .then_some(file)
+}
+
+/// Writes `runs` into `dir/runs` (a merged comparison holds its runs as an unsharded one does).
+pub fn save_runs(dir: &Path, runs: &[PairFile]) -> Result<()> {
+    let folder = dir.join("runs");
+    std::fs::create_dir_all(&folder).map_err(|e| Error::io(&folder, e))?;
+    for file in runs {
+        files::save(&pair_path(dir, file.algorithm, file.seed), file)?;
+    }
+    Ok(())
+}
+
 /// Runs `pair` of `spec`.
 pub fn run_pair(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
     with_experiment!(spec.task, E => run_one::<E>(spec, pair))
@@ -261,7 +283,9 @@ pub fn run_pair(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
 
 /// Runs `pairs` of `spec` in parallel on `threads` workers (one run per worker), writing each
 /// pair's file into `dir` as it finishes and calling `done` with it; returns the files in the
-/// pairs' order.
+/// pairs' order. A pair whose file `dir` already holds for the same spec (an earlier,
+/// interrupted invocation of the same command) is not run again: every run is deterministic
+/// in its seed, so the result is that of an uninterrupted comparison.
 pub fn run_pairs(
     spec: &CompareSpec,
     pairs: &[Pair],
@@ -277,6 +301,10 @@ pub fn run_pairs(
         pairs
             .par_iter()
             .map(|&pair| {
+                if let Some(file) = finished_before(spec, dir, pair) {
+                    done(&file);
+                    return Ok(file);
+                }
                 let file = run_pair(spec, pair)?;
                 files::save(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
                 done(&file);

@@ -6,6 +6,7 @@
 
 mod checkpoint;
 mod policy;
+mod run_lock;
 mod summary;
 
 use std::io::Write;
@@ -18,6 +19,7 @@ use crate::error::{Error, Result};
 
 pub use checkpoint::{Checkpoint, RunOutputs, checkpoint_path};
 pub use policy::{PolicyFile, PrimitiveFile};
+pub use run_lock::RunLock;
 pub use summary::Summary;
 
 /// A JSON document with a fixed `format` name and `version`, checked on loading.

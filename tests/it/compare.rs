@@ -61,6 +61,57 @@ fn shards_merge_into_exactly_the_unsharded_result_for_any_thread_count() {
             "{file}"
         );
     }
+    // Every file: the merged folder holds the runs as the unsharded one does.
+    let names = |folder: &str| {
+        let mut n: Vec<_> = std::fs::read_dir(d.join(folder).join("runs"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        n.sort();
+        n
+    };
+    assert_eq!(names("whole"), names("merged"));
+    assert_eq!(names("whole").len(), 12);
+    for name in names("whole") {
+        assert_eq!(
+            std::fs::read(d.join("whole/runs").join(&name)).unwrap(),
+            std::fs::read(d.join("merged/runs").join(&name)).unwrap(),
+            "{name:?}"
+        );
+    }
+    // The same command again, after an interruption lost two runs and the table: only the lost
+    // runs run again, and the result is byte for byte the uninterrupted one.
+    let before: Vec<(std::ffi::OsString, Vec<u8>)> = names("whole")
+        .into_iter()
+        .map(|n| {
+            (
+                n.clone(),
+                std::fs::read(d.join("whole/runs").join(&n)).unwrap(),
+            )
+        })
+        .collect();
+    let table_before = std::fs::read(d.join("whole/compare.json")).unwrap();
+    let kept = d.join("whole/runs").join(&before[5].0);
+    let kept_time = std::fs::metadata(&kept).unwrap().modified().unwrap();
+    std::fs::remove_file(d.join("whole/runs").join(&before[0].0)).unwrap();
+    std::fs::remove_file(d.join("whole/runs").join(&before[7].0)).unwrap();
+    std::fs::remove_file(d.join("whole/compare.json")).unwrap();
+    let again = compare(d, &["--out", "whole", "--threads", "2"]);
+    assert!(again.status.success(), "{}", common::stderr(&again));
+    assert_eq!(
+        std::fs::read(d.join("whole/compare.json")).unwrap(),
+        table_before
+    );
+    for (name, bytes) in &before {
+        assert_eq!(
+            &std::fs::read(d.join("whole/runs").join(name)).unwrap(),
+            bytes
+        );
+    }
+    assert_eq!(
+        std::fs::metadata(&kept).unwrap().modified().unwrap(),
+        kept_time
+    );
     let png = std::fs::read(d.join("whole/compare.png")).unwrap();
     assert!(
         png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 20_000,

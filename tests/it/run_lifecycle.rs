@@ -270,3 +270,71 @@ fn environment_failures_are_not_reported_as_bad_input() {
     assert_eq!(nac_sim::Error::Internal("bug".into()).exit_code(), 1);
     assert_eq!(nac_sim::Error::invalid("--rollouts", "0").exit_code(), 2);
 }
+
+/// One process per run directory (issue 22): a second run given a live run's `--run-dir` is
+/// refused with one line naming the holder and leaves the holder's checkpoint alone; once the
+/// holder is killed (no clean-up), the next run takes its stale lock over with a note.
+#[test]
+fn a_run_directory_in_use_is_refused_and_a_dead_holders_lock_is_taken_over() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let run = |episodes: &str| {
+        vec![
+            "baseball".to_string(),
+            "--no-rrd".into(),
+            "--episodes".into(),
+            episodes.into(),
+            "--run-dir".into(),
+            "shared".into(),
+            "--summary".into(),
+            format!("summary-{episodes}.json"),
+            "--policy-out".into(),
+            format!("policy-{episodes}.json"),
+        ]
+    };
+    let mut holder = Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args(run("100000"))
+        .current_dir(p)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = p.join("shared/checkpoint.json");
+    let start = Instant::now();
+    while !checkpoint.exists() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no checkpoint");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let before = fs::read(&checkpoint).unwrap();
+    let args = run("20");
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let out = common::nac_sim(p, &args);
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(&format!("is in use by pid {} on host", holder.id())) && err.contains("since"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(!p.join("summary-20.json").exists() && !p.join("policy-20.json").exists());
+    // The holder's checkpoint is its own (it may have written a newer one meanwhile, never ours).
+    let now = fs::read(&checkpoint).unwrap();
+    assert!(now == before || json(&checkpoint)["run"]["update"].as_u64() > Some(0));
+    // SIGKILL: no clean-up, the lock file still names the dead holder.
+    holder.kill().unwrap();
+    holder.wait().unwrap();
+    let out = common::nac_sim(p, &args);
+    let err = common::stderr(&out);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("note: took over the run directory")
+            && err.contains(&format!("pid {}", holder.id())),
+        "{err}"
+    );
+    // A clean end leaves no holder behind: the next run takes the directory without a note.
+    let out = common::nac_sim(p, &args);
+    assert!(out.status.success());
+    assert!(!common::stderr(&out).contains("took over"));
+}
