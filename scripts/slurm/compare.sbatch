@@ -4,8 +4,14 @@
 # Task K of N runs `nac-sim compare OPTIONS --shard K/N --out OUT/shard_K` (the pairs whose index
 # is K − 1 modulo N); merge.sbatch combines the shards into exactly the unsharded result.
 # NAC_SIM names the binary (default: nac-sim on PATH).
+# Preemption and time limits: Slurm sends SIGTERM (and, with --signal, 60 s before the limit);
+# nac-sim keeps every finished run's file, and --requeue puts the task back in the queue, where
+# the same command skips the runs its shard folder already holds.
 #SBATCH --job-name=nac-sim-compare
 #SBATCH --cpus-per-task=1
+#SBATCH --requeue
+#SBATCH --open-mode=append
+#SBATCH --signal=TERM@60
 set -euo pipefail
 out=$1
 shift
