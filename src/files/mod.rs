@@ -102,8 +102,18 @@ pub fn peek_str(path: &Path, pointer: &str) -> Result<Option<String>> {
         .map(str::to_string))
 }
 
-/// Writes `contents` to `path` atomically.
+/// Writes `contents` to `path` atomically: to `<path>.tmp`, synced, then renamed onto `path`. A
+/// `path` that exists and is not a regular file (a device such as `/dev/null` or `/dev/full`, a
+/// pipe) is written in place instead, never replaced.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        let write = || -> std::io::Result<()> {
+            let mut file = std::fs::OpenOptions::new().write(true).open(path)?;
+            file.write_all(contents)?;
+            file.flush()
+        };
+        return write().map_err(|e| Error::io(path, e));
+    }
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())

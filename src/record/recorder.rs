@@ -72,6 +72,14 @@ impl Recorder {
                         message: format!("folder {} does not exist", dir.display()),
                     });
                 }
+                // A recording is renamed onto its path when it is finished: a device or other
+                // non-regular file there would be replaced, so it is refused up front.
+                if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+                    return Err(Error::Recording {
+                        path: path.display().to_string(),
+                        message: "not a regular file (a recording is written beside it and renamed onto it)".into(),
+                    });
+                }
                 let stream = builder
                     .save(partial_path(path))
                     .map_err(|e| fail(&path.display().to_string(), &e))?;

@@ -433,3 +433,56 @@ fn diverging_swings_are_counted_and_never_poison_the_learner() {
             .all(|v| v.as_f64().unwrap().is_finite())
     );
 }
+
+/// A full disk and a device as an output (issue 22): `/dev/full` gives a clear error naming it
+/// and a non-zero exit, earlier outputs stay as they were, and the device is never replaced by a
+/// file (an atomic write renames onto its target; as root that would swap out `/dev/full`).
+#[test]
+fn a_full_disk_is_a_clear_error_and_devices_are_never_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    let full = Path::new("/dev/full");
+    if !fs::metadata(full).is_ok_and(|m| m.file_type().is_char_device()) {
+        eprintln!("note: no /dev/full here; skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    fs::write(p.join("policy.json"), "precious").unwrap();
+    for args in [
+        vec!["swing", "--no-rrd", "--summary", "/dev/full"],
+        vec!["swing", "--no-rrd", "--joints-csv", "/dev/full"],
+        vec!["swing", "--rrd", "/dev/full"],
+        vec![
+            "lqr",
+            "--no-rrd",
+            "--episodes",
+            "40",
+            "--summary",
+            "/dev/full",
+            "--run-dir",
+            "r",
+        ],
+    ] {
+        let out = common::nac_sim(p, &args);
+        let err = common::stderr(&out);
+        assert_ne!(out.status.code(), Some(0), "{args:?}: {err}");
+        // Progress lines may come first; the error is one line, last.
+        let last = err.trim_end().lines().last().unwrap_or_default();
+        assert!(
+            last.starts_with("error: ") && last.contains("/dev/full"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.matches("error: ").count(), 1, "{args:?}: {err}");
+        assert!(
+            fs::metadata(full).unwrap().file_type().is_char_device(),
+            "{args:?} replaced /dev/full"
+        );
+    }
+    assert_eq!(
+        fs::read_to_string(p.join("policy.json")).unwrap(),
+        "precious"
+    );
+    // A device that takes the bytes is a fine output.
+    let out = common::nac_sim(p, &["swing", "--no-rrd", "--summary", "/dev/null"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+}
