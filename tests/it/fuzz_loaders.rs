@@ -1,6 +1,7 @@
 //! Fuzzing the loaders: thousands of mutated URDFs and configurations, each giving a clean error
 //! or a valid result, never a panic. Mutations are drawn from seeded streams, so every run tests
-//! the same cases and a failure names its case number.
+//! the same cases and a failure names its case number. `NAC_SIM_FUZZ_CASES=100000` runs a deep
+//! pass of every loader here.
 
 use crate::common;
 
@@ -21,6 +22,15 @@ use std::sync::Arc;
 const NASTY_NUMBERS: [&str; 12] = [
     "0", "-1", "1e308", "-1e308", "nan", "inf", "-inf", "1e-300", "abc", "", "3.5e", "  2 ",
 ];
+
+/// Cases per loader: `default`, or `NAC_SIM_FUZZ_CASES` (e.g. 100000 for a deep run; the
+/// first `default` cases are the same either way).
+fn cases(default: u64) -> u64 {
+    std::env::var("NAC_SIM_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
 
 fn pick<'a>(rng: &mut Rng, options: &[&'a str]) -> &'a str {
     options[rng.random_range(0..options.len())]
@@ -105,7 +115,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
     let config = SceneConfig::default();
     let control = ControlConfig::default();
     let (mut valid, mut invalid) = (0, 0);
-    for case in 0..3000u64 {
+    for case in 0..cases(3000) {
         let mut rng = stream(2026, Purpose::Fixture, &[case]);
         let mutated = mutate_urdf(&text, &mut rng);
         match RobotModel::parse(&mutated, Path::new("fuzz.urdf"), &Default::default()) {
@@ -206,7 +216,7 @@ fn mutate_json(value: &mut Value, rng: &mut Rng) {
 fn thousands_of_mutated_configurations_are_rejected_cleanly_or_accepted_valid() {
     let base = serde_json::to_value(BaseballExperiment::default()).unwrap();
     let (mut accepted, mut rejected) = (0, 0);
-    for case in 0..3000u64 {
+    for case in 0..cases(3000) {
         let mut rng = stream(7, Purpose::Fixture, &[case]);
         let mut v = base.clone();
         for _ in 0..rng.random_range(1..3) {
@@ -247,7 +257,7 @@ fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("fuzz.srdf");
     let (mut valid, mut invalid) = (0, 0);
-    for case in 0..1000u64 {
+    for case in 0..cases(1000) {
         let mut rng = stream(2027, Purpose::Fixture, &[case]);
         let mutated = mutate_urdf(&text, &mut rng);
         std::fs::write(&file, &mutated).unwrap();
