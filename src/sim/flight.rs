@@ -343,17 +343,24 @@ fn dormand_prince(ball: &Projectile, s: &FlightState, h: f64) -> (FlightState, f
     (next, error)
 }
 
+/// The cubic Hermite basis at `u` ∈ [0, 1]: weights of the start value, start slope·h, end
+/// value and end slope·h.
+fn hermite_basis(u: f64) -> [f64; 4] {
+    let (u2, u3) = (u * u, u * u * u);
+    [
+        2.0 * u3 - 3.0 * u2 + 1.0,
+        u3 - 2.0 * u2 + u,
+        -2.0 * u3 + 3.0 * u2,
+        u3 - u2,
+    ]
+}
+
 /// The ball's height (m) and vertical speed (m/s) `tau` seconds into a step of `h` seconds from
 /// `a` to `b`, by the cubic Hermite interpolant of its height.
 fn hermite_height(a: &FlightState, b: &FlightState, h: f64, tau: f64) -> (f64, f64) {
     let (z0, z1, v0, v1) = (a.position.z, b.position.z, a.velocity.z, b.velocity.z);
     let u = tau / h;
-    let (h00, h10, h01, h11) = (
-        2.0 * u.powi(3) - 3.0 * u * u + 1.0,
-        u.powi(3) - 2.0 * u * u + u,
-        -2.0 * u.powi(3) + 3.0 * u * u,
-        u.powi(3) - u * u,
-    );
+    let [h00, h10, h01, h11] = hermite_basis(u);
     let z = h00 * z0 + h10 * h * v0 + h01 * z1 + h11 * h * v1;
     let dz = ((6.0 * u * u - 6.0 * u) * z0
         + (3.0 * u * u - 4.0 * u + 1.0) * h * v0
@@ -367,12 +374,7 @@ fn hermite_height(a: &FlightState, b: &FlightState, h: f64, tau: f64) -> (f64, f
 /// Hermite interpolant, velocity and spin linearly (for the recorded path).
 fn hermite_state(a: &FlightState, b: &FlightState, h: f64, tau: f64) -> FlightState {
     let u = tau / h;
-    let (h00, h10, h01, h11) = (
-        2.0 * u.powi(3) - 3.0 * u * u + 1.0,
-        u.powi(3) - 2.0 * u * u + u,
-        -2.0 * u.powi(3) + 3.0 * u * u,
-        u.powi(3) - u * u,
-    );
+    let [h00, h10, h01, h11] = hermite_basis(u);
     FlightState {
         position: a.position * h00
             + a.velocity * (h10 * h)
@@ -680,10 +682,9 @@ mod tests {
         }
     }
 
-    /// The adaptive integration against the closed form in vacuum, and against fixed-step RK4 at
-    /// 0.1 ms with drag and lift over launches from grounders to pop-ups, with spin either way.
-    #[test]
-    fn adaptive_flight_matches_the_closed_form_and_fine_rk4() {
+    /// A ball launched at 30 m/s, 30° from 1 m in vacuum, and its closed-form landing x (m), time
+    /// (s) and apex (m).
+    fn vacuum_launch() -> (Projectile, FlightState, (f64, f64, f64)) {
         let ball = Projectile::new(0.145, 0.0366, vacuum());
         let (h, v, angle) = (1.0, 30.0, 30f64.to_radians());
         let start = FlightState {
@@ -691,12 +692,21 @@ mod tests {
             velocity: Vector3::new(v * angle.cos(), 0.0, v * angle.sin()),
             spin: Vector3::new(0.0, -200.0, 0.0),
         };
-        let landing = fly_adaptive(&ball, start, 20.0, 0.01);
         let (vx, vz) = (v * angle.cos(), v * angle.sin());
         let t = (vz + (vz * vz + 2.0 * GRAVITY * h).sqrt()) / GRAVITY;
-        assert!((landing.point.x - vx * t).abs() < 1e-6, "{landing:?}");
+        let apex = h + ball.radius + vz * vz / (2.0 * GRAVITY);
+        (ball, start, (vx * t, t, apex))
+    }
+
+    /// The adaptive integration against the closed form in vacuum, and against fixed-step RK4 at
+    /// 0.1 ms with drag and lift over launches from grounders to pop-ups, with spin either way.
+    #[test]
+    fn adaptive_flight_matches_the_closed_form_and_fine_rk4() {
+        let (ball, start, (x, t, apex)) = vacuum_launch();
+        let landing = fly_adaptive(&ball, start, 20.0, 0.01);
+        assert!((landing.point.x - x).abs() < 1e-6, "{landing:?}");
         assert!((landing.time - t).abs() < 1e-7);
-        assert!((landing.apex - (h + ball.radius + vz * vz / (2.0 * GRAVITY))).abs() < 1e-6);
+        assert!((landing.apex - apex).abs() < 1e-6);
         let ball = Projectile::new(0.145, 0.0366, Aerodynamics::default());
         for (speed, deg, rpm) in [
             (45.0, 28.0, -2000.0),
@@ -727,21 +737,13 @@ mod tests {
 
     #[test]
     fn vacuum_flight_matches_closed_form() {
-        let ball = Projectile::new(0.145, 0.0366, vacuum());
-        let (h, v, angle) = (1.0, 30.0, 30f64.to_radians());
-        let start = FlightState {
-            position: Vector3::new(0.0, 0.0, h + ball.radius),
-            velocity: Vector3::new(v * angle.cos(), 0.0, v * angle.sin()),
-            spin: Vector3::new(0.0, -200.0, 0.0),
-        };
+        let (ball, start, (x, t, apex)) = vacuum_launch();
         let landing = fly_to_ground(&ball, start, 1e-3, 20.0, 10);
-        let (vx, vz) = (v * angle.cos(), v * angle.sin());
-        let t = (vz + (vz * vz + 2.0 * GRAVITY * h).sqrt()) / GRAVITY;
         // RK4 is exact for constant acceleration; only the linear interpolation of the crossing
         // errs: a·dt²/8 = 1.2 µm in height, i.e. ~0.1 µs over the descent at ~16 m/s, ~2 µm in x.
-        assert!((landing.point.x - vx * t).abs() < 1e-5);
+        assert!((landing.point.x - x).abs() < 1e-5);
         assert!((landing.time - t).abs() < 1e-6);
-        assert!((landing.apex - (h + ball.radius + vz * vz / (2.0 * GRAVITY))).abs() < 1e-4);
+        assert!((landing.apex - apex).abs() < 1e-4);
     }
 
     #[test]
