@@ -68,9 +68,24 @@ pub enum Error {
         /// What the Rerun SDK said.
         message: String,
     },
+    /// An input file larger than nac-sim reads (see [`crate::files::MAX_INPUT_BYTES`]).
+    #[error("{path}: {bytes} bytes, more than the {limit} bytes nac-sim reads from one input file")]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Its size.
+        bytes: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// The run was interrupted by a signal; its checkpoint and outputs were written.
-    #[error("interrupted by a signal; the run can be resumed from {0}")]
-    Interrupted(PathBuf),
+    #[error("interrupted by {}; {resume}", signal_name(*.signal))]
+    Interrupted {
+        /// The signal's number (2: SIGINT, 15: SIGTERM); the exit code is 128 + it.
+        signal: i32,
+        /// How to continue, e.g. `resume with nac-sim baseball --resume baseball_run`.
+        resume: String,
+    },
     /// Another process holds the run directory (see [`crate::files::RunLock`]).
     #[error(
         "run directory {dir} is in use by {holder}; wait for it to end or choose another --run-dir"
@@ -121,17 +136,28 @@ impl Error {
 
     /// The process exit code for this error: 2 for usage and input errors (bad files, bad options),
     /// 1 for failures at run time (divergence, learner, I/O while writing, the environment,
-    /// internal faults), 130 for an interrupt.
+    /// internal faults), 128 + the signal for an interrupt (130 for SIGINT, 143 for SIGTERM).
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Urdf { .. }
             | Error::Srdf { .. }
             | Error::Json { .. }
+            | Error::TooLarge { .. }
             | Error::Invalid { .. } => 2,
             Error::Io { error, .. } if error.kind() == std::io::ErrorKind::NotFound => 2,
-            Error::Interrupted(_) => 130,
+            Error::Interrupted { signal, .. } => 128 + signal,
             _ => 1,
         }
+    }
+}
+
+/// `SIGINT`, `SIGTERM`, or `signal N` for another.
+pub fn signal_name(signal: i32) -> String {
+    match signal {
+        1 => "SIGHUP".into(),
+        2 => "SIGINT".into(),
+        15 => "SIGTERM".into(),
+        n => format!("signal {n}"),
     }
 }
 

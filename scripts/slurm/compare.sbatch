@@ -5,8 +5,8 @@
 # is K − 1 modulo N); merge.sbatch combines the shards into exactly the unsharded result.
 # NAC_SIM names the binary (default: nac-sim on PATH).
 # Preemption and time limits: Slurm sends SIGTERM (and, with --signal, 60 s before the limit);
-# nac-sim keeps every finished run's file, and --requeue puts the task back in the queue, where
-# the same command skips the runs its shard folder already holds.
+# nac-sim checkpoints every running run and exits 143, and --requeue puts the task back in the
+# queue, where the same command skips the finished runs and resumes the others.
 #SBATCH --job-name=nac-sim-compare
 #SBATCH --cpus-per-task=1
 #SBATCH --requeue

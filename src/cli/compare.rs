@@ -7,7 +7,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use anyhow::Result;
 use clap::Args;
 
-use nac_sim::compare::{self, CompareSpec, CompareTable, CompareTask, PairFile, summarize};
+use nac_sim::compare::{
+    self, CompareSpec, CompareTable, CompareTask, PairFile, PairStart, summarize,
+};
 use nac_sim::files;
 use nac_sim::learn::Algorithm;
 use nac_sim::record::{Recorder, log_comparison};
@@ -116,20 +118,33 @@ pub fn run(args: CompareArgs) -> Result<()> {
     );
     let finished = AtomicUsize::new(0);
     let start = std::time::Instant::now();
-    let runs = compare::run_pairs(&spec, &pairs, args.threads, &out, &|f: &PairFile| {
-        let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
-        let outcome = match (&f.failure, f.score.first(), f.score.last()) {
-            (Some(why), _, _) => format!("failed: {why}"),
-            (None, Some(a), Some(b)) => format!("{a:.3} → {b:.3}"),
-            _ => "no curve".into(),
-        };
-        eprintln!(
-            "[{n}/{total}] {} seed {}: {outcome} ({:.0} s)",
-            f.algorithm.name(),
-            f.seed,
-            start.elapsed().as_secs_f64()
-        );
-    })?;
+    let stop = super::signals::watch()?;
+    let runs = compare::run_pairs(
+        &spec,
+        &pairs,
+        args.threads,
+        &out,
+        &stop,
+        &|f: &PairFile, how: PairStart| {
+            let n = finished.fetch_add(1, Ordering::SeqCst) + 1;
+            let outcome = match (&f.failure, f.score.first(), f.score.last()) {
+                (Some(why), _, _) => format!("failed: {why}"),
+                (None, Some(a), Some(b)) => format!("{a:.3} → {b:.3}"),
+                _ => "no curve".into(),
+            };
+            let how = match how {
+                PairStart::Fresh => String::new(),
+                PairStart::Resumed { update } => format!(", resumed after update {update}"),
+                PairStart::FinishedBefore => ", finished before".into(),
+            };
+            eprintln!(
+                "[{n}/{total}] {} seed {}: {outcome} ({:.0} s{how})",
+                f.algorithm.name(),
+                f.seed,
+                start.elapsed().as_secs_f64()
+            );
+        },
+    )?;
     println!("  wall time         {:.1} s", start.elapsed().as_secs_f64());
     if args.shard.is_some() {
         println!(

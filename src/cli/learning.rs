@@ -4,8 +4,6 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -16,7 +14,8 @@ use nac_sim::files::{self, RunLock, RunOutputs, Summary, checkpoint_path};
 use nac_sim::record::{Recorder, RecordingTarget};
 use nac_sim::rollout::Task;
 use nac_sim::train::{
-    CurvePoint, FinishContext, Observer, Observers, StartContext, UpdateContext, thread_pool,
+    CurvePoint, FinishContext, Observer, Observers, StartContext, StopRequest, UpdateContext,
+    thread_pool,
 };
 use nac_sim::{Error, Result};
 
@@ -59,6 +58,8 @@ pub struct Prepared<E: Experiment> {
     pub recording_id: String,
     /// Worker threads.
     pub pool: rayon::ThreadPool,
+    /// The stop request of the signal handlers, once the run executes.
+    stop: Option<StopRequest>,
 }
 
 /// Takes `dir`'s lock for this process, saying on stderr whose stale lock it took over.
@@ -171,6 +172,7 @@ pub fn prepare<E: Experiment>(
         recording,
         recording_id,
         pool,
+        stop: None,
     }))
 }
 
@@ -194,8 +196,9 @@ impl<E: Experiment> Prepared<E> {
         &'a mut self,
         observers: Observers<'a, E::Task>,
     ) -> anyhow::Result<Finished<E>> {
-        let stop = watch_signals()?;
-        let mut stop_observer = StopOnSignal(stop);
+        let stop = super::signals::watch()?;
+        self.stop = Some(stop.clone());
+        let mut stop_observer = stop;
         let mut progress = Progress::<E>::new(self.config.train().updates());
         let mut all = Observers::new()
             .with(&mut progress)
@@ -250,7 +253,19 @@ impl<E: Experiment> Prepared<E> {
                 E::NAME,
                 self.run_dir.display()
             );
-            return Err(Error::Interrupted(self.run_dir.clone()).into());
+            return Err(Error::Interrupted {
+                signal: self
+                    .stop
+                    .as_ref()
+                    .and_then(StopRequest::signal)
+                    .unwrap_or(signal_hook::consts::SIGINT),
+                resume: format!(
+                    "continue with nac-sim {} --resume {}",
+                    E::NAME,
+                    self.run_dir.display()
+                ),
+            }
+            .into());
         }
         Ok(summary)
     }
@@ -342,25 +357,4 @@ impl<E: Experiment> Observer<E::Task> for Progress<E> {
         }
         Ok(())
     }
-}
-
-/// Stops the run after the current update once SIGINT or SIGTERM arrives.
-struct StopOnSignal(Arc<AtomicBool>);
-
-impl<T: Task> Observer<T> for StopOnSignal {
-    fn stop_requested(&self) -> bool {
-        self.0.load(Ordering::SeqCst)
-    }
-}
-
-/// SIGINT and SIGTERM set the flag; a second one ends the process at once (exit 130).
-fn watch_signals() -> Result<Arc<AtomicBool>> {
-    let flag = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        let fail = |e: std::io::Error| Error::environment("signal handlers", e);
-        signal_hook::flag::register_conditional_shutdown(signal, 130, flag.clone())
-            .map_err(fail)?;
-        signal_hook::flag::register(signal, flag.clone()).map_err(fail)?;
-    }
-    Ok(flag)
 }

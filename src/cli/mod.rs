@@ -13,6 +13,7 @@ mod demo;
 mod experiments;
 mod flight;
 mod learning;
+mod signals;
 mod swing;
 
 use std::path::{Path, PathBuf};

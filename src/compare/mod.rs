@@ -19,10 +19,10 @@ use crate::error::{Error, Result};
 use crate::experiment::baseball::BaseballExperiment;
 use crate::experiment::cartpole::CartPoleExperiment;
 use crate::experiment::toy::ToyExperiment;
-use crate::experiment::{self, Experiment, RunOptions};
-use crate::files::{self, VersionedFile};
+use crate::experiment::{self, CheckpointTarget, Experiment, RunOptions};
+use crate::files::{self, RunLock, VersionedFile};
 use crate::learn::Algorithm;
-use crate::train::{MAX_EPISODES, Observers, thread_pool};
+use crate::train::{MAX_EPISODES, Observers, StopRequest, thread_pool};
 
 pub use table::{AlgorithmRow, Band, CompareTable, summarize};
 
@@ -226,10 +226,66 @@ pub fn pair_path(dir: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
         .join(format!("{}_seed{seed:04}.json", algorithm.name()))
 }
 
-fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
+/// How a pair's result came about in this invocation of a comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairStart {
+    /// Run from its first update.
+    Fresh,
+    /// Resumed from the checkpoint an interrupted invocation left after update `update`.
+    Resumed {
+        /// The last update of the checkpoint.
+        update: usize,
+    },
+    /// Finished by an earlier invocation: its file was read back, nothing ran.
+    FinishedBefore,
+}
+
+/// The run directory of `pair` in the comparison folder `dir` while it runs: its lock and its
+/// checkpoint after every update, removed once the pair's file is written.
+pub fn partial_dir(dir: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
+    dir.join("partial")
+        .join(format!("{}_seed{seed:04}", algorithm.name()))
+}
+
+/// The configuration of `pair`'s run: the algorithm's tuned defaults, the spec's length, the
+/// pair's seed.
+fn pair_config<E: Experiment>(spec: &CompareSpec, pair: Pair) -> E {
     let mut config = E::defaults_for(pair.algorithm, &Default::default());
     config.train_mut().episodes = spec.episodes;
     config.train_mut().seed = pair.seed;
+    config
+}
+
+/// The checkpoint in `run_dir` of an earlier, interrupted run of `config`, if there is one (a
+/// checkpoint of another configuration, or one that does not load, is started over).
+fn resumable<E: Experiment>(config: &E, run_dir: &Path) -> Option<experiment::CheckpointOf<E>> {
+    if !files::checkpoint_path(run_dir).exists() {
+        return None;
+    }
+    let checkpoint = experiment::load_checkpoint::<E>(run_dir).ok()?;
+    let same =
+        serde_json::to_value(&checkpoint.config).ok()? == serde_json::to_value(config).ok()?;
+    same.then_some(checkpoint)
+}
+
+/// Runs `pair` of `spec` in its run directory under `dir` (locked; resumed from its checkpoint
+/// if an earlier invocation was interrupted); `None` when `stop` ended it before its last
+/// update (its checkpoint is kept).
+fn run_one<E: Experiment>(
+    spec: &CompareSpec,
+    pair: Pair,
+    dir: &Path,
+    stop: &StopRequest,
+) -> Result<Option<(PairFile, PairStart)>> {
+    let config: E = pair_config(spec, pair);
+    let run_dir = partial_dir(dir, pair.algorithm, pair.seed);
+    let (lock, _stale) = RunLock::acquire(&run_dir)?;
+    let resume = resumable(&config, &run_dir);
+    let start = resume
+        .as_ref()
+        .map_or(PairStart::Fresh, |c| PairStart::Resumed {
+            update: c.run.update,
+        });
     let pool = thread_pool(1)?;
     let mut file = PairFile {
         spec: spec.clone(),
@@ -240,7 +296,21 @@ fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
         score: Vec::new(),
         failure: None,
     };
-    match experiment::run(&config, &pool, RunOptions::default(), Observers::new()) {
+    let options = RunOptions {
+        checkpoints: Some(CheckpointTarget {
+            dir: run_dir.clone(),
+            ..Default::default()
+        }),
+        resume,
+    };
+    let mut stop_observer = stop.clone();
+    match experiment::run(
+        &config,
+        &pool,
+        options,
+        Observers::new().with(&mut stop_observer),
+    ) {
+        Ok(finished) if !finished.complete => return Ok(None),
         Ok(finished) => {
             let curve = &finished.run.curve;
             file.episodes = curve.iter().map(|p| p.episodes).collect();
@@ -251,7 +321,14 @@ fn run_one<E: Experiment>(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
         Err(e @ Error::Divergence(_)) => file.failure = Some(e.to_string()),
         Err(e) => return Err(e),
     }
-    Ok(file)
+    files::save(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
+    // The result is safe; the run directory goes (its lock last).
+    let _ = std::fs::remove_file(files::checkpoint_path(&run_dir));
+    let _ = std::fs::remove_file(lock.path());
+    drop(lock);
+    let _ = std::fs::remove_dir(&run_dir);
+    let _ = std::fs::remove_dir(dir.join("partial"));
+    Ok(Some((file, start)))
 }
 
 /// The file of `pair` that an earlier invocation of the comparison `spec` finished in `dir`, if
@@ -276,42 +353,71 @@ pub fn save_runs(dir: &Path, runs: &[PairFile]) -> Result<()> {
     Ok(())
 }
 
-/// Runs `pair` of `spec`.
-pub fn run_pair(spec: &CompareSpec, pair: Pair) -> Result<PairFile> {
-    with_experiment!(spec.task, E => run_one::<E>(spec, pair))
+/// Runs `pair` of `spec` in the comparison folder `dir` (see [`run_pairs`]); `None` when `stop`
+/// ended it early.
+pub fn run_pair(
+    spec: &CompareSpec,
+    pair: Pair,
+    dir: &Path,
+    stop: &StopRequest,
+) -> Result<Option<(PairFile, PairStart)>> {
+    with_experiment!(spec.task, E => run_one::<E>(spec, pair, dir, stop))
 }
 
 /// Runs `pairs` of `spec` in parallel on `threads` workers (one run per worker), writing each
-/// pair's file into `dir` as it finishes and calling `done` with it; returns the files in the
-/// pairs' order. A pair whose file `dir` already holds for the same spec (an earlier,
-/// interrupted invocation of the same command) is not run again: every run is deterministic
-/// in its seed, so the result is that of an uninterrupted comparison.
+/// pair's file into `dir/runs` as it finishes and calling `done` with it and how it started;
+/// returns the files in the pairs' order.
+///
+/// Every run checkpoints after each update in its own run directory, `dir/partial/<pair>`
+/// (locked while it runs), so that the same command run again, after an interruption, skips
+/// the pairs whose file `dir` holds for the same spec and resumes the others from their
+/// checkpoints. Every run is deterministic in its seed and a resumed run continues bit for
+/// bit, so the result is that of an uninterrupted comparison. Once `stop` is requested, running
+/// pairs end after their current update, no new one starts, and the call returns
+/// [`Error::Interrupted`].
 pub fn run_pairs(
     spec: &CompareSpec,
     pairs: &[Pair],
     threads: usize,
     dir: &Path,
-    done: &(dyn Fn(&PairFile) + Sync),
+    stop: &StopRequest,
+    done: &(dyn Fn(&PairFile, PairStart) + Sync),
 ) -> Result<Vec<PairFile>> {
     spec.validate()?;
     let runs = dir.join("runs");
     std::fs::create_dir_all(&runs).map_err(|e| Error::io(&runs, e))?;
     let pool = thread_pool(threads)?;
-    pool.install(|| {
+    let files: Vec<Option<PairFile>> = pool.install(|| {
         pairs
             .par_iter()
             .map(|&pair| {
                 if let Some(file) = finished_before(spec, dir, pair) {
-                    done(&file);
-                    return Ok(file);
+                    done(&file, PairStart::FinishedBefore);
+                    return Ok(Some(file));
                 }
-                let file = run_pair(spec, pair)?;
-                files::save(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
-                done(&file);
-                Ok(file)
+                if stop.signal().is_some() {
+                    return Ok(None);
+                }
+                let ran = run_pair(spec, pair, dir, stop)?;
+                Ok(ran.map(|(file, start)| {
+                    done(&file, start);
+                    file
+                }))
             })
-            .collect()
-    })
+            .collect::<Result<_>>()
+    })?;
+    let left = files.iter().filter(|f| f.is_none()).count();
+    if left > 0 {
+        return Err(Error::Interrupted {
+            signal: stop.signal().unwrap_or(2),
+            resume: format!(
+                "{left} of {} runs unfinished, checkpointed in {}; run the same command again to resume",
+                pairs.len(),
+                dir.join("partial").display()
+            ),
+        });
+    }
+    Ok(files.into_iter().flatten().collect())
 }
 
 /// Reads the pair files of the comparison folders `dirs` (shards of one comparison) and

@@ -13,6 +13,7 @@
 //! [`RunState`] serialises exactly, so any run can be checkpointed and resumed bit-identically.
 
 mod observer;
+mod stop;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -24,6 +25,7 @@ use crate::rng::{Purpose, stream};
 use crate::rollout::{Rollout, Task, TaskStats, Trajectory, run_episode};
 
 pub use observer::{FinishContext, Observer, Observers, StartContext, UpdateContext};
+pub use stop::StopRequest;
 
 /// How long and how wide a learning run is.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

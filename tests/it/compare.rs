@@ -199,3 +199,103 @@ fn shards_partition_the_pairs() {
     assert_eq!(all, (0..10).collect::<Vec<_>>());
     assert!(spec.shard(0, 4).is_err() && spec.shard(5, 4).is_err());
 }
+
+/// The files of a comparison folder that must not depend on interruptions: the table, the
+/// curves and every run's file, by name.
+fn results(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = ["compare.json", "compare.csv", "compare.md"]
+        .iter()
+        .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
+        .collect();
+    let mut runs: Vec<_> = std::fs::read_dir(dir.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    runs.sort();
+    for run in runs {
+        let name = format!("runs/{}", run.file_name().unwrap().to_string_lossy());
+        files.push((name, std::fs::read(&run).unwrap()));
+    }
+    files
+}
+
+/// Issue 22: a comparison sent SIGTERM mid-run (as Slurm does at a time limit or on preemption)
+/// ends its runs after their current update, checkpoints them and exits 143; the same command run
+/// again skips the finished runs, resumes the others from their checkpoints, and gives exactly
+/// the uninterrupted comparison, every file, with no run directory left behind.
+#[test]
+fn a_comparison_killed_by_sigterm_resumes_to_exactly_the_uninterrupted_result() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let args = [
+        "compare",
+        "--task",
+        "baseball",
+        "--algos",
+        "enac,power",
+        "--seeds",
+        "2",
+        "--episodes",
+        "300",
+        "--threads",
+        "2",
+        "--no-rrd",
+        "--out",
+        "killed",
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args(args)
+        .current_dir(p)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let partial = p.join("killed/partial");
+    let checkpointed = || {
+        std::fs::read_dir(&partial).is_ok_and(|d| {
+            d.filter_map(|e| e.ok())
+                .any(|e| e.path().join("checkpoint.json").exists())
+        })
+    };
+    let start = Instant::now();
+    while !checkpointed() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no checkpoint");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert!(common::send_signal(&child, libc::SIGTERM));
+    let out = child.wait_with_output().unwrap();
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(143), "{err}");
+    assert!(
+        err.contains("interrupted by SIGTERM") && err.contains("run the same command again"),
+        "{err}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&partial)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert!(!left.is_empty(), "no unfinished run kept");
+    for run in &left {
+        assert!(run.join("checkpoint.json").exists(), "{}", run.display());
+    }
+    assert!(!p.join("killed/compare.json").exists(), "no table yet");
+
+    let resumed = common::nac_sim(p, &args);
+    assert!(resumed.status.success(), "{}", common::stderr(&resumed));
+    assert!(!partial.exists(), "run directories left behind");
+    let mut whole = args.to_vec();
+    *whole.last_mut().unwrap() = "whole";
+    let uninterrupted = common::nac_sim(p, &whole);
+    assert!(
+        uninterrupted.status.success(),
+        "{}",
+        common::stderr(&uninterrupted)
+    );
+    assert_eq!(
+        results(&p.join("killed")),
+        results(&p.join("whole")),
+        "the resumed comparison differs from the uninterrupted one"
+    );
+}

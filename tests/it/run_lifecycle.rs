@@ -338,3 +338,52 @@ fn a_run_directory_in_use_is_refused_and_a_dead_holders_lock_is_taken_over() {
     assert!(out.status.success());
     assert!(!common::stderr(&out).contains("took over"));
 }
+
+/// A second SIGTERM ends the process at once with 143 (issue 22): no waiting for the current
+/// update, no clean-up message; the checkpoint of the last finished update stays.
+#[test]
+fn a_second_signal_ends_the_run_at_once() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    // Updates of 400 swings on one thread: seconds each, so both signals land in one update.
+    let child = Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args([
+            "baseball",
+            "--no-rrd",
+            "--episodes",
+            "2000",
+            "--rollouts",
+            "400",
+            "--threads",
+            "1",
+            "--run-dir",
+            "run",
+        ])
+        .current_dir(p)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let checkpoint = p.join("run/checkpoint.json");
+    let start = Instant::now();
+    while !checkpoint.exists() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no checkpoint");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let update = |path: &std::path::Path| json(path)["run"]["update"].as_u64().unwrap();
+    let before = update(&checkpoint);
+    assert!(common::send_signal(&child, libc::SIGTERM));
+    std::thread::sleep(Duration::from_millis(50));
+    assert!(common::send_signal(&child, libc::SIGTERM));
+    let out = child.wait_with_output().unwrap();
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(143), "{err}");
+    assert!(!err.contains("interrupted after update"), "{err}");
+    assert_eq!(
+        update(&checkpoint),
+        before,
+        "the current update was finished"
+    );
+}

@@ -1,7 +1,8 @@
 //! The Slurm job-array scripts, for real: a single-node cluster started by the test
-//! (scripts/slurm/local-cluster.sh) runs a comparison as three array tasks and a dependent merge
-//! job, whose result must equal the unsharded comparison byte for byte. Without Slurm installed
-//! the test says so and passes, unless NAC_SIM_REQUIRE_SLURM=1 (CI installs it).
+//! (scripts/slurm/local-cluster.sh) runs a comparison as two array tasks and a dependent merge
+//! job; one task is requeued while it runs (as preemption does), and the merged result must
+//! equal the unsharded comparison byte for byte. Without Slurm installed the test says so and
+//! passes, unless NAC_SIM_REQUIRE_SLURM=1 (CI installs it).
 
 use crate::common;
 
@@ -21,8 +22,17 @@ impl Drop for Cluster<'_> {
     }
 }
 
+/// Runs a Slurm client command with the test cluster's configuration.
+fn slurm(conf: &str, args: &[&str]) -> std::process::Output {
+    Command::new(args[0])
+        .args(&args[1..])
+        .env("SLURM_CONF", conf)
+        .output()
+        .unwrap()
+}
+
 #[test]
-fn a_slurm_job_array_gives_exactly_the_unsharded_comparison() {
+fn a_slurm_job_array_requeued_mid_run_gives_exactly_the_unsharded_comparison() {
     let required = std::env::var("NAC_SIM_REQUIRE_SLURM").is_ok_and(|v| v == "1");
     let dir = tempfile::tempdir().unwrap();
     let cluster_dir = dir.path().join("cluster");
@@ -44,16 +54,18 @@ fn a_slurm_job_array_gives_exactly_the_unsharded_comparison() {
     let conf = String::from_utf8_lossy(&start.stdout).trim().to_string();
     let options = [
         "--task",
-        "toy",
+        "baseball",
+        "--algos",
+        "enac,power",
         "--seeds",
-        "4",
+        "2",
         "--episodes",
-        "300",
+        "600",
         "--no-rrd",
     ];
     let out = dir.path().join("slurm_out");
     let submit = Command::new(common::root().join("scripts/slurm/submit-compare.sh"))
-        .arg("3")
+        .arg("2")
         .arg(&out)
         .args(options)
         .env("SLURM_CONF", &conf)
@@ -65,6 +77,48 @@ fn a_slurm_job_array_gives_exactly_the_unsharded_comparison() {
         "submit: {}",
         String::from_utf8_lossy(&submit.stderr)
     );
+    let ids = String::from_utf8_lossy(&submit.stdout).into_owned();
+    let array = ids.split_whitespace().next().unwrap().to_string();
+    // Requeue task 1 once its first run has checkpointed: Slurm sends it SIGTERM and queues it
+    // again (held 2 min before it is eligible; the test lets it start at once).
+    let partial = out.join("shard_1/partial");
+    let checkpointed = || {
+        std::fs::read_dir(&partial).is_ok_and(|d| {
+            d.filter_map(|e| e.ok())
+                .any(|e| e.path().join("checkpoint.json").exists())
+        })
+    };
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while !checkpointed() {
+        assert!(Instant::now() < deadline, "shard 1 never checkpointed");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let task = format!("{array}_1");
+    let requeue = slurm(&conf, &["scontrol", "requeue", &task]);
+    assert!(
+        requeue.status.success(),
+        "requeue: {}",
+        common::stderr(&requeue)
+    );
+    // Until the task has started again (its log shows a second start).
+    let restarted = || {
+        std::fs::read_to_string(out.join("logs/shard_1.log"))
+            .is_ok_and(|log| log.matches("(shard 1/2)").count() >= 2)
+    };
+    let deadline = Instant::now() + Duration::from_secs(300);
+    while !restarted() {
+        assert!(Instant::now() < deadline, "task 1 did not start again");
+        let _ = slurm(
+            &conf,
+            &[
+                "scontrol",
+                "update",
+                &format!("JobId={task}"),
+                "StartTime=now",
+            ],
+        );
+        std::thread::sleep(Duration::from_millis(500));
+    }
     let merge_log = out.join("logs/merge.log");
     let merged = || std::fs::read_to_string(&merge_log).is_ok_and(|log| log.contains("outputs"));
     let deadline = Instant::now() + Duration::from_secs(300);
@@ -76,12 +130,20 @@ fn a_slurm_job_array_gives_exactly_the_unsharded_comparison() {
         );
         std::thread::sleep(Duration::from_millis(500));
     }
-    for k in 1..=3 {
+    for k in 1..=2 {
         let runs = std::fs::read_dir(out.join(format!("shard_{k}/runs")))
             .unwrap()
             .count();
-        assert!(runs >= 6, "shard {k} ran {runs} pairs");
+        assert_eq!(runs, 2, "shard {k} ran {runs} pairs");
+        assert!(!out.join(format!("shard_{k}/partial")).exists());
     }
+    let log = std::fs::read_to_string(out.join("logs/shard_1.log")).unwrap();
+    assert!(
+        log.contains("DUE TO JOB REQUEUE")
+            && log.contains("interrupted by SIGTERM")
+            && log.contains("resumed after update"),
+        "shard 1 was not requeued and resumed:\n{log}"
+    );
     let local = dir.path().join("local");
     let unsharded = common::nac_sim(
         dir.path(),
@@ -93,11 +155,20 @@ fn a_slurm_job_array_gives_exactly_the_unsharded_comparison() {
         .concat(),
     );
     assert!(unsharded.status.success(), "{}", common::stderr(&unsharded));
-    for file in ["compare.json", "compare.csv", "compare.md"] {
+    let mut files = vec![
+        "compare.json".to_string(),
+        "compare.csv".into(),
+        "compare.md".into(),
+    ];
+    for run in std::fs::read_dir(local.join("runs")).unwrap() {
+        let name = run.unwrap().file_name().to_string_lossy().into_owned();
+        files.push(format!("runs/{name}"));
+    }
+    for file in files {
         assert_eq!(
-            std::fs::read(out.join(file)).unwrap(),
-            std::fs::read(local.join(file)).unwrap(),
-            "{file} differs between the Slurm array and the unsharded run"
+            std::fs::read(out.join(&file)).unwrap(),
+            std::fs::read(local.join(&file)).unwrap(),
+            "{file} differs between the requeued Slurm array and the unsharded run"
         );
     }
 }
