@@ -49,6 +49,7 @@ pub mod experiment;
 pub mod files;
 pub mod json;
 pub mod learn;
+mod panic_guard;
 pub mod policy;
 pub mod record;
 pub mod rng;

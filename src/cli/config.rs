@@ -23,7 +23,7 @@ pub struct ConfigFile {
 /// Reads the configuration file at `path`, if any.
 pub fn load(path: Option<&Path>) -> Result<Option<ConfigFile>> {
     let Some(path) = path else { return Ok(None) };
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = nac_sim::files::read_text(path)?;
     let value = serde_json::from_str(&text).map_err(|e| Error::Json {
         path: path.to_path_buf(),
         message: e.to_string(),

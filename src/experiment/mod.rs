@@ -190,7 +190,10 @@ pub fn load_checkpoint<E: Experiment>(dir: &std::path::Path) -> Result<Checkpoin
     if checkpoint.experiment != E::NAME {
         return Err(wrong(&checkpoint.experiment));
     }
-    checkpoint.config.validate()?;
+    checkpoint.config.validate().map_err(|e| Error::Json {
+        path: path.clone(),
+        message: format!("holds a configuration nac-sim refuses: {e}"),
+    })?;
     Ok(checkpoint)
 }
 

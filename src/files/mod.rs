@@ -34,6 +34,41 @@ pub trait VersionedFile: Serialize + DeserializeOwned {
     }
 }
 
+/// The largest text input nac-sim reads (URDF, SRDF, JSON: configurations, policies,
+/// checkpoints, demonstrations, comparison runs), 256 MiB: far above any real one (a long
+/// run's checkpoint is a few MB), and a bound on the memory a bad file can take.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
+/// Reads the text file at `path`, refusing one over `limit` bytes before reading it.
+pub fn read_text_limited(path: &Path, limit: u64) -> Result<String> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let bytes = file.metadata().map_err(|e| Error::io(path, e))?.len();
+    if bytes > limit {
+        return Err(Error::TooLarge {
+            path: path.to_path_buf(),
+            bytes,
+            limit,
+        });
+    }
+    let mut text = String::new();
+    // A file that grows while read (or a device without a size) stops at the limit too.
+    std::io::Read::read_to_string(&mut std::io::Read::take(file, limit + 1), &mut text)
+        .map_err(|e| Error::io(path, e))?;
+    if text.len() as u64 > limit {
+        return Err(Error::TooLarge {
+            path: path.to_path_buf(),
+            bytes: text.len() as u64,
+            limit,
+        });
+    }
+    Ok(text)
+}
+
+/// Reads the text input at `path` (at most [`MAX_INPUT_BYTES`]).
+pub fn read_text(path: &Path) -> Result<String> {
+    read_text_limited(path, MAX_INPUT_BYTES)
+}
+
 #[derive(Serialize)]
 struct Header<'a, T> {
     format: &'static str,
@@ -57,7 +92,7 @@ pub fn save<T: VersionedFile>(path: &Path, value: &T) -> Result<()> {
 /// Reads a [`VersionedFile`] from `path`: the format and version must match, unknown fields are
 /// rejected, and [`VersionedFile::check`] must pass. Errors name the file.
 pub fn load<T: VersionedFile>(path: &Path) -> Result<T> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = read_text(path)?;
     let bad = |message: String| Error::Json {
         path: path.to_path_buf(),
         message,
@@ -91,7 +126,7 @@ pub fn load<T: VersionedFile>(path: &Path) -> Result<T> {
 
 /// The string at JSON `pointer` (e.g. `/experiment`) of the JSON file at `path`, if there is one.
 pub fn peek_str(path: &Path, pointer: &str) -> Result<Option<String>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = read_text(path)?;
     let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Json {
         path: path.to_path_buf(),
         message: e.to_string(),

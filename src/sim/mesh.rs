@@ -233,6 +233,9 @@ pub fn resolve(uri: &str, urdf_dir: &Path, packages: &PackagePaths) -> Result<Pa
 
 /// Largest number of vertices a mesh may have.
 const MAX_VERTICES: usize = 2_000_000;
+/// Largest mesh file read, 512 MiB (the largest mesh of example-robot-data's robots is a few
+/// MB): the reader holds the whole file and its parse in memory.
+pub const MAX_MESH_BYTES: u64 = 512 << 20;
 
 /// Loads the mesh file at `path` (STL, OBJ or COLLADA, by extension) as one triangle mesh scaled
 /// by `scale`, with its convex hull (empty when the mesh spans less than [`MIN_HULL_VOLUME`]:
@@ -242,6 +245,14 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
     if !path.is_file() {
         return Err(format!("mesh file {shown} does not exist"));
     }
+    let bytes = std::fs::metadata(path)
+        .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?
+        .len();
+    if bytes > MAX_MESH_BYTES {
+        return Err(format!(
+            "mesh {shown} is {bytes} bytes, more than the {MAX_MESH_BYTES} bytes nac-sim reads"
+        ));
+    }
     if !scale
         .iter()
         .all(|s| s.is_finite() && *s != 0.0 && s.abs() < 1e6)
@@ -250,10 +261,11 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
             "mesh {shown}: scale {scale:?} must be finite and non-zero"
         ));
     }
-    let scene = mesh_loader::Loader::default()
-        .merge_meshes(true)
-        .load(path)
-        .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
+    let scene = crate::panic_guard::catch_quietly(|| {
+        mesh_loader::Loader::default().merge_meshes(true).load(path)
+    })
+    .map_err(|panic| format!("mesh {shown} is malformed (the mesh reader failed: {panic})"))?
+    .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for mesh in &scene.meshes {

@@ -41,7 +41,12 @@ pub fn srdf_pairs(path: &Path, model: &RobotModel) -> Result<Vec<UncheckedPair>>
         path: path.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| fail(format!("cannot be read: {e}")))?;
+    let text = match crate::files::read_text(path) {
+        Ok(text) => text,
+        Err(e @ Error::TooLarge { .. }) => return Err(e),
+        Err(Error::Io { error, .. }) => return Err(fail(format!("cannot be read: {error}"))),
+        Err(e) => return Err(e),
+    };
     let document =
         roxmltree::Document::parse(&text).map_err(|e| fail(format!("is not XML: {e}")))?;
     let root = document.root_element();

@@ -187,7 +187,7 @@ impl RobotSpec {
     /// Reads and validates the URDF file at `path`, resolving `package://` mesh URIs through
     /// `packages` (then `ROS_PACKAGE_PATH`).
     pub fn load(path: &Path, packages: &PackagePaths) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::files::read_text(path)?;
         Self::parse(&text, path, packages)
     }
 

@@ -25,7 +25,7 @@ const NASTY_NUMBERS: [&str; 12] = [
 
 /// Cases per loader: `default`, or `NAC_SIM_FUZZ_CASES` (e.g. 100000 for a deep run; the
 /// first `default` cases are the same either way).
-fn cases(default: u64) -> u64 {
+pub(crate) fn cases(default: u64) -> u64 {
     std::env::var("NAC_SIM_FUZZ_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -36,8 +36,9 @@ fn pick<'a>(rng: &mut Rng, options: &[&'a str]) -> &'a str {
     options[rng.random_range(0..options.len())]
 }
 
-/// One random mutation of URDF text.
-fn mutate_urdf(text: &str, rng: &mut Rng) -> String {
+/// One random mutation of XML or JSON text: numbers replaced, spans deleted or duplicated, names
+/// swapped.
+pub(crate) fn mutate_text(text: &str, rng: &mut Rng) -> String {
     let mut s = text.to_string();
     for _ in 0..rng.random_range(1..4) {
         let len = s.len().max(1);
@@ -117,7 +118,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
     let (mut valid, mut invalid) = (0, 0);
     for case in 0..cases(3000) {
         let mut rng = stream(2026, Purpose::Fixture, &[case]);
-        let mutated = mutate_urdf(&text, &mut rng);
+        let mutated = mutate_text(&text, &mut rng);
         match RobotModel::parse(&mutated, Path::new("fuzz.urdf"), &Default::default()) {
             Err(e) => {
                 let message = e.to_string();
@@ -176,7 +177,7 @@ fn thousands_of_mutated_urdfs_load_cleanly_or_fail_cleanly() {
 }
 
 /// One random mutation of a JSON configuration.
-fn mutate_json(value: &mut Value, rng: &mut Rng) {
+pub(crate) fn mutate_json(value: &mut Value, rng: &mut Rng) {
     match value {
         Value::Object(map) => {
             let keys: Vec<String> = map.keys().cloned().collect();
@@ -199,13 +200,23 @@ fn mutate_json(value: &mut Value, rng: &mut Rng) {
             mutate_json(&mut items[i], rng);
         }
         leaf => {
-            *leaf = match rng.random_range(0..7) {
+            *leaf = match rng.random_range(0..9) {
                 0 => Value::from(-1),
                 1 => Value::from(0),
                 2 => Value::from(1e300),
                 3 => Value::from(uniform(rng, -1e3, 1e3)),
                 4 => Value::from("x"),
                 5 => Value::Null,
+                // Sizes that overflow products or ask for absurd allocations.
+                6 => Value::from(
+                    pick(
+                        rng,
+                        &["4294967296", "1099511627776", "18446744073709551615"],
+                    )
+                    .parse::<u64>()
+                    .unwrap(),
+                ),
+                7 => Value::from(rng.random_range(2..100_000)),
                 _ => Value::from(vec![1, 2]),
             };
         }
@@ -259,7 +270,7 @@ fn mutated_srdfs_load_cleanly_or_fail_cleanly() {
     let (mut valid, mut invalid) = (0, 0);
     for case in 0..cases(1000) {
         let mut rng = stream(2027, Purpose::Fixture, &[case]);
-        let mutated = mutate_urdf(&text, &mut rng);
+        let mutated = mutate_text(&text, &mut rng);
         std::fs::write(&file, &mutated).unwrap();
         match srdf_pairs(&file, &model) {
             Ok(pairs) => {

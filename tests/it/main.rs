@@ -11,6 +11,7 @@ mod driven_dynamics;
 mod enac_stall;
 mod experiments_cli;
 mod fast_path_accuracy;
+mod fuzz_files;
 mod fuzz_loaders;
 mod kinematics;
 mod learners;
