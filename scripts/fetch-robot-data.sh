@@ -3,7 +3,8 @@
 # meshes with package:// URIs) from the PyPI package example-robot-data (Gepetto, LAAS-CNRS;
 # BSD-3; each robot under its own upstream licence), and unpacks the arms nac-sim is tested on:
 # Universal Robots UR5, Franka Emika Panda, UFACTORY xArm7, Kinova Jaco2 (j2s6s200), Unitree Z1,
-# the SO-100 and SO-101 hobby arms, PAL Talos' left arm, the human-body model and PAL Tiago.
+# the SO-100 and SO-101 hobby arms, PAL Talos' left arm, the human-body model, PAL Tiago, and
+# two full robots that used to be refused at load: Willow Garage's PR2 and IIT's Centauro.
 #
 #   scripts/fetch-robot-data.sh DIR
 #
@@ -12,10 +13,10 @@
 # Nothing is fetched if DIR already holds them.
 set -euo pipefail
 VERSION=6.0.0
-SET=2
+SET=3
 dir=${1:?usage: fetch-robot-data.sh DIR}
 share="$dir/example-robot-data"
-robots="ur_description panda_description xarm_description kinova_description z1_description so_arm_description talos_data human_description tiago_description"
+robots="ur_description panda_description xarm_description kinova_description z1_description so_arm_description talos_data human_description tiago_description pr2_description centauro_description"
 if [ -f "$share/.complete-$VERSION-$SET" ]; then
   echo "$share"
   exit 0

@@ -43,6 +43,7 @@
 
 pub mod assets;
 pub mod compare;
+pub mod config;
 pub mod dmp;
 pub mod error;
 pub mod experiment;

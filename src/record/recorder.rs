@@ -80,9 +80,11 @@ impl Recorder {
                         message: "not a regular file (a recording is written beside it and renamed onto it)".into(),
                     });
                 }
-                let stream = builder
-                    .save(partial_path(path))
-                    .map_err(|e| fail(&path.display().to_string(), &e))?;
+                let stream = builder.save(partial_path(path)).map_err(|e| {
+                    // The sink may have created the file before failing (a full disk).
+                    let _ = std::fs::remove_file(partial_path(path));
+                    fail(&path.display().to_string(), &e)
+                })?;
                 (stream, None)
             }
             RecordingTarget::Viewer(address) => {

@@ -28,7 +28,7 @@ use crate::sim::mesh::PackagePaths;
 use crate::sim::urdf::{Inertial, Joint, JointKind, Link, RobotSpec};
 
 /// Why a movable joint of the URDF is not driven by the swing.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum HeldReason {
     /// It `<mimic>`s another joint: locked at zero.
     Mimics(String),
@@ -39,10 +39,12 @@ pub enum HeldReason {
     OffChain,
     /// Not among the joints named to be driven: locked at zero.
     NotNamed,
+    /// A revolute joint whose limits are one angle (lower = upper, rad): locked there.
+    Immobile(f64),
 }
 
 /// A movable joint the swing does not drive, and why.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct HeldJoint {
     /// The joint's URDF name.
     pub name: String,
@@ -57,6 +59,7 @@ impl std::fmt::Display for HeldReason {
             HeldReason::Prismatic => write!(f, "prismatic"),
             HeldReason::OffChain => write!(f, "off the chain to the end link"),
             HeldReason::NotNamed => write!(f, "not among the driven joints"),
+            HeldReason::Immobile(at) => write!(f, "limits [{at}, {at}] rad: cannot move"),
         }
     }
 }
@@ -236,6 +239,12 @@ impl RobotModel {
             let reason = match (&joint.mimic, joint.kind) {
                 (_, JointKind::Fixed) => continue,
                 (Some(of), _) => HeldReason::Mimics(of.clone()),
+                (None, JointKind::Revolute) if joint.is_immobile() => {
+                    // Locked at its one angle: the turn goes into the joint's frame.
+                    joint.origin *=
+                        nalgebra::UnitQuaternion::from_axis_angle(&joint.axis, joint.lower);
+                    HeldReason::Immobile(joint.lower)
+                }
                 (None, JointKind::Prismatic) => HeldReason::Prismatic,
                 (None, _) if driven.contains(&k) => continue,
                 (None, _) if matches!(drive, Drive::Named(_)) => HeldReason::NotNamed,
@@ -267,7 +276,7 @@ impl RobotModel {
         }
         let mut links = spec.links().to_vec();
         let attached = attach.map(|a| attach_fixed(&mut links, &mut joints, a));
-        let warnings = impossible_inertials(&links, &joints)?;
+        let warnings = impossible_inertials(&mut links, &joints)?;
         let regularized = bound_masses(&mut links, &joints)?;
         Ok(Self {
             spec: spec.clone(),
@@ -538,21 +547,42 @@ pub(crate) fn body_mass(
     (mass, com, inertia)
 }
 
-/// Impossible inertials: an error on a moving body, a warning (the inertial left out) on the
-/// fixed base.
-fn impossible_inertials(links: &[Link], joints: &[Joint]) -> Result<Vec<String>, ModelError> {
+/// Whether link `l` can turn in the world: some revolute or continuous joint (not held) lies
+/// between it and the fixed root.
+fn can_turn(l: usize, joints: &[Joint]) -> bool {
+    let mut link = l;
+    while let Some(joint) = joints.iter().find(|j| j.child == link) {
+        if matches!(joint.kind, JointKind::Revolute | JointKind::Continuous) {
+            return true;
+        }
+        link = joint.parent;
+    }
+    false
+}
+
+/// Impossible inertials: an error on a body that can turn; a warning on the fixed base (the
+/// inertial left out) and on a body that only translates (a torso on a held lift: its mass is
+/// kept with an isotropic tensor, exact there since no tensor changes a translation), as
+/// Pinocchio loads them too.
+fn impossible_inertials(links: &mut [Link], joints: &[Joint]) -> Result<Vec<String>, ModelError> {
     let groups = BodyGroups::of_tree(links.len(), joints);
     let mut warnings = Vec::new();
-    for (l, link) in links.iter().enumerate() {
-        let Some(message) = &link.impossible_inertial else {
+    for (l, link) in links.iter_mut().enumerate() {
+        let Some(message) = link.impossible_inertial.clone() else {
             continue;
         };
-        if groups.link_in_body[l].0 != 0 {
-            return Err(ModelError::ImpossibleInertial(message.clone()));
+        if groups.link_in_body[l].0 == 0 {
+            link.inertial = None;
+            warnings.push(format!(
+                "{message}; it is on the fixed base, where it changes nothing, and is left out"
+            ));
+        } else if can_turn(l, joints) || link.inertial.is_none() {
+            return Err(ModelError::ImpossibleInertial(message));
+        } else {
+            warnings.push(format!(
+                "{message}; its body only translates, where no tensor changes the motion: simulated with its mass and an isotropic tensor"
+            ));
         }
-        warnings.push(format!(
-            "{message}; it is on the fixed base, where it changes nothing, and is left out"
-        ));
     }
     Ok(warnings)
 }
@@ -653,7 +683,7 @@ fn chain(joints: &[Joint], link: usize) -> Vec<usize> {
 /// Indices of the joints of `spec` that `drive` selects; named joints must exist and move.
 fn driven_joints(spec: &RobotSpec, drive: Drive<'_>) -> Result<Vec<usize>, ModelError> {
     let joints = spec.joints();
-    let drivable = |j: &Joint| j.is_actuated() && j.mimic.is_none();
+    let drivable = |j: &Joint| j.is_actuated() && j.mimic.is_none() && !j.is_immobile();
     Ok(match drive {
         Drive::All => (0..joints.len())
             .filter(|&j| drivable(&joints[j]))
@@ -751,6 +781,67 @@ mod tests {
         let only = RobotModel::compile(&spec, Drive::Named(&named), None).unwrap();
         assert_eq!(only.actuated_joint_names(), ["j2"]);
         assert_eq!(only.held()[0].reason, HeldReason::NotNamed);
+    }
+
+    /// A tensor that breaks the triangle inequality (as PR2's `sensor_mount_link` ships) on a
+    /// link behind joint `kind` of a one-joint robot.
+    fn impossible_on(kind: &str) -> String {
+        format!(
+            r#"<robot name="r">
+      <link name="a"/>
+      <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+      <joint name="j" type="{kind}"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-0.1" upper="0.1" effort="10" velocity="3"/></joint>
+      <link name="c"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+      <joint name="k" type="revolute"><parent link="a"/><child link="c"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="10" velocity="3"/></joint>
+    </robot>"#
+        )
+    }
+
+    #[test]
+    fn an_impossible_tensor_is_refused_where_its_body_turns_and_kept_where_it_only_translates() {
+        let turning = RobotModel::of(&spec(&impossible_on("revolute"))).unwrap_err();
+        assert!(
+            turning.to_string().contains("'b'") && turning.to_string().contains("triangle"),
+            "{turning}"
+        );
+        let sliding = RobotModel::of(&spec(&impossible_on("prismatic"))).unwrap();
+        let b = sliding.link_index("b").unwrap();
+        let kept = sliding.links()[b].inertial.as_ref().unwrap();
+        assert_eq!(kept.mass, 1.0);
+        assert!(
+            sliding
+                .warnings()
+                .iter()
+                .any(|w| w.contains("'b'") && w.contains("only translates")),
+            "{:?}",
+            sliding.warnings()
+        );
+    }
+
+    #[test]
+    fn a_revolute_joint_with_one_angle_is_held_there_and_refused_as_driven() {
+        let text = THREE_LINK.replace(
+            r#"<limit lower="-1" upper="1" effort="10" velocity="3"/>"#,
+            r#"<limit lower="0.5" upper="0.5" effort="10" velocity="3"/>"#,
+        );
+        let spec = spec(&text);
+        let model = RobotModel::of(&spec).unwrap();
+        assert_eq!(model.actuated_joint_names(), ["j2"]);
+        assert!(model.held().contains(&HeldJoint {
+            name: "j1".into(),
+            reason: HeldReason::Immobile(0.5)
+        }));
+        // Locked at its angle: b is turned 0.5 rad about z.
+        let b = model.link_index("b").unwrap();
+        let pose = model.link_poses(&[0.0])[b];
+        assert!((pose.rotation.angle() - 0.5).abs() < 1e-12);
+        let named = ["j1".to_string()];
+        assert_eq!(
+            RobotModel::compile(&spec, Drive::Named(&named), None),
+            Err(ModelError::NotDrivable("j1".into()))
+        );
     }
 
     #[test]

@@ -168,6 +168,11 @@ impl Joint {
     pub fn is_actuated(&self) -> bool {
         matches!(self.kind, JointKind::Revolute | JointKind::Continuous)
     }
+
+    /// Whether it is a revolute joint whose limits are one angle (lower = upper): it cannot move.
+    pub fn is_immobile(&self) -> bool {
+        self.kind == JointKind::Revolute && self.lower >= self.upper
+    }
 }
 
 /// A robot as its URDF file describes it, validated: a tree of links joined by joints, links in
@@ -338,30 +343,28 @@ fn geometry_of(
 /// force–torque sensor modelled by its mass alone). Physically impossible inertials stay errors:
 /// negative or non-finite mass, inertia without mass, a negative principal moment (beyond rounding
 /// in the file), principal moments that break the triangle inequality.
-fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, String> {
+fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, ImpossibleInertial> {
     let i = &link.inertial;
     let name = &link.name;
     let m = i.mass.value;
     let t = &i.inertia;
     let values = [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
     if !m.is_finite() || m < 0.0 {
-        return Err(format!("link '{name}' has mass {m} (must be ≥ 0 kg)"));
+        return Err(format!("link '{name}' has mass {m} (must be ≥ 0 kg)").into());
     }
     if !values.iter().all(|v| v.is_finite()) {
-        return Err(format!("link '{name}' has a non-finite inertia entry"));
+        return Err(format!("link '{name}' has a non-finite inertia entry").into());
     }
     if m == 0.0 {
         if values.iter().all(|v| *v == 0.0) {
             return Ok(None);
         }
-        return Err(format!(
-            "link '{name}' has an inertia tensor but mass 0, which no body has"
-        ));
+        return Err(
+            format!("link '{name}' has an inertia tensor but mass 0, which no body has").into(),
+        );
     }
     if m > MAX_MASS {
-        return Err(format!(
-            "link '{name}' has mass {m} kg, beyond {MAX_MASS:e} kg"
-        ));
+        return Err(format!("link '{name}' has mass {m} kg, beyond {MAX_MASS:e} kg").into());
     }
     let inertia = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
@@ -376,26 +379,59 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, St
     // Rounding in the file (moments written to a few digits) may leave a principal moment a hair
     // below 0, or a triangle inequality a hair short.
     let slack = 1e-6 * (a.abs() + b.abs() + c.abs());
-    if a < -slack {
-        return Err(format!(
-            "link '{name}' has an inertia tensor with a negative principal moment (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²), which no body has"
-        ));
-    }
     if c > MAX_INERTIA {
         return Err(format!(
             "link '{name}' has a principal moment {c:.3e} kg·m², beyond {MAX_INERTIA:e} kg·m²"
-        ));
+        )
+        .into());
     }
-    if a + b + slack < c || a + c + slack < b || b + c + slack < a {
-        return Err(format!(
+    let origin = pose_of(&i.origin, &format!("link '{name}' inertial"))?;
+    let impossible = if a < -slack {
+        Some(format!(
+            "link '{name}' has an inertia tensor with a negative principal moment (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²), which no body has"
+        ))
+    } else if a + b + slack < c || a + c + slack < b || b + c + slack < a {
+        Some(format!(
             "link '{name}' has principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m² that violate the triangle inequality, so no rigid body has them"
-        ));
+        ))
+    } else {
+        None
+    };
+    match impossible {
+        None => Ok(Some(Inertial {
+            origin,
+            mass: m,
+            inertia,
+        })),
+        // The mass is real and kept; the tensor is impossible, which matters only on a body that
+        // can turn (the model refuses it there).
+        Some(message) => Err(ImpossibleInertial {
+            message,
+            mass_only: Some(Box::new(Inertial {
+                origin,
+                mass: m,
+                inertia: Matrix3::identity() * c.abs(),
+            })),
+        }),
     }
-    Ok(Some(Inertial {
-        origin: pose_of(&i.origin, &format!("link '{name}' inertial"))?,
-        mass: m,
-        inertia,
-    }))
+}
+
+/// An inertial no rigid body has, with what of it can still be simulated.
+struct ImpossibleInertial {
+    /// What is impossible about it, naming the link.
+    message: String,
+    /// Its mass and centre of mass with a valid (isotropic) tensor, when only the tensor is
+    /// impossible: exact on a body that only translates, where no tensor changes the motion.
+    mass_only: Option<Box<Inertial>>,
+}
+
+impl From<String> for ImpossibleInertial {
+    fn from(message: String) -> Self {
+        Self {
+            message,
+            mass_only: None,
+        }
+    }
 }
 
 /// The spec of a parsed URDF: the tree ordered from its root, then every link and joint checked.
@@ -610,7 +646,7 @@ fn link_of(
     // leaves it out, with a warning, on the fixed base.
     let (inertial, impossible_inertial) = match inertial_of(l) {
         Ok(inertial) => (inertial, None),
-        Err(message) => (None, Some(message)),
+        Err(e) => (e.mass_only.map(|i| *i), Some(e.message)),
     };
     Ok(Link {
         name: l.name.clone(),
@@ -686,9 +722,11 @@ fn joint_limits(
     let finite = limit.lower.is_finite() && limit.upper.is_finite();
     let (lower, upper) = match kind {
         JointKind::Revolute => {
-            if !finite || limit.lower >= limit.upper {
+            // lower = upper: a joint that cannot move (a wheel written with limits [0, 0]),
+            // which the model holds there and refuses to drive.
+            if !finite || limit.lower > limit.upper {
                 return Err(format!(
-                    "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower < upper",
+                    "joint '{name}' has limits [{}, {}] rad; a revolute joint needs finite lower ≤ upper",
                     limit.lower, limit.upper
                 ));
             }

@@ -358,3 +358,72 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
         assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep");
     }
 }
+
+/// Two full robots that used to be refused at load (issue 19) load as Pinocchio loads them:
+/// PR2, whose `sensor_mount_link` on the torso lift ships principal moments that break the
+/// triangle inequality (kept with its mass: the lift only translates, where no tensor changes
+/// the motion; the same tensor on a turning body stays an error), and Centauro, whose wheel
+/// joints are revolute with limits [0, 0] (held at that angle, and refused if named to drive).
+#[test]
+fn pr2_and_centauro_load_as_shipped() {
+    let Some(data) = robot_data() else { return };
+    use nac_sim::sim::model::Drive;
+    use nac_sim::sim::urdf::RobotSpec;
+    let spec = RobotSpec::load(
+        &data.join("robots/pr2_description/urdf/pr2.urdf"),
+        &packages(&data),
+    )
+    .expect("PR2 parses as shipped");
+    // Driving the right arm (the head is held, so the sensor mount on it only rides the lift).
+    let palm = spec
+        .links()
+        .iter()
+        .position(|l| l.name == "r_gripper_palm_link")
+        .unwrap();
+    let pr2 = RobotModel::compile(&spec, Drive::ChainTo(palm), None).expect("PR2's arm loads");
+    // Driving every joint, the head turns the sensor mount: its impossible tensor is refused.
+    let all = RobotModel::compile(&spec, Drive::All, None).unwrap_err();
+    assert!(all.to_string().contains("sensor_mount_link"), "{all}");
+    assert!(
+        pr2.warnings()
+            .iter()
+            .any(|w| w.contains("sensor_mount_link") && w.contains("only translates")),
+        "{:?}",
+        pr2.warnings()
+    );
+    let mount = pr2.link_index("sensor_mount_link").unwrap();
+    assert!(pr2.links()[mount].inertial.as_ref().unwrap().mass > 0.0);
+    let centauro_urdf = data.join("robots/centauro_description/urdf/centauro.urdf");
+    let centauro =
+        RobotModel::load(&centauro_urdf, &packages(&data)).expect("Centauro loads as shipped");
+    let wheels: Vec<_> = centauro
+        .held()
+        .iter()
+        .filter(|h| matches!(h.reason, nac_sim::sim::model::HeldReason::Immobile(_)))
+        .map(|h| h.name.clone())
+        .collect();
+    assert!(wheels.contains(&"j_wheel_1".to_string()), "{wheels:?}");
+    // The swing names what stops each robot next, in one line, never a load error.
+    let dir = tempfile::tempdir().unwrap();
+    let package = format!("example-robot-data={}", data.display());
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "swing",
+            "--urdf",
+            data.join("robots/pr2_description/urdf/pr2.urdf")
+                .to_str()
+                .unwrap(),
+            "--end-link",
+            "r_gripper_palm_link",
+            "--package-path",
+            &package,
+            "--no-rrd",
+        ],
+    );
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("cannot hold itself at rest") && err.contains("r_shoulder_lift_joint"),
+        "{err}"
+    );
+}

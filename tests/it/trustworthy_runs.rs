@@ -486,3 +486,108 @@ fn a_full_disk_is_a_clear_error_and_devices_are_never_replaced() {
     let out = common::nac_sim(p, &["swing", "--no-rrd", "--summary", "/dev/null"]);
     assert!(out.status.success(), "{}", common::stderr(&out));
 }
+
+/// Unmounts the test's tmpfs however the test ends.
+struct Mounted(std::path::PathBuf);
+
+impl Drop for Mounted {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+    }
+}
+
+/// Every file under `dir`, recursively.
+fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut found = Vec::new();
+    for entry in fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            found.extend(files_under(&path));
+        } else {
+            found.push(path);
+        }
+    }
+    found
+}
+
+/// A real full disk (issue 22): on a 1 MiB tmpfs, filled but for `room` bytes, a learning run
+/// with every output fails with one error line naming the output it could not write and exit 1, leaves the earlier
+/// summary as it was and no temporary or partial file behind. Needs root to mount; elsewhere it
+/// says so and passes.
+#[test]
+fn a_run_on_a_full_tmpfs_fails_cleanly_and_keeps_earlier_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("small");
+    fs::create_dir(&m).unwrap();
+    let mount = std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=1m", "tmpfs"])
+        .arg(&m)
+        .output();
+    if !mount.as_ref().is_ok_and(|o| o.status.success()) {
+        eprintln!("note: cannot mount a tmpfs here (not root?); the full-disk test is skipped");
+        return;
+    }
+    let _mounted = Mounted(m.clone());
+    let out = common::nac_sim(&m, &["swing", "--no-rrd", "--summary", "summary.json"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let earlier = fs::read(m.join("summary.json")).unwrap();
+    for room in [0usize, 4096, 256 << 10] {
+        // Fill the file system, then free `room` bytes.
+        let filler = m.join("filler");
+        {
+            use std::io::Write;
+            let mut f = fs::File::create(&filler).unwrap();
+            let block = vec![0u8; 4096];
+            while f.write_all(&block).and_then(|()| f.sync_all()).is_ok() {}
+        }
+        let size = fs::metadata(&filler).unwrap().len();
+        fs::File::options()
+            .write(true)
+            .open(&filler)
+            .unwrap()
+            .set_len(size.saturating_sub(room as u64))
+            .unwrap();
+        let out = common::nac_sim(
+            &m,
+            &[
+                "baseball",
+                "--episodes",
+                "20",
+                "--run-dir",
+                "run",
+                "--summary",
+                "summary.json",
+                "--policy-out",
+                "policy.json",
+                "--rrd",
+                "baseball.rrd",
+            ],
+        );
+        let err = common::stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "room {room}: {err}");
+        let last = err.trim_end().lines().last().unwrap_or_default();
+        // One line naming the output it could not write (as given: relative to the folder).
+        let names_an_output = ["run/", "summary.json", "policy.json", "baseball.rrd"]
+            .iter()
+            .any(|name| last.contains(name));
+        assert!(
+            last.starts_with("error: ") && names_an_output && last.contains("No space left"),
+            "room {room}: {err}"
+        );
+        assert_eq!(
+            fs::read(m.join("summary.json")).unwrap(),
+            earlier,
+            "room {room}: the earlier summary changed"
+        );
+        let left: Vec<_> = files_under(&m)
+            .into_iter()
+            .filter(|p| {
+                let name = p.to_string_lossy();
+                name.ends_with(".tmp") || name.ends_with(".partial")
+            })
+            .collect();
+        assert!(left.is_empty(), "room {room}: {left:?} left behind");
+        fs::remove_file(&filler).unwrap();
+        let _ = fs::remove_dir_all(m.join("run"));
+    }
+}

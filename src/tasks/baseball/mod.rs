@@ -48,6 +48,18 @@ pub struct BaseballState {
     result: Option<SwingResult>,
 }
 
+impl BaseballState {
+    /// The swing while it runs (`None` once it ended).
+    pub fn episode(&self) -> Option<&SwingEpisode> {
+        self.episode.as_ref()
+    }
+
+    /// The finished swing's result, once it ended.
+    pub fn result(&self) -> Option<&SwingResult> {
+        self.result.as_ref()
+    }
+}
+
 impl Baseball {
     /// The task over `setup`; with `record` every swing keeps its trace (for replays).
     pub fn new(setup: Arc<SwingSetup>, record: bool) -> Self {
@@ -275,5 +287,19 @@ pub fn weights_policy(setup: &SwingSetup, params: &[f64]) -> Result<Policy> {
 /// The mean swing with the primitive's weights set to `params` (joint-major, see
 /// [`crate::dmp::Dmp::param_vector`]); `record` keeps its trace.
 pub fn run_swing(setup: &Arc<SwingSetup>, params: &[f64], record: bool) -> Result<SwingResult> {
-    mean_swing(setup, &weights_policy(setup, params)?, record)
+    Ok(scored_swing(setup, params, record)?.0)
+}
+
+/// [`run_swing`] with its return, the learners' objective: the flight distance (m), or the
+/// strike or miss cost, less the effort cost (`SwingConfig::effort_cost` · effort).
+pub fn scored_swing(
+    setup: &Arc<SwingSetup>,
+    params: &[f64],
+    record: bool,
+) -> Result<(SwingResult, f64)> {
+    let task = Baseball::new(setup.clone(), record);
+    let mut rng = stream(0, Purpose::Evaluation, &[0]);
+    let rollout = run_episode(&task, &weights_policy(setup, params)?, &mut rng, false)?;
+    let ret = rollout.trajectory.rewards.iter().sum();
+    Ok((rollout.outcome, ret))
 }

@@ -252,6 +252,16 @@ impl SwingEpisode {
         self.dmp.features(&self.state, out);
     }
 
+    /// The primitive's phase x, from 1 at the start decaying towards 0.
+    pub fn phase(&self) -> f64 {
+        self.dmp.phase(&self.state)
+    }
+
+    /// Control periods the episode lasts.
+    pub fn episode_steps(&self) -> usize {
+        self.episode_steps
+    }
+
     /// Whether the episode has run its course.
     pub fn done(&self) -> bool {
         self.steps >= self.episode_steps
