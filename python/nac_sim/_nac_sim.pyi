@@ -1,0 +1,62 @@
+"""Type stubs of nac-sim's extension module."""
+
+import os
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ConfigLike = Union[dict, str, os.PathLike, None]
+
+class InputError(ValueError):
+    """Bad input: a malformed file, an unknown configuration key, an out-of-range value."""
+
+class SimulationError(RuntimeError):
+    """A failure at run time: a diverged simulation, an output that cannot be written."""
+
+class Swing:
+    """A T-ball swing of one arm (default: the shipped 7-DOF arm), built once."""
+
+    def __init__(self, urdf: Optional[Union[str, os.PathLike]] = None, end_link: Optional[str] = None, config: ConfigLike = None) -> None: ...
+    @property
+    def dim(self) -> int:
+        """Parameters: joints × basis functions."""
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def urdf(self) -> str: ...
+    def imitation_parameters(self) -> npt.NDArray[np.float64]:
+        """The imitation-learned weights (joint-major)."""
+    def evaluate(self, theta: npt.NDArray[np.float64]) -> dict[str, Any]:
+        """One swing with weights ``theta``: the fields of ``nac-sim swing --summary`` and ``return``."""
+    def evaluate_batch(self, thetas: npt.NDArray[np.float64], threads: Optional[int] = None) -> list[dict[str, Any]]:
+        """One swing per row of ``thetas`` (n × dim), in parallel with the GIL released."""
+    def record(self, theta: npt.NDArray[np.float64], path: Union[str, os.PathLike]) -> dict[str, Any]:
+        """One swing, its Rerun recording written to ``path``."""
+
+class SwingControl:
+    """The swing one control period at a time (for the per-period Gymnasium environment)."""
+
+    def __init__(self, urdf: Optional[Union[str, os.PathLike]] = None, end_link: Optional[str] = None, config: ConfigLike = None) -> None: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def horizon(self) -> int: ...
+    @property
+    def period(self) -> float: ...
+    def imitation_forcing(self) -> npt.NDArray[np.float64]: ...
+    def reset(self) -> npt.NDArray[np.float64]: ...
+    def step(self, forcing: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], float, bool, dict[str, Any]]: ...
+
+def learn(
+    task: str = "baseball",
+    algo: Optional[str] = None,
+    episodes: Optional[int] = None,
+    seed: Optional[int] = None,
+    config: ConfigLike = None,
+    rollouts: Optional[int] = None,
+    step_size: Optional[float] = None,
+    threads: Optional[int] = None,
+    run_dir: Optional[Union[str, os.PathLike]] = None,
+) -> dict[str, Any]:
+    """The command line's learning loop: {episodes, score, score_label, theta, summary}."""

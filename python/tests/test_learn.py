@@ -1,0 +1,55 @@
+"""The learning loop from Python: the command line's numbers; Ctrl-C after a clean checkpoint."""
+
+import json
+import os
+import signal
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import nac_sim
+
+
+def test_learning_gives_the_command_lines_summary(nac_sim_binary, tmp_path):
+    ours = nac_sim.learn("toy", episodes=300, seed=3, run_dir=tmp_path / "py_run")
+    out = tmp_path / "toy.json"
+    subprocess.run(
+        [nac_sim_binary, "toy", "--episodes", "300", "--seed", "3", "--no-rrd", "--run-dir", "cli_run", "--summary", out],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads(out.read_text())
+    assert ours["summary"]["final_return"] == cli["final_return"]
+    assert ours["summary"]["final_parameters"] == cli["final_parameters"]
+    assert list(ours["theta"]) == cli["final_parameters"]
+    assert len(ours["episodes"]) == len(ours["score"]) > 1
+
+
+def test_a_baseball_run_improves_the_swing(tmp_path):
+    run = nac_sim.learn("baseball", episodes=100, seed=1, run_dir=tmp_path / "run")
+    assert run["score"][-1] > run["score"][0]
+    assert run["summary"]["complete"] is True
+    assert (tmp_path / "run" / "checkpoint.json").exists()
+
+
+def test_bad_options_raise(tmp_path):
+    with pytest.raises(nac_sim.InputError, match="task"):
+        nac_sim.learn("golf", run_dir=tmp_path / "r")
+    with pytest.raises(nac_sim.InputError, match="algo"):
+        nac_sim.learn("toy", algo="sgd", run_dir=tmp_path / "r")
+    with pytest.raises(nac_sim.InputError, match="unknown field"):
+        nac_sim.learn("toy", config={"train": {"bogus": 1}}, run_dir=tmp_path / "r")
+
+
+def test_ctrl_c_raises_keyboard_interrupt_after_a_clean_checkpoint(tmp_path):
+    run_dir = tmp_path / "run"
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt, match="checkpoint in"):
+            nac_sim.learn("baseball", episodes=5000, seed=1, threads=1, run_dir=run_dir)
+    finally:
+        timer.cancel()
+    checkpoint = json.loads((run_dir / "checkpoint.json").read_text())
+    assert 1 <= checkpoint["run"]["update"] < 500
