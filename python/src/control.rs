@@ -15,7 +15,7 @@ use nac_sim::rollout::Task;
 use nac_sim::tasks::baseball::{Baseball, BaseballState, SwingSetup};
 
 use crate::convert::to_python;
-use crate::swing::{number, swing_config};
+use crate::swing::{load_setup, number};
 use crate::{InputError, to_py};
 
 /// What a step returns: (observation, reward, terminated, info).
@@ -58,8 +58,7 @@ impl SwingControl {
         end_link: Option<String>,
         config: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let config = swing_config(urdf, end_link, config)?;
-        let setup = py.detach(|| SwingSetup::load(config)).map_err(to_py)?;
+        let setup = load_setup(py, urdf, end_link, config)?;
         let features = vec![0.0; setup.basis_count()];
         Ok(Self {
             task: Baseball::new(setup.clone(), false),

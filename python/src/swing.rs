@@ -20,13 +20,14 @@ pub struct Swing {
     setup: Arc<SwingSetup>,
 }
 
-/// The swing's configuration: the defaults, `config` merged over them (the keys and errors of
-/// `--config`), then `urdf` and `end_link`.
-pub fn swing_config(
+/// The swing's setup, loaded with the GIL released from its configuration: the defaults,
+/// `config` merged over them (the keys and errors of `--config`), then `urdf` and `end_link`.
+pub fn load_setup(
+    py: Python<'_>,
     urdf: Option<PathBuf>,
     end_link: Option<String>,
     config: Option<&Bound<'_, PyAny>>,
-) -> PyResult<SwingConfig> {
+) -> PyResult<Arc<SwingSetup>> {
     let file = config_file(config)?;
     let mut swing =
         nac_sim::config::layered(&SwingConfig::default(), file.as_ref()).map_err(to_py)?;
@@ -37,7 +38,7 @@ pub fn swing_config(
         swing.scene.end_link = end_link;
     }
     swing.validate().map_err(to_py)?;
-    Ok(swing)
+    py.detach(|| SwingSetup::load(swing)).map_err(to_py)
 }
 
 /// `v` as JSON: a number, or null when not finite (as the summary files write it).
@@ -95,9 +96,9 @@ impl Swing {
         end_link: Option<String>,
         config: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let config = swing_config(urdf, end_link, config)?;
-        let setup = py.detach(|| SwingSetup::load(config)).map_err(to_py)?;
-        Ok(Self { setup })
+        Ok(Self {
+            setup: load_setup(py, urdf, end_link, config)?,
+        })
     }
 
     /// The number of parameters: joints × basis functions.

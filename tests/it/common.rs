@@ -35,6 +35,14 @@ pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
+/// Whether some run directory under a comparison's `partial` folder holds a checkpoint.
+pub fn a_pair_checkpointed(partial: &std::path::Path) -> bool {
+    std::fs::read_dir(partial).is_ok_and(|d| {
+        d.filter_map(|e| e.ok())
+            .any(|e| e.path().join("checkpoint.json").exists())
+    })
+}
+
 /// Sends `signal` (e.g. `libc::SIGINT`) to the child process `child`; whether it was delivered.
 pub fn send_signal(child: &std::process::Child, signal: i32) -> bool {
     // SAFETY: kill(2) with a pid this test spawned and still holds; no memory is shared.

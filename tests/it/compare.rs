@@ -253,12 +253,7 @@ fn a_comparison_killed_by_sigterm_resumes_to_exactly_the_uninterrupted_result() 
         .spawn()
         .unwrap();
     let partial = p.join("killed/partial");
-    let checkpointed = || {
-        std::fs::read_dir(&partial).is_ok_and(|d| {
-            d.filter_map(|e| e.ok())
-                .any(|e| e.path().join("checkpoint.json").exists())
-        })
-    };
+    let checkpointed = || common::a_pair_checkpointed(&partial);
     let start = Instant::now();
     while !checkpointed() {
         assert!(start.elapsed() < Duration::from_secs(120), "no checkpoint");

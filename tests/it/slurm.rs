@@ -82,12 +82,7 @@ fn a_slurm_job_array_requeued_mid_run_gives_exactly_the_unsharded_comparison() {
     // Requeue task 1 once its first run has checkpointed: Slurm sends it SIGTERM and queues it
     // again (held 2 min before it is eligible; the test lets it start at once).
     let partial = out.join("shard_1/partial");
-    let checkpointed = || {
-        std::fs::read_dir(&partial).is_ok_and(|d| {
-            d.filter_map(|e| e.ok())
-                .any(|e| e.path().join("checkpoint.json").exists())
-        })
-    };
+    let checkpointed = || common::a_pair_checkpointed(&partial);
     let deadline = Instant::now() + Duration::from_secs(120);
     while !checkpointed() {
         assert!(Instant::now() < deadline, "shard 1 never checkpointed");
