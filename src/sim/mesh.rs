@@ -237,6 +237,27 @@ const MAX_VERTICES: usize = 2_000_000;
 /// MB): the reader holds the whole file and its parse in memory.
 pub const MAX_MESH_BYTES: u64 = 512 << 20;
 
+/// The bytes of `path` with its header blanked, if it is a binary STL whose 80-byte header starts
+/// with `solid` (as some exporters write it, e.g. PAL's Tiago Pro gripper meshes): mesh-loader
+/// takes such a file for ASCII STL and fails on its first triangle. A file is binary when its
+/// size is exactly 84 bytes plus 50 per triangle its header counts.
+fn binary_stl_headed_solid(path: &Path) -> Option<Vec<u8>> {
+    let is_stl = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    if !is_stl {
+        return None;
+    }
+    let mut bytes = std::fs::read(path).ok()?;
+    let count = u32::from_le_bytes(bytes.get(80..84)?.try_into().ok()?) as u64;
+    let headed_solid = bytes.trim_ascii_start().starts_with(b"solid");
+    if !headed_solid || bytes.len() as u64 != 84 + 50 * count {
+        return None;
+    }
+    bytes[..80].fill(0);
+    Some(bytes)
+}
+
 /// Loads the mesh file at `path` (STL, OBJ or COLLADA, by extension) as one triangle mesh scaled
 /// by `scale`, with its convex hull (empty when the mesh spans less than [`MIN_HULL_VOLUME`]:
 /// such a mesh can be drawn but not collide).
@@ -261,8 +282,13 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
             "mesh {shown}: scale {scale:?} must be finite and non-zero"
         ));
     }
+    let binary_stl = binary_stl_headed_solid(path);
     let scene = crate::panic_guard::catch_quietly(|| {
-        mesh_loader::Loader::default().merge_meshes(true).load(path)
+        let loader = mesh_loader::Loader::default().merge_meshes(true);
+        match &binary_stl {
+            Some(bytes) => loader.load_stl_from_slice(bytes, path),
+            None => loader.load(path),
+        }
     })
     .map_err(|panic| format!("mesh {shown} is malformed (the mesh reader failed: {panic})"))?
     .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
@@ -306,4 +332,49 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
         Vec::new()
     };
     Ok(MeshData::new(path.to_path_buf(), vertices, triangles, hull))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A binary STL of `count` copies of a tetrahedron's four faces' worth of triangles, its
+    /// header `header` padded with spaces.
+    fn binary_stl(header: &[u8], count: u32) -> Vec<u8> {
+        let v = [
+            [0.0f32, 0.0, 0.0],
+            [0.1, 0.0, 0.0],
+            [0.0, 0.1, 0.0],
+            [0.0, 0.0, 0.1],
+        ];
+        let faces = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+        let mut bytes = header.to_vec();
+        bytes.resize(80, b' ');
+        bytes.extend_from_slice(&count.to_le_bytes());
+        for t in 0..count as usize {
+            bytes.extend_from_slice(&[0u8; 12]);
+            for &i in &faces[t % 4] {
+                for x in v[i] {
+                    bytes.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            bytes.extend_from_slice(&[0u8; 2]);
+        }
+        bytes
+    }
+
+    #[test]
+    fn a_binary_stl_whose_header_says_solid_loads_as_binary() {
+        let dir = tempfile::tempdir().unwrap();
+        // 3372 triangles: the count's bytes (",\r") end the header's "line" as in PAL's Tiago
+        // Pro gripper meshes, which mesh-loader alone reads as broken ASCII STL.
+        let path = dir.path().join("part.stl");
+        std::fs::write(&path, binary_stl(b"solid Gripper Tiago Pro", 3372)).unwrap();
+        let mesh = load(&path, [1.0; 3]).unwrap();
+        assert_eq!(mesh.triangles.len(), 3372);
+        assert!((mesh.bounding_radius() - 0.1).abs() < 0.05);
+        // An ordinary binary STL is untouched by the rule.
+        std::fs::write(&path, binary_stl(b"exported", 8)).unwrap();
+        assert_eq!(load(&path, [1.0; 3]).unwrap().triangles.len(), 8);
+    }
 }
