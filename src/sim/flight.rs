@@ -253,6 +253,19 @@ pub struct Landing {
     pub path: Vec<FlightSample>,
 }
 
+impl Landing {
+    /// The landing of a flight that starts on (or below) the ground: where it starts.
+    fn at_the_start(s: &FlightState) -> Self {
+        Self {
+            point: s.position,
+            velocity: s.velocity,
+            time: 0.0,
+            apex: s.position.z,
+            path: vec![FlightSample::of(0.0, s)],
+        }
+    }
+}
+
 /// One sample of a flight.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlightSample {
@@ -401,13 +414,7 @@ pub fn fly_adaptive(
     let mut path = vec![FlightSample::of(0.0, &s)];
     let mut apex = s.position.z;
     if s.position.z <= ball.radius {
-        return Landing {
-            point: s.position,
-            velocity: s.velocity,
-            time: 0.0,
-            apex,
-            path,
-        };
+        return Landing::at_the_start(&s);
     }
     let (mut t, mut h) = (0.0, FLIGHT_FIRST_STEP);
     let mut next_sample = sample_interval;
@@ -506,13 +513,7 @@ pub fn fly_to_ground(
     let mut t = 0.0;
     let mut step = 0usize;
     if s.position.z <= ball.radius {
-        return Landing {
-            point: s.position,
-            velocity: s.velocity,
-            time: 0.0,
-            apex,
-            path,
-        };
+        return Landing::at_the_start(&s);
     }
     while t < max_time {
         let next = ball.rk4_step(&s, dt);
