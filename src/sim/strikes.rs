@@ -9,13 +9,17 @@
 //! - **ground**: any moving link against the ground plane z = 0;
 //! - **tee**: any moving link against the tee's post.
 //!
-//! Each pair is tested exactly only when the two shapes' axis-aligned bounding boxes overlap.
+//! Each pair is tested exactly only when the two shapes' bounding spheres (padded by
+//! [`SPHERE_PADDING_M`]) and then their axis-aligned bounding boxes overlap: the spheres are
+//! cheap to place, and a pair they separate is farther apart than any tolerance of the exact
+//! test, so the spheres change which pairs are tested, never a verdict.
 //!
 //! The robot's shapes take no part in Rapier's contact solver: a strike ends the swing as a
 //! failure (the ball is not hit), so what would happen after it is never simulated.
 
 use nalgebra::Isometry3;
-use parry3d::bounding_volume::{Aabb, BoundingVolume};
+use parry3d::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
+use parry3d::math::Vector;
 use parry3d::query;
 use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
@@ -147,9 +151,15 @@ impl LinkAdjacency {
     }
 }
 
+/// Added to every shape's bounding-sphere radius (m, f32 rounding and the exact test's
+/// tolerance are far below it).
+pub const SPHERE_PADDING_M: f32 = 1e-3;
+
 /// Tests a robot's shapes against each other and the scene's obstacles.
 #[derive(Clone)]
 pub struct StrikeDetector {
+    /// Each shape's bounding sphere in its own frame, padded by [`SPHERE_PADDING_M`].
+    spheres: Vec<BoundingSphere>,
     /// Pairs of indices into the robot's shapes that must not touch.
     self_pairs: Vec<(usize, usize)>,
     /// Indices of the shapes of moving links (tested against the obstacles).
@@ -185,7 +195,15 @@ impl StrikeDetector {
             .iter()
             .map(|o| o.shape.compute_aabb(&to_pose(&o.pose)))
             .collect();
+        let spheres = shapes
+            .iter()
+            .map(|s| {
+                let local = s.shape.compute_local_bounding_sphere();
+                BoundingSphere::new(local.center(), local.radius() + SPHERE_PADDING_M)
+            })
+            .collect();
         Self {
+            spheres,
             self_pairs,
             moving,
             obstacles,
@@ -209,11 +227,17 @@ impl StrikeDetector {
             .iter()
             .map(|s| to_pose(&(body_poses[s.body] * s.in_body)))
             .collect();
-        let boxes: Vec<Aabb> = shapes
+        // The detector's spheres belong to the shapes it was built for; any others are bounded
+        // by an unbounded sphere (every pair goes on to the boxes).
+        let spheres: Vec<BoundingSphere> = placed
             .iter()
-            .zip(&placed)
-            .map(|(s, p)| s.shape.compute_aabb(p))
+            .enumerate()
+            .map(|(i, p)| match self.spheres.get(i) {
+                Some(s) if self.spheres.len() == shapes.len() => s.transform_by(p),
+                _ => BoundingSphere::new(p.translation, f32::INFINITY),
+            })
             .collect();
+        let aabb = |i: usize| shapes[i].shape.compute_aabb(&placed[i]);
         let touching = |p1, s1: &SharedShape, p2, s2: &SharedShape| {
             query::intersection_test(&p1, s1.as_ref(), &p2, s2.as_ref())
                 .map(|i| i.intersecting)
@@ -229,7 +253,8 @@ impl StrikeDetector {
                     .is_none_or(|c| -f64::from(c.dist) > SELF_CONTACT_TOLERANCE)
         };
         for &(i, k) in &self.self_pairs {
-            if boxes[i].intersects(&boxes[k])
+            if spheres[i].intersects(&spheres[k])
+                && aabb(i).intersects(&aabb(k))
                 && overlapping(placed[i], &shapes[i].shape, placed[k], &shapes[k].shape)
             {
                 return Some(Strike {
@@ -241,7 +266,11 @@ impl StrikeDetector {
         for (obstacle, bounds) in self.obstacles.iter().zip(&self.obstacle_boxes) {
             let pose = to_pose(&obstacle.pose);
             for &i in &self.moving {
-                if boxes[i].intersects(bounds)
+                let sphere = &spheres[i];
+                let sphere_box =
+                    Aabb::from_half_extents(sphere.center(), Vector::splat(sphere.radius()));
+                if sphere_box.intersects(bounds)
+                    && aabb(i).intersects(bounds)
                     && touching(placed[i], &shapes[i].shape, pose, &obstacle.shape)
                 {
                     return Some(Strike {
