@@ -15,7 +15,7 @@ with Hill's hyperbola and enforces the speed limits), and its contacts are soft.
 
 Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7_bat.urdf] [--steps 451]
        [--repeats 30] [--integrator euler|implicitfast|rk4] [--horizon-ms 400] [--json OUT.json]
-Needs `pip install mujoco==4.0.1`.
+Needs `pip install mujoco==4.1.0`.
 """
 
 import argparse

@@ -234,7 +234,7 @@ impl MujocoRun<'_> {
             return Err(Error::environment(
                 what(),
                 format!(
-                    "failed (is MuJoCo installed? pip install mujoco==4.0.1): {}",
+                    "failed (is MuJoCo installed? pip install mujoco==4.1.0): {}",
                     String::from_utf8_lossy(&out.stderr)
                         .lines()
                         .last()
