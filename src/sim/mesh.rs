@@ -240,20 +240,26 @@ pub const MAX_MESH_BYTES: u64 = 512 << 20;
 /// The bytes of `path` with its header blanked, if it is a binary STL whose 80-byte header starts
 /// with `solid` (as some exporters write it, e.g. PAL's Tiago Pro gripper meshes): mesh-loader
 /// takes such a file for ASCII STL and fails on its first triangle. A file is binary when its
-/// size is exactly 84 bytes plus 50 per triangle its header counts.
+/// size is exactly 84 bytes plus 50 per triangle its header counts. Only the first 84 bytes are
+/// read unless the file is one.
 fn binary_stl_headed_solid(path: &Path) -> Option<Vec<u8>> {
+    use std::io::Read;
     let is_stl = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
     if !is_stl {
         return None;
     }
-    let mut bytes = std::fs::read(path).ok()?;
-    let count = u32::from_le_bytes(bytes.get(80..84)?.try_into().ok()?) as u64;
-    let headed_solid = bytes.trim_ascii_start().starts_with(b"solid");
-    if !headed_solid || bytes.len() as u64 != 84 + 50 * count {
+    let mut file = std::fs::File::open(path).ok()?;
+    let mut head = [0u8; 84];
+    file.read_exact(&mut head).ok()?;
+    let count = u64::from(u32::from_le_bytes(head[80..84].try_into().ok()?));
+    let headed_solid = head.trim_ascii_start().starts_with(b"solid");
+    if !headed_solid || file.metadata().ok()?.len() != 84 + 50 * count {
         return None;
     }
+    let mut bytes = head.to_vec();
+    file.read_to_end(&mut bytes).ok()?;
     bytes[..80].fill(0);
     Some(bytes)
 }
