@@ -513,7 +513,8 @@ impl RobotModel {
 }
 
 /// The mass (kg), centre of mass (body frame, m) and inertia about it (kg·m²) of the body made
-/// of links `body` of `groups`, summed in f64; zeros for a massless body.
+/// of links `body` of `groups`, summed in f64; mass 0 and the links' summed tensors for a body
+/// without mass.
 pub(crate) fn body_mass(
     links: &[Link],
     groups: &BodyGroups,
@@ -534,7 +535,8 @@ pub(crate) fn body_mass(
         .collect();
     let mass: f64 = parts.iter().map(|p| p.0).sum();
     if mass <= 0.0 {
-        return (0.0, Vector3::zeros(), Matrix3::zeros());
+        // Rotational inertia alone (mass-0 links with a tensor), or nothing.
+        return (0.0, Vector3::zeros(), parts.iter().map(|p| p.2).sum());
     }
     let com = parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass;
     let inertia = parts
@@ -901,5 +903,25 @@ mod tests {
             RobotModel::of(&self::spec(&nothing)),
             Err(ModelError::Massless)
         );
+    }
+
+    #[test]
+    fn a_link_with_inertia_but_no_mass_adds_its_tensor_to_the_body_it_is_fixed_to() {
+        // pybullet's Panda: `panda_link8`, mass 0 and 0.1 kg·m² about each axis, fixed to link 7.
+        let rotor = THREE_LINK.replace(
+            "</robot>",
+            r#"<link name="e"><inertial><origin xyz="0.3 0 0"/><mass value="0"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+               <joint name="f" type="fixed"><parent link="c"/><child link="e"/><origin xyz="0.5 0 0"/></joint></robot>"#,
+        );
+        let model = RobotModel::of(&self::spec(&rotor)).unwrap();
+        let groups = BodyGroups::of(&model);
+        let c = model.link_index("c").unwrap();
+        let (mass, com, inertia) = groups.mass_properties(&model, groups.link_in_body[c].0);
+        // The mass and its centre are c's alone; the tensor gains 0.1 on every axis (no
+        // parallel-axis term: the tensor has no mass to carry away from the centre).
+        assert_eq!(mass, 1.0);
+        assert!(com.norm() < 1e-15, "{com}");
+        assert!((inertia - Matrix3::identity() * 1.1).norm() < 1e-12, "{inertia}");
+        assert!(model.regularized().is_empty(), "{:?}", model.regularized());
     }
 }

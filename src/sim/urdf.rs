@@ -340,10 +340,15 @@ fn geometry_of(
 /// A link's `<inertial>`, as robot software reads it (Pinocchio, Drake, MuJoCo): none for mass 0
 /// with a zero tensor (a massless link, e.g. a frame or the dummy link of a composite joint); any
 /// mass above 0, with a positive semi-definite tensor (zero for a point mass, such as a
-/// force–torque sensor modelled by its mass alone). Physically impossible inertials stay errors:
-/// negative or non-finite mass, inertia without mass, a negative principal moment (beyond rounding
-/// in the file), principal moments that break the triangle inequality.
-fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, ImpossibleInertial> {
+/// force–torque sensor modelled by its mass alone); mass 0 with a valid tensor (pybullet's Panda
+/// ships `panda_link8` so) as rotational inertia alone, which Pinocchio and MuJoCo load too, with
+/// a warning in `warnings`. Physically impossible inertials stay errors: negative or non-finite
+/// mass, a negative principal moment (beyond rounding in the file), principal moments that break
+/// the triangle inequality.
+fn inertial_of(
+    link: &urdf_rs::Link,
+    warnings: &mut Vec<String>,
+) -> std::result::Result<Option<Inertial>, ImpossibleInertial> {
     let i = &link.inertial;
     let name = &link.name;
     let m = i.mass.value;
@@ -355,13 +360,8 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, Im
     if !values.iter().all(|v| v.is_finite()) {
         return Err(format!("link '{name}' has a non-finite inertia entry").into());
     }
-    if m == 0.0 {
-        if values.iter().all(|v| *v == 0.0) {
-            return Ok(None);
-        }
-        return Err(
-            format!("link '{name}' has an inertia tensor but mass 0, which no body has").into(),
-        );
+    if m == 0.0 && values.iter().all(|v| *v == 0.0) {
+        return Ok(None);
     }
     if m > MAX_MASS {
         return Err(format!("link '{name}' has mass {m} kg, beyond {MAX_MASS:e} kg").into());
@@ -397,6 +397,11 @@ fn inertial_of(link: &urdf_rs::Link) -> std::result::Result<Option<Inertial>, Im
     } else {
         None
     };
+    if impossible.is_none() && m == 0.0 {
+        warnings.push(format!(
+            "link '{name}' has an inertia tensor but mass 0: loaded as Pinocchio and MuJoCo load it, as rotational inertia alone"
+        ));
+    }
     match impossible {
         None => Ok(Some(Inertial {
             origin,
@@ -644,7 +649,7 @@ fn link_of(
     }
     // An impossible inertial matters only on a body that moves: the model refuses it there and
     // leaves it out, with a warning, on the fixed base.
-    let (inertial, impossible_inertial) = match inertial_of(l) {
+    let (inertial, impossible_inertial) = match inertial_of(l, warnings) {
         Ok(inertial) => (inertial, None),
         Err(e) => (e.mass_only.map(|i| *i), Some(e.message)),
     };
@@ -885,8 +890,13 @@ mod tests {
         assert!(err.contains("mass -0.1"), "{err}");
         let err = model_error(&TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#));
         assert!(err.contains("non-finite"), "{err}");
-        let err = model_error(&TWO_LINK.replace(r#"mass value="1""#, r#"mass value="0""#));
-        assert!(err.contains("mass 0"), "{err}");
+        // Mass 0 with an impossible tensor stays an error.
+        let err = model_error(
+            &TWO_LINK
+                .replace(r#"mass value="1""#, r#"mass value="0""#)
+                .replace(r#"ixx="1""#, r#"ixx="5""#),
+        );
+        assert!(err.contains("triangle inequality"), "{err}");
     }
 
     #[test]
@@ -910,6 +920,22 @@ mod tests {
                 .unwrap()
                 .mass,
             1e-9
+        );
+    }
+
+    #[test]
+    fn reads_inertia_without_mass_as_rotational_inertia_with_a_warning() {
+        // pybullet's Panda: `panda_link8`, on a fixed joint, mass 0 and a tensor of 0.1 kg·m².
+        let rotor = TWO_LINK.replace(r#"mass value="1""#, r#"mass value="0""#);
+        let spec = parse(&rotor).unwrap();
+        let i = spec.links()[1].inertial.clone().unwrap();
+        assert_eq!((i.mass, i.inertia[(0, 0)]), (0.0, 1.0));
+        assert!(
+            spec.warnings()
+                .iter()
+                .any(|w| w.contains("'b'") && w.contains("mass 0")),
+            "{:?}",
+            spec.warnings()
         );
     }
 
