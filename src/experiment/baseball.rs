@@ -131,6 +131,7 @@ impl BaseballExperiment {
                 evaluation_rollouts: 1,
                 step_halving: !algorithm.needs_parameter_exploration(),
                 exploration_backoff: None,
+                line_search: Vec::new(),
             },
             record_every: 10,
             learn_sigma: false,

@@ -89,6 +89,7 @@ impl CartPoleExperiment {
                 evaluation_rollouts: 1,
                 step_halving: false,
                 exploration_backoff: None,
+                line_search: Vec::new(),
             },
             tolerance: 0.05,
         }

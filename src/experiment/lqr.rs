@@ -63,6 +63,7 @@ impl LqrExperiment {
                 evaluation_rollouts: 50,
                 step_halving: false,
                 exploration_backoff: None,
+                line_search: Vec::new(),
             },
         }
     }

@@ -58,6 +58,7 @@ impl ToyExperiment {
                 evaluation_rollouts: 1,
                 step_halving: false,
                 exploration_backoff: None,
+                line_search: Vec::new(),
             },
             threshold: 0.05,
         }

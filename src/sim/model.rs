@@ -921,7 +921,10 @@ mod tests {
         // parallel-axis term: the tensor has no mass to carry away from the centre).
         assert_eq!(mass, 1.0);
         assert!(com.norm() < 1e-15, "{com}");
-        assert!((inertia - Matrix3::identity() * 1.1).norm() < 1e-12, "{inertia}");
+        assert!(
+            (inertia - Matrix3::identity() * 1.1).norm() < 1e-12,
+            "{inertia}"
+        );
         assert!(model.regularized().is_empty(), "{:?}", model.regularized());
     }
 }

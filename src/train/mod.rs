@@ -50,6 +50,13 @@ pub struct TrainConfig {
     /// beside the best policy (issue 20's tee). Default none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exploration_backoff: Option<f64>,
+    /// Line search along each step (needs step halving): the mean policy is evaluated at the
+    /// step times each of these factors, in parallel, and the run moves to the best of them if
+    /// it beats the best policy so far, else stays (a rejection). Its evaluation swings count as
+    /// episodes, and the run ends when its swings reach [`Self::episodes`]. Default none (the
+    /// step is applied whole and judged at the next update).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub line_search: Vec<f64>,
 }
 
 impl Default for TrainConfig {
@@ -61,6 +68,7 @@ impl Default for TrainConfig {
             evaluation_rollouts: 1,
             step_halving: false,
             exploration_backoff: None,
+            line_search: Vec::new(),
         }
     }
 }
@@ -102,6 +110,20 @@ impl TrainConfig {
                     "exploration_backoff",
                     "acts on step halving's rejections: turn step_halving on",
                 ));
+            }
+        }
+        if !self.line_search.is_empty() {
+            if !self.step_halving {
+                return Err(Error::invalid(
+                    "line_search",
+                    "judges steps against the best policy: turn step_halving on",
+                ));
+            }
+            if self.line_search.len() > 64 {
+                return Err(Error::invalid("line_search", "at most 64 factors"));
+            }
+            for &factor in &self.line_search {
+                check_range("line_search", factor, 1e-6, 1e6)?;
             }
         }
         if self.step_halving && !learner.takes_steps() {
@@ -422,7 +444,7 @@ impl<S: TaskStats> Run<S> {
             config,
             run: self,
         })?;
-        while self.update < updates {
+        while !self.is_done(config, updates) {
             let (evaluation, rejected_return) = self.evaluate_and_decide(task, config, pool)?;
             let batch = rollouts(
                 task,
@@ -437,7 +459,12 @@ impl<S: TaskStats> Run<S> {
                 true,
             )?;
             let evaluated = self.policy.clone();
-            let update = self.learn_from(&batch, gamma)?;
+            let (update, searched, searched_rejection) = if config.line_search.is_empty() {
+                (self.learn_from(&batch, gamma)?, 0, None)
+            } else {
+                let r0 = mean_return(&evaluation, gamma);
+                self.learn_by_line_search(task, config, pool, &batch, r0)?
+            };
             self.curve.push(CurvePoint {
                 update: self.update,
                 episodes: self.episodes,
@@ -446,11 +473,11 @@ impl<S: TaskStats> Run<S> {
                 batch_return: mean_return(&batch, gamma),
                 diagnostics: update.diagnostics,
                 applied: update.step.is_some(),
-                rejected_return,
+                rejected_return: rejected_return.or(searched_rejection),
                 parameters: kept(&evaluated),
                 stats: stats_of(task, &evaluation, &batch),
             });
-            self.episodes += batch.len();
+            self.episodes += batch.len() + searched;
             self.steps += batch.iter().map(|r| r.trajectory.len()).sum::<usize>();
             self.update += 1;
             observers.update(&UpdateContext {
@@ -461,7 +488,7 @@ impl<S: TaskStats> Run<S> {
                 batch: &batch,
                 run: self,
             })?;
-            if observers.stop_requested() && self.update < updates {
+            if observers.stop_requested() && !self.is_done(config, updates) {
                 observers.finish(&FinishContext {
                     task,
                     config,
@@ -475,6 +502,13 @@ impl<S: TaskStats> Run<S> {
         }
         self.finish(task, config, pool, observers)?;
         Ok(true)
+    }
+
+    /// Whether the run has taken its `updates` updates or, under a line search, spent its
+    /// budget of `config.episodes` swings (exploring and searched).
+    fn is_done(&self, config: &TrainConfig, updates: usize) -> bool {
+        self.update >= updates
+            || (!config.line_search.is_empty() && self.episodes >= config.episodes)
     }
 
     /// The learner's update from `batch`, applied to the policy: its step (scaled by step
@@ -493,6 +527,75 @@ impl<S: TaskStats> Run<S> {
             self.policy.set_parameter_sigma(sigma)?;
         }
         Ok(update)
+    }
+
+    /// The learner's update from `batch`, its step searched along (see
+    /// [`TrainConfig::line_search`]) from the policy held, whose mean return is `r0`: the run
+    /// moves to the best factor's policy if it beats both `r0` and the best so far, else stays
+    /// and, under [`TrainConfig::exploration_backoff`], narrows its exploration and has the
+    /// learner drop its rows. Returns the update, the evaluation swings run and, when the run
+    /// stayed, the best factor's return.
+    fn learn_by_line_search<T: Task<Stats = S>>(
+        &mut self,
+        task: &T,
+        config: &TrainConfig,
+        pool: &rayon::ThreadPool,
+        batch: &[Rollout<T::Outcome>],
+        r0: f64,
+    ) -> Result<(Update, usize, Option<f64>)> {
+        let gamma = task.discount();
+        let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
+        let update = self.learner.update(&trajectories, gamma)?;
+        if let Some(sigma) = update.exploration.clone() {
+            self.policy.set_parameter_sigma(sigma)?;
+        }
+        let Some(step) = &update.step else {
+            return Ok((update, 0, None));
+        };
+        let mut candidates = Vec::with_capacity(config.line_search.len());
+        for &factor in &config.line_search {
+            let mut candidate = self.policy.clone();
+            candidate.apply(&(step * factor))?;
+            candidates.push(candidate);
+        }
+        let per = config.evaluation_rollouts;
+        let returns: Vec<f64> = pool.install(|| {
+            (0..candidates.len() * per)
+                .into_par_iter()
+                .map(|k| {
+                    let mut rng = stream(config.seed, Purpose::Evaluation, &[(k % per) as u64]);
+                    run_episode(task, &candidates[k / per], &mut rng, false)
+                        .map(|r| r.trajectory.discounted_return(gamma))
+                })
+                .collect::<Result<Vec<f64>>>()
+        })?;
+        let means: Vec<f64> = returns
+            .chunks(per.max(1))
+            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+            .collect();
+        let best_so_far = self.best.as_ref().map_or(r0, |(_, r)| r.max(r0));
+        let winner = means
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.is_finite())
+            .max_by(|a, b| a.1.total_cmp(b.1));
+        let rejected = match winner {
+            Some((k, &r)) if r > best_so_far => {
+                self.policy = candidates[k].clone();
+                None
+            }
+            _ => {
+                if let Some(factor) = config.exploration_backoff {
+                    self.policy.scale_exploration(factor);
+                    if let Some((best, _)) = self.best.as_mut() {
+                        best.scale_exploration(factor);
+                    }
+                    self.learner.rejected();
+                }
+                Some(winner.map_or(f64::NAN, |(_, &r)| r))
+            }
+        };
+        Ok((update, candidates.len() * per, rejected))
     }
 
     /// Evaluates the final policy (deciding on the last step), tells the observers that the run

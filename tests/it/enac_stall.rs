@@ -210,3 +210,57 @@ fn exploration_backoff_narrows_sigma_at_each_rejection() {
     );
     assert!(summary["final_distance_m"].as_f64().unwrap() > 15.0);
 }
+
+/// `train.line_search`: every update evaluates the step at each factor and moves only to a
+/// better mean swing, so the curve of held policies never falls; its evaluation swings count as
+/// episodes of the run's budget; the run is deterministic.
+#[test]
+fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::write(
+        p.join("search.json"),
+        r#"{"train": {"line_search": [4, 1, 0.25], "exploration_backoff": 0.5}}"#,
+    )
+    .unwrap();
+    let run = |summary: &str| {
+        let out = crate::common::nac_sim(
+            p,
+            &[
+                "baseball",
+                "--config",
+                "search.json",
+                "--episodes",
+                "200",
+                "--no-rrd",
+                "--summary",
+                summary,
+            ],
+        );
+        assert!(out.status.success(), "{}", crate::common::stderr(&out));
+        let text = std::fs::read_to_string(p.join(summary)).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let summary = run("a.json");
+    let curve = summary["curve"].as_array().unwrap();
+    let distances: Vec<f64> = curve
+        .iter()
+        .map(|c| c["distance_m"].as_f64().unwrap())
+        .collect();
+    assert!(
+        distances.windows(2).all(|w| w[1] >= w[0] - 1e-12),
+        "{distances:?}"
+    );
+    let (first, last) = (distances[0], *distances.last().unwrap());
+    assert!(last > first + 5.0, "{first} → {last} m");
+    // The run ends when its swings (10 exploring + 3 searched per update once eNAC steps)
+    // reach the budget, which a run of 20 updates without search would spend on exploring alone.
+    let episodes = summary["episodes"].as_u64().unwrap();
+    let updates = curve.len() as u64 - 1;
+    assert!(
+        (200..213).contains(&episodes) && updates < 20 && (episodes - 10 * updates) % 3 == 0,
+        "{episodes} swings in {updates} updates"
+    );
+    let again = run("b.json");
+    assert_eq!(summary["curve"], again["curve"]);
+}

@@ -194,11 +194,11 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             arm_variant(
                 p,
-                "massless.urdf",
+                "nan_mass.urdf",
                 r#"<mass value="2.24"/>"#,
-                r#"<mass value="0"/>"#,
+                r#"<mass value="NaN"/>"#,
             ),
-            "'upper_arm'",
+            "'upper_arm' has mass NaN",
         ),
         (
             arm_variant(p, "inertia.urdf", r#"ixx="0.002268""#, r#"ixx="-0.002268""#),
@@ -254,6 +254,16 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
     )
     .unwrap();
     fs::write(
+        p.join("line_search_without_halving.json"),
+        r#"{"train": {"line_search": [1, 0.5], "step_halving": false}}"#,
+    )
+    .unwrap();
+    fs::write(
+        p.join("line_search_factor.json"),
+        r#"{"train": {"line_search": [1, -0.5]}}"#,
+    )
+    .unwrap();
+    fs::write(
         p.join("power_sigma.json"),
         r#"{"learner": {"algorithm": "power"}, "learn_sigma": true}"#,
     )
@@ -297,6 +307,14 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             vec!["baseball", "--config", "backoff_without_halving.json"],
             "turn step_halving on",
+        ),
+        (
+            vec!["baseball", "--config", "line_search_without_halving.json"],
+            "invalid train.line_search",
+        ),
+        (
+            vec!["baseball", "--config", "line_search_factor.json"],
+            "invalid train.line_search",
         ),
         (
             vec!["baseball", "--config", "power_sigma.json"],
