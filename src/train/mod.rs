@@ -53,7 +53,8 @@ pub struct TrainConfig {
     /// Line search along each step (needs step halving): the mean policy is evaluated at the
     /// step times each of these factors, in parallel, and the run moves to the best of them if
     /// it beats the best policy so far, else stays (a rejection). Its evaluation swings count as
-    /// episodes, and the run ends when its swings reach [`Self::episodes`]. Default none (the
+    /// episodes, and the run starts no update once its swings reach [`Self::episodes`] (the last
+    /// update may pass it by its batch and search). Default none (the
     /// step is applied whole and judged at the next update).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub line_search: Vec<f64>,

@@ -258,7 +258,9 @@ fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
     let episodes = summary["episodes"].as_u64().unwrap();
     let updates = curve.len() as u64 - 1;
     assert!(
-        (200..213).contains(&episodes) && updates < 20 && (episodes - 10 * updates) % 3 == 0,
+        (200..213).contains(&episodes)
+            && updates < 20
+            && (episodes - 10 * updates).is_multiple_of(3),
         "{episodes} swings in {updates} updates"
     );
     let again = run("b.json");
