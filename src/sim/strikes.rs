@@ -229,11 +229,12 @@ impl StrikeDetector {
             .collect();
         // The detector's spheres belong to the shapes it was built for; any others are bounded
         // by an unbounded sphere (every pair goes on to the boxes).
+        let own_shapes = self.spheres.len() == shapes.len();
         let spheres: Vec<BoundingSphere> = placed
             .iter()
             .enumerate()
             .map(|(i, p)| match self.spheres.get(i) {
-                Some(s) if self.spheres.len() == shapes.len() => s.transform_by(p),
+                Some(s) if own_shapes => s.transform_by(p),
                 _ => BoundingSphere::new(p.translation, f32::INFINITY),
             })
             .collect();

@@ -400,13 +400,7 @@ impl<S: TaskStats> Run<S> {
         match &self.best {
             Some((best, best_r)) if config.step_halving && (r.is_nan() || r < *best_r) => {
                 self.policy = best.clone();
-                if let Some(factor) = config.exploration_backoff {
-                    self.policy.scale_exploration(factor);
-                    if let Some((best, _)) = self.best.as_mut() {
-                        best.scale_exploration(factor);
-                    }
-                    self.learner.rejected();
-                }
+                self.back_off(config);
                 self.step_scale = (self.step_scale * 0.5).max(MIN_STEP_SCALE);
                 Ok((self.evaluate(task, config, pool)?, Some(r)))
             }
@@ -512,20 +506,39 @@ impl<S: TaskStats> Run<S> {
             || (!config.line_search.is_empty() && self.episodes >= config.episodes)
     }
 
+    /// After a rejection, under [`TrainConfig::exploration_backoff`]: narrows the exploration of
+    /// the policy held and of the best, and has the learner drop what it carries.
+    fn back_off(&mut self, config: &TrainConfig) {
+        if let Some(factor) = config.exploration_backoff {
+            self.policy.scale_exploration(factor);
+            if let Some((best, _)) = self.best.as_mut() {
+                best.scale_exploration(factor);
+            }
+            self.learner.rejected();
+        }
+    }
+
+    /// The learner's update from `batch`, its new exploration (if any) set on the policy, its
+    /// step not yet applied.
+    fn digest<O>(&mut self, batch: &[Rollout<O>], gamma: f64) -> Result<Update> {
+        let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
+        let update = self.learner.update(&trajectories, gamma)?;
+        if let Some(sigma) = update.exploration.clone() {
+            self.policy.set_parameter_sigma(sigma)?;
+        }
+        Ok(update)
+    }
+
     /// The learner's update from `batch`, applied to the policy: its step (scaled by step
     /// halving) and its new exploration, if any.
     fn learn_from<O>(&mut self, batch: &[Rollout<O>], gamma: f64) -> Result<Update> {
-        let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
-        let update = self.learner.update(&trajectories, gamma)?;
+        let update = self.digest(batch, gamma)?;
         if let Some(step) = &update.step {
             if self.step_scale == 1.0 {
                 self.policy.apply(step)?;
             } else {
                 self.policy.apply(&(step * self.step_scale))?;
             }
-        }
-        if let Some(sigma) = update.exploration.clone() {
-            self.policy.set_parameter_sigma(sigma)?;
         }
         Ok(update)
     }
@@ -545,11 +558,7 @@ impl<S: TaskStats> Run<S> {
         r0: f64,
     ) -> Result<(Update, usize, Option<f64>)> {
         let gamma = task.discount();
-        let trajectories: Vec<&Trajectory> = batch.iter().map(|r| &r.trajectory).collect();
-        let update = self.learner.update(&trajectories, gamma)?;
-        if let Some(sigma) = update.exploration.clone() {
-            self.policy.set_parameter_sigma(sigma)?;
-        }
+        let update = self.digest(batch, gamma)?;
         let Some(step) = &update.step else {
             return Ok((update, 0, None));
         };
@@ -559,20 +568,21 @@ impl<S: TaskStats> Run<S> {
             candidate.apply(&(step * factor))?;
             candidates.push(candidate);
         }
+        // Every candidate's evaluations at once (step halving guarantees at least one each),
+        // candidate k's i-th on evaluation stream i, as the loop's own evaluations.
         let per = config.evaluation_rollouts;
-        let returns: Vec<f64> = pool.install(|| {
+        let evaluations = pool.install(|| {
             (0..candidates.len() * per)
                 .into_par_iter()
                 .map(|k| {
                     let mut rng = stream(config.seed, Purpose::Evaluation, &[(k % per) as u64]);
                     run_episode(task, &candidates[k / per], &mut rng, false)
-                        .map(|r| r.trajectory.discounted_return(gamma))
                 })
-                .collect::<Result<Vec<f64>>>()
+                .collect::<Result<Vec<_>>>()
         })?;
-        let means: Vec<f64> = returns
-            .chunks(per.max(1))
-            .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+        let means: Vec<f64> = evaluations
+            .chunks(per)
+            .map(|c| mean_return(c, gamma))
             .collect();
         let best_so_far = self.best.as_ref().map_or(r0, |(_, r)| r.max(r0));
         let winner = means
@@ -586,13 +596,7 @@ impl<S: TaskStats> Run<S> {
                 None
             }
             _ => {
-                if let Some(factor) = config.exploration_backoff {
-                    self.policy.scale_exploration(factor);
-                    if let Some((best, _)) = self.best.as_mut() {
-                        best.scale_exploration(factor);
-                    }
-                    self.learner.rejected();
-                }
+                self.back_off(config);
                 Some(winner.map_or(f64::NAN, |(_, &r)| r))
             }
         };

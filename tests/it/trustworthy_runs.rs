@@ -228,46 +228,33 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
             "'hand'",
         ),
     ];
-    fs::write(
-        p.join("rate.json"),
-        r#"{"swing": {"control": {"rate_hz": 300}}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("unknown.json"),
-        r#"{"swing": {"scene": {"tee_hieght": 0.8}}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("range.json"),
-        r#"{"swing": {"scene": {"tee_height": 30}}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("backoff.json"),
-        r#"{"train": {"exploration_backoff": 1.5}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("backoff_without_halving.json"),
-        r#"{"train": {"exploration_backoff": 0.5, "step_halving": false}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("line_search_without_halving.json"),
-        r#"{"train": {"line_search": [1, 0.5], "step_halving": false}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("line_search_factor.json"),
-        r#"{"train": {"line_search": [1, -0.5]}}"#,
-    )
-    .unwrap();
-    fs::write(
-        p.join("power_sigma.json"),
-        r#"{"learner": {"algorithm": "power"}, "learn_sigma": true}"#,
-    )
-    .unwrap();
+    for (file, text) in [
+        ("rate.json", r#"{"swing": {"control": {"rate_hz": 300}}}"#),
+        (
+            "unknown.json",
+            r#"{"swing": {"scene": {"tee_hieght": 0.8}}}"#,
+        ),
+        ("range.json", r#"{"swing": {"scene": {"tee_height": 30}}}"#),
+        ("backoff.json", r#"{"train": {"exploration_backoff": 1.5}}"#),
+        (
+            "backoff_without_halving.json",
+            r#"{"train": {"exploration_backoff": 0.5, "step_halving": false}}"#,
+        ),
+        (
+            "line_search_without_halving.json",
+            r#"{"train": {"line_search": [1, 0.5], "step_halving": false}}"#,
+        ),
+        (
+            "line_search_factor.json",
+            r#"{"train": {"line_search": [1, -0.5]}}"#,
+        ),
+        (
+            "power_sigma.json",
+            r#"{"learner": {"algorithm": "power"}, "learn_sigma": true}"#,
+        ),
+    ] {
+        fs::write(p.join(file), text).unwrap();
+    }
     let mut cases: Vec<(Vec<String>, String)> = Vec::new();
     for (file, culprit) in &urdfs {
         cases.push((
