@@ -204,9 +204,12 @@ impl PackagePaths {
     }
 }
 
-/// Resolves a URDF mesh `uri` for the URDF in folder `urdf_dir`.
+/// Resolves a URDF mesh `uri` for the URDF in folder `urdf_dir`. `package:///NAME/…`, with an
+/// empty authority (example-robot-data's `talos_full_v2.urdf` ships so), is read as
+/// `package://NAME/…`, as Pinocchio reads it.
 pub fn resolve(uri: &str, urdf_dir: &Path, packages: &PackagePaths) -> Result<PathBuf, String> {
     if let Some(rest) = uri.strip_prefix("package://") {
+        let rest = rest.trim_start_matches('/');
         let (name, inner) = rest.split_once('/').unwrap_or((rest, ""));
         let dir = packages.find(name).ok_or_else(|| {
             format!(
@@ -367,6 +370,28 @@ mod tests {
             bytes.extend_from_slice(&[0u8; 2]);
         }
         bytes
+    }
+
+    #[test]
+    fn package_uris_resolve_with_or_without_an_authority() {
+        let packages = PackagePaths(BTreeMap::from([(
+            "example-robot-data".to_string(),
+            PathBuf::from("/data/erd"),
+        )]));
+        let here = Path::new("/urdf");
+        for uri in [
+            "package://example-robot-data/robots/m.stl",
+            // talos_full_v2.urdf's form: an empty authority before the package's name.
+            "package:///example-robot-data/robots/m.stl",
+        ] {
+            assert_eq!(
+                resolve(uri, here, &packages),
+                Ok(PathBuf::from("/data/erd/robots/m.stl")),
+                "{uri}"
+            );
+        }
+        let err = resolve("package:///other/m.stl", here, &packages).unwrap_err();
+        assert!(err.contains("unknown package 'other'"), "{err}");
     }
 
     #[test]

@@ -599,8 +599,9 @@ fn single_root(
 }
 
 /// A link: its collision shapes (meshes must load and span a volume), visuals and inertial. A
-/// visual mesh that cannot be read is a warning in `warnings`: the link is then drawn as its
-/// collision shapes.
+/// visual that cannot be read or drawn (a missing mesh, a sphere of radius 0 as pybullet's
+/// Laikago ships its toes) is a warning in `warnings`: the link is then drawn as its collision
+/// shapes.
 fn link_of(
     l: &urdf_rs::Link,
     materials: &[urdf_rs::Material],
@@ -628,16 +629,15 @@ fn link_of(
     let mut visuals = Vec::new();
     for (k, v) in l.visual.iter().enumerate() {
         let what = format!("link '{}' visual {k}", l.name);
-        let geometry = match (&v.geometry, geometry_of(&v.geometry, &what, meshes)) {
-            (_, Ok(geometry)) => geometry,
-            (urdf_rs::Geometry::Mesh { .. }, Err(message)) => {
+        let geometry = match geometry_of(&v.geometry, &what, meshes) {
+            Ok(geometry) => geometry,
+            Err(message) => {
                 warnings.push(format!(
                     "{message}; the link is drawn as its collision shapes"
                 ));
                 visuals.clear();
                 break;
             }
-            (_, Err(message)) => return Err(message),
         };
         visuals.push(VisualShape {
             shape: Shape {
@@ -936,6 +936,33 @@ mod tests {
                 .any(|w| w.contains("'b'") && w.contains("mass 0")),
             "{:?}",
             spec.warnings()
+        );
+    }
+
+    #[test]
+    fn a_visual_that_cannot_be_drawn_is_a_warning_and_a_collision_an_error() {
+        // pybullet's Laikago: each toe's visual is a sphere of radius 0.
+        let shape = |tag: &str| {
+            TWO_LINK.replace(
+                "</inertial></link>",
+                &format!(
+                    r#"</inertial><{tag}><geometry><sphere radius="0"/></geometry></{tag}></link>"#
+                ),
+            )
+        };
+        let spec = parse(&shape("visual")).unwrap();
+        assert!(spec.links()[1].visuals.is_empty());
+        assert!(
+            spec.warnings()
+                .iter()
+                .any(|w| w.contains("'b' visual 0") && w.contains("drawn as its collision shapes")),
+            "{:?}",
+            spec.warnings()
+        );
+        let err = parse(&shape("collision")).unwrap_err().to_string();
+        assert!(
+            err.contains("'b' collision 0") && err.contains("radius"),
+            "{err}"
         );
     }
 
