@@ -427,3 +427,30 @@ fn pr2_and_centauro_load_as_shipped() {
         "{err}"
     );
 }
+
+/// Centauro's right arm, as shipped: at the first stance the search finds, every arc strikes its
+/// pelvis with `arm1_2`; the search goes on to another yaw and height, where the demonstration
+/// hits the ball.
+#[test]
+fn a_robot_whose_first_stance_strikes_its_body_swings_at_another() {
+    let Some(data) = robot_data() else { return };
+    use nac_sim::tasks::baseball::mount;
+    let centauro = Arm {
+        urdf: "robots/centauro_description/urdf/centauro.urdf",
+        end_link: "arm1_8",
+        srdf: None,
+        dof: 7,
+    };
+    let config = swing_config(&data, &centauro);
+    let robot = config
+        .scene
+        .load_robot()
+        .expect("Centauro loads as shipped");
+    assert_eq!(robot.model.dof(), centauro.dof);
+    let mount::Stance::Found { position, .. } = mount::search(&config.scene, &robot) else {
+        panic!("no first stance")
+    };
+    let generated = load_and_generate(&config).expect("a demonstration at a later stance");
+    assert!(generated.contact(), "{:?}", generated.outcome);
+    assert_ne!(generated.mount_position, position);
+}

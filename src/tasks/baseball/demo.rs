@@ -166,24 +166,25 @@ struct Plan {
     contact_error: f64,
 }
 
+/// The smallest radius of an arc (m): a root nearer above the ball has nothing to swing around.
+const MIN_ARC_RADIUS_M: f64 = 0.1;
+
 /// The bat's targets along an arc `offset` m outside the ball (negative: inside) with `wind_up`
-/// and `follow_through` (rad): the sweet spot and the tip per sample, and the contact sample.
+/// and `follow_through` (rad): the sweet spot and the tip per sample, and the contact sample;
+/// none when the arc's radius would be under [`MIN_ARC_RADIUS_M`] (the root above the ball).
 fn arc_targets(
     scene: &SceneConfig,
     offset: f64,
     (wind_up, follow_through): (f64, f64),
-) -> Result<(Vec<[Vector3<f64>; 2]>, usize)> {
+) -> Option<(Vec<[Vector3<f64>; 2]>, usize)> {
     let sweet_spot = scene.impact.sweet_spot_from_tip;
     let ball = scene.ball_rest();
     let root = scene.mount().translation.vector;
     let centre = Vector3::new(root.x, root.y, ball.z);
     let to_ball = ball - centre;
     let radius = to_ball.xy().norm() + offset;
-    if radius < 0.1 {
-        return Err(Error::invalid(
-            "scene.mount_position",
-            "puts the arm's root above the ball: nothing to swing around",
-        ));
+    if radius < MIN_ARC_RADIUS_M {
+        return None;
     }
     let phi_ball = to_ball.y.atan2(to_ball.x);
     // Towards centre field (+X) at contact.
@@ -211,7 +212,7 @@ fn arc_targets(
             [at(phi, radius), at(phi, radius + sweet_spot)]
         })
         .collect();
-    Ok((targets, contact_sample))
+    Some((targets, contact_sample))
 }
 
 /// Distinct contact poses tried for an arc whose path strikes something, and the starts drawn
@@ -229,7 +230,9 @@ fn plan_arc(
 ) -> Result<Vec<Plan>> {
     let model = &robot.model;
     let arc = (arc_deg.0 * PI / 180.0, arc_deg.1 * PI / 180.0);
-    let (targets, contact_sample) = arc_targets(scene, offset, arc)?;
+    let Some((targets, contact_sample)) = arc_targets(scene, offset, arc) else {
+        return Ok(Vec::new());
+    };
     let bat = robot.bat_points(&scene.mount(), scene.impact.sweet_spot_from_tip);
     // The usual contact pose first (from the seed, with restarts), then others.
     let mut first = ik_seed(model);
@@ -345,6 +348,82 @@ fn path_strike(
 /// the ball on the sweet spot; else the best candidate found (with contact first, then nearest
 /// the sweet spot, then the closest miss).
 pub fn generate(config: &SwingConfig, robot: &LoadedRobot) -> Result<GeneratedDemo> {
+    search_swing(config, robot)?.map_err(no_swing)
+}
+
+/// The error of a mount where no swing was found (`why`).
+fn no_swing(why: String) -> Error {
+    Error::invalid(
+        "scene.mount_position",
+        format!(
+            "no demonstration swing for this arm: {why}; move the mount (scene.mount_position) or choose another bat (scene.bat)"
+        ),
+    )
+}
+
+/// Stances at which [`stand_and_generate`] tries for a swing.
+pub const SWING_STANCES: usize = 6;
+
+/// Mounts `robot` and [`generate`]s its demonstration: at the configured mount, or at the first
+/// stance of the automatic search ([`mount::search_from`]) where a swing is found, trying up to
+/// [`SWING_STANCES`] stances of different root yaws and elevations (a humanoid's arm that strikes
+/// its own pelvis at one stance may swing clear at the next). Returns the scene as mounted and
+/// the demonstration; the error lists each stance's reason.
+pub fn stand_and_generate(
+    config: &SwingConfig,
+    robot: &LoadedRobot,
+) -> Result<(SceneConfig, GeneratedDemo)> {
+    let mut whys: Vec<String> = Vec::new();
+    let mut skip = 0;
+    for _ in 0..SWING_STANCES {
+        let stance = mount::search_from(&config.scene, robot, skip);
+        let mut placed = config.clone();
+        placed.scene = match &stance {
+            mount::Stance::Failed(why) if whys.is_empty() => {
+                return Err(Error::invalid(
+                    "scene.mount_position",
+                    format!("no stance puts the bat on the ball: {why}"),
+                ));
+            }
+            mount::Stance::Failed(_) => break,
+            _ => mount::placed(&config.scene, &stance),
+        };
+        match search_swing(&placed, robot)? {
+            Ok(demo) => return Ok((placed.scene, demo)),
+            Err(why) => whys.push(why),
+        }
+        match stance {
+            mount::Stance::Found { next, .. } => skip = next,
+            _ => break,
+        }
+    }
+    if let [why] = whys.as_slice() {
+        return Err(no_swing(why.clone()));
+    }
+    // Each distinct reason once, with the stances (1-based, in the order tried) it stopped.
+    let mut distinct: Vec<(&str, Vec<String>)> = Vec::new();
+    for (k, why) in whys.iter().enumerate() {
+        match distinct.iter_mut().find(|(w, _)| *w == why) {
+            Some((_, at)) => at.push((k + 1).to_string()),
+            None => distinct.push((why, vec![(k + 1).to_string()])),
+        }
+    }
+    let listed: Vec<String> = distinct
+        .iter()
+        .map(|(why, at)| format!("{why} (stance {})", at.join(", ")))
+        .collect();
+    Err(no_swing(format!(
+        "at {} stances of different yaws and heights: {}",
+        whys.len(),
+        listed.join("; ")
+    )))
+}
+
+/// [`generate`]'s search: the demonstration, or why there is none at this mount.
+fn search_swing(
+    config: &SwingConfig,
+    robot: &LoadedRobot,
+) -> Result<std::result::Result<GeneratedDemo, String>> {
     let scene = &config.scene;
     let mount = scene.mount();
     let joint_names = robot.model.actuated_joint_names();
@@ -367,7 +446,7 @@ pub fn generate(config: &SwingConfig, robot: &LoadedRobot) -> Result<GeneratedDe
                 }
                 let candidate = refine(config, robot, &joint_names, plan, offset, arc)?;
                 if candidate.on_the_sweet_spot() {
-                    return Ok(candidate);
+                    return Ok(Ok(candidate));
                 }
                 if best.as_ref().is_none_or(|b| candidate.better_than(b)) {
                     best = Some(candidate);
@@ -376,22 +455,25 @@ pub fn generate(config: &SwingConfig, robot: &LoadedRobot) -> Result<GeneratedDe
             }
         }
     }
-    best.ok_or_else(|| {
-        let why = match struck {
-            Some(s) => format!(
-                "every arc the arm can follow strikes {} first",
-                s.between.join("–")
-            ),
-            None => format!(
-                "no arc within {MAX_CONTACT_ERROR} m of the ball at {:?} m",
-                scene.ball_rest().as_slice()
-            ),
-        };
-        Error::invalid(
-            "scene.mount_position",
-            format!("no demonstration swing for this arm: {why}; move the mount (scene.mount_position) or choose another bat (scene.bat)"),
-        )
-    })
+    Ok(best.ok_or_else(|| match struck {
+        Some(s) => format!(
+            "every arc the arm can follow strikes {} first",
+            s.between.join("–")
+        ),
+        // Every arc's radius under the smallest: the root above the ball.
+        None if (scene.ball_rest() - scene.mount().translation.vector)
+            .xy()
+            .norm()
+            + OFFSETS_M.iter().fold(f64::MIN, |m, &o| m.max(o))
+            < MIN_ARC_RADIUS_M =>
+        {
+            "the root stands above the ball, with nothing to swing around".to_string()
+        }
+        None => format!(
+            "no arc within {MAX_CONTACT_ERROR} m of the ball at {:?} m",
+            scene.ball_rest().as_slice()
+        ),
+    }))
 }
 
 /// The swing of `plan`, refined in closed loop (see the module's documentation).
@@ -485,11 +567,10 @@ fn measured_at(trace: &SwingTrace, t: f64) -> Option<Vec<f64>> {
     )
 }
 
-/// Loads the arm of `config` (once), places its mount and [`generate`]s its demonstration.
+/// Loads the arm of `config` (once), places its mount and generates its demonstration
+/// ([`stand_and_generate`]).
 pub fn load_and_generate(config: &SwingConfig) -> Result<GeneratedDemo> {
     config.validate()?;
     let robot = config.scene.load_robot().within("scene")?;
-    let mut config = config.clone();
-    config.scene = mount::stand(&config.scene, &robot).within("scene")?;
-    generate(&config, &robot)
+    Ok(stand_and_generate(config, &robot)?.1)
 }

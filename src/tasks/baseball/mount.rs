@@ -79,6 +79,9 @@ pub enum Stance {
         error_m: f64,
         /// Stances tried.
         tried: usize,
+        /// Where a search for another stance goes on ([`search_from`]): the first stance of the
+        /// next root yaw and elevation (nearer stances at this one fail alike).
+        next: usize,
     },
     /// None of the stances tried: why, and what to change.
     Failed(String),
@@ -145,6 +148,12 @@ fn contact_error(scene: &SceneConfig, robot: &LoadedRobot, restarts: usize, limi
 /// Searches a stance for `robot` (see the module's documentation); [`Stance::Configured`] when it
 /// does not mount automatically.
 pub fn search(scene: &SceneConfig, robot: &LoadedRobot) -> Stance {
+    search_from(scene, robot, 0)
+}
+
+/// [`search`] from the `skip`-th stance of the order of preference on (a [`Stance::Found`]'s
+/// `next`), for another stance when the one found yields no swing.
+pub fn search_from(scene: &SceneConfig, robot: &LoadedRobot, skip: usize) -> Stance {
     if !mounts_automatically(scene, robot) {
         return Stance::Configured;
     }
@@ -165,8 +174,10 @@ pub fn search(scene: &SceneConfig, robot: &LoadedRobot) -> Stance {
     // In parallel, a batch at a time; the first success in the order of preference wins, so
     // the result does not depend on the thread count.
     let batch = 2 * rayon::current_num_threads().max(1);
+    let per_group = steps + 1;
     let mut best = f64::INFINITY;
-    for (b, chunk) in candidates.chunks(batch).enumerate() {
+    let rest = candidates.get(skip..).unwrap_or_default();
+    for (b, chunk) in rest.chunks(batch).enumerate() {
         let errors: Vec<f64> = chunk
             .par_iter()
             .map(|c| {
@@ -182,16 +193,18 @@ pub fn search(scene: &SceneConfig, robot: &LoadedRobot) -> Stance {
             best = best.min(error);
             if error <= MAX_CONTACT_ERROR {
                 let placed = c.scene(scene, scene.mount_yaw_deg, reach);
+                let index = skip + b * batch + k;
                 return Stance::Found {
                     position: placed.mount_position,
                     yaw_deg: placed.mount_yaw_deg,
                     error_m: error,
                     tried: b * batch + k + 1,
+                    next: (index / per_group + 1) * per_group,
                 };
             }
         }
     }
-    Stance::Failed(why_no_stance(scene, robot, reach, best, candidates.len()))
+    Stance::Failed(why_no_stance(scene, robot, reach, best, rest.len()))
 }
 
 /// Why no stance worked: tried again at the preferred stance without joint limits, and with the

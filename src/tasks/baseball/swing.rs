@@ -102,19 +102,22 @@ impl SwingSetup {
         config.validate()?;
         let robot = config.scene.load_robot().within("scene")?;
         let mut config = config;
-        config.scene = mount::stand(&config.scene, &robot).within("scene")?;
         let joint_names = robot.model.actuated_joint_names();
         let demo_path = resolve_asset(&config.demonstration);
         let demo = Demonstration::load(&demo_path)?;
         let (dmp, generated_demo) = match demo.check_joints(&joint_names, &demo_path) {
-            Ok(()) => (fit_weights(&demo, config.dmp.clone())?, false),
+            Ok(()) => {
+                config.scene = mount::stand(&config.scene, &robot).within("scene")?;
+                (fit_weights(&demo, config.dmp.clone())?, false)
+            }
             // The default demonstration is the shipped arm's: another arm gets one generated for
-            // it. A demonstration the user named must fit.
+            // it (and the stance searched with it). A demonstration the user named must fit.
             Err(mismatch) if config.demonstration != SwingConfig::default().demonstration => {
                 return Err(mismatch);
             }
             Err(_) => {
-                let generated = demo::generate(&config, &robot)?;
+                let (scene, generated) = demo::stand_and_generate(&config, &robot)?;
+                config.scene = scene;
                 (fit_weights(&generated.demo, config.dmp.clone())?, true)
             }
         };
