@@ -167,6 +167,10 @@ pub struct StrikeDetector {
     obstacles: Vec<Obstacle>,
     /// Each obstacle's bounding box (world).
     obstacle_boxes: Vec<Aabb>,
+    /// Per obstacle that is a half-space (the ground): its world outward normal and the normal's
+    /// offset (`n·x = offset` on the boundary, m); a sphere farther out than its radius is clear.
+    /// Its bounding box is unbounded, so without this every moving shape would reach the exact test.
+    obstacle_planes: Vec<Option<(Vector, f32)>>,
 }
 
 impl StrikeDetector {
@@ -195,6 +199,16 @@ impl StrikeDetector {
             .iter()
             .map(|o| o.shape.compute_aabb(&to_pose(&o.pose)))
             .collect();
+        let obstacle_planes = obstacles
+            .iter()
+            .map(|o| {
+                o.shape.as_halfspace().map(|h| {
+                    let pose = to_pose(&o.pose);
+                    let normal = pose.rotation * h.normal;
+                    (normal, normal.dot(pose.translation))
+                })
+            })
+            .collect();
         let spheres = shapes
             .iter()
             .map(|s| {
@@ -208,6 +222,7 @@ impl StrikeDetector {
             moving,
             obstacles,
             obstacle_boxes,
+            obstacle_planes,
         }
     }
 
@@ -264,13 +279,22 @@ impl StrikeDetector {
                 });
             }
         }
-        for (obstacle, bounds) in self.obstacles.iter().zip(&self.obstacle_boxes) {
+        for ((obstacle, bounds), plane) in self
+            .obstacles
+            .iter()
+            .zip(&self.obstacle_boxes)
+            .zip(&self.obstacle_planes)
+        {
             let pose = to_pose(&obstacle.pose);
             for &i in &self.moving {
                 let sphere = &spheres[i];
+                let clear_of_plane = plane.is_some_and(|(normal, offset)| {
+                    normal.dot(sphere.center()) - offset > sphere.radius()
+                });
                 let sphere_box =
                     Aabb::from_half_extents(sphere.center(), Vector::splat(sphere.radius()));
-                if sphere_box.intersects(bounds)
+                if !clear_of_plane
+                    && sphere_box.intersects(bounds)
                     && aabb(i).intersects(bounds)
                     && touching(placed[i], &shapes[i].shape, pose, &obstacle.shape)
                 {
