@@ -138,7 +138,8 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
         Some(grip) => grip_pose(grip),
         None => automatic_grip(&arm, end, bat),
     };
-    let held = choose_bat(source.bat, &arm, end, &source.root, &grip_for)?;
+    let held = choose_bat(source.bat, &arm, end, &source.root, &grip_for)
+        .map_err(|e| with_warnings(e, &path, &arm.warnings()))?;
     let attach = held.as_ref().map(|(bat, grip)| Attachment {
         parent: end,
         link: bat.link(BAT_LINK),
@@ -177,6 +178,14 @@ fn unchecked_pairs(model: &RobotModel, srdf: Option<&Path>) -> Result<Vec<Unchec
 }
 
 impl LoadedRobot {
+    /// `error`, met after this robot loaded, with what loading it warned about appended to its
+    /// message (a warning, such as an inertia bounded or a mesh drawn as its collision shape, may
+    /// explain a later failure; without this the warnings would be lost with the robot). Errors
+    /// without a message field, and any error when there were no warnings, are returned as they are.
+    pub fn annotate(&self, error: Error) -> Error {
+        with_warnings(error, self.model.source(), &self.model.warnings())
+    }
+
     /// The link pairs not checked for self-collision that would otherwise be (not
     /// [`LinkAdjacency::adjacent`]), as `a–b (why)`, comma-separated; `None` if there are none.
     pub fn unchecked_report(&self) -> Option<String> {
@@ -221,5 +230,40 @@ impl LoadedRobot {
             points: vec![self.bat.point_from_tip(from_tip), self.bat.tip],
             limited: true,
         }
+    }
+}
+
+/// `error` with `warnings`, what loading the URDF at `urdf` warned about, appended to its message
+/// ([`LoadedRobot::annotate`]).
+fn with_warnings(error: Error, urdf: &Path, warnings: &[String]) -> Error {
+    if warnings.is_empty() {
+        return error;
+    }
+    let note = |message: String| {
+        format!(
+            "{message} (URDF {} warned: {})",
+            urdf.display(),
+            warnings.join("; ")
+        )
+    };
+    match error {
+        Error::Invalid { field, message } => Error::Invalid {
+            field,
+            message: note(message),
+        },
+        Error::Urdf { path, message } => Error::Urdf {
+            path,
+            message: note(message),
+        },
+        Error::Json { path, message } => Error::Json {
+            path,
+            message: note(message),
+        },
+        Error::Srdf { path, message } => Error::Srdf {
+            path,
+            message: note(message),
+        },
+        Error::Divergence(message) => Error::Divergence(note(message)),
+        other => other,
     }
 }

@@ -136,6 +136,48 @@ fn arm_variant(dir: &Path, name: &str, from: &str, to: &str) -> String {
 }
 
 #[test]
+fn a_robot_that_fails_after_it_loads_says_what_loading_it_warned_about() {
+    // The head drawn from a mesh that is not there (a warning: it is drawn as its collision
+    // shapes), then a bat the wrist cannot hold: the one-line error names the joint and also
+    // carries the warning, which used to be lost with the robot.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let urdf = arm_variant(
+        p,
+        "headless.urdf",
+        r#"<geometry><sphere radius="0.11"/></geometry>"#,
+        r#"<geometry><mesh filename="missing_head.stl"/></geometry>"#,
+    );
+    fs::write(
+        p.join("heavy_bat.json"),
+        r#"{"scene":{"bat":{"length":0.84,"mass":5.0,"barrel_radius":0.033,"balance_point":0.55}}}"#,
+    )
+    .unwrap();
+    let out = common::nac_sim(
+        p,
+        &[
+            "swing",
+            "--urdf",
+            &urdf,
+            "--config",
+            "heavy_bat.json",
+            "--no-rrd",
+        ],
+    );
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("cannot hold") && err.contains("wrist_pitch"),
+        "{err}"
+    );
+    assert!(
+        err.contains("warned:") && err.contains("missing_head.stl"),
+        "{err}"
+    );
+}
+
+#[test]
 fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();

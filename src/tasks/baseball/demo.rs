@@ -572,5 +572,7 @@ fn measured_at(trace: &SwingTrace, t: f64) -> Option<Vec<f64>> {
 pub fn load_and_generate(config: &SwingConfig) -> Result<GeneratedDemo> {
     config.validate()?;
     let robot = config.scene.load_robot().within("scene")?;
-    Ok(stand_and_generate(config, &robot)?.1)
+    Ok(stand_and_generate(config, &robot)
+        .map_err(|e| robot.annotate(e))?
+        .1)
 }
