@@ -76,6 +76,13 @@ pub struct BaseballExperiment {
     /// generated demonstration is slowed to half its joints' speed limits, and the learner can
     /// take that back. Default (null): for a generated demonstration.
     pub learn_duration: Option<bool>,
+    /// Search along each step with [`ARM_LINE_SEARCH`] and back the exploration off by
+    /// [`ARM_EXPLORATION_BACKOFF`] at each rejection, when `train.line_search` is left empty and
+    /// step halving is on: on ten arms from example-robot-data with generated demonstrations,
+    /// seed 1, 300 episodes, it raised 7 carries by at least half where the plain step raised 4
+    /// (README, "Bring your own arm"). Default (null): for a generated demonstration; the shipped
+    /// arm's run is unchanged.
+    pub arm_line_search: Option<bool>,
     /// Standard deviation of the log-duration's draw per swing. Default 0.1.
     pub duration_sigma: f64,
     /// The learner.
@@ -87,6 +94,15 @@ pub struct BaseballExperiment {
     /// last). Default 10.
     pub record_every: usize,
 }
+
+/// The step factors an arm with a generated demonstration searches along each step by default
+/// ([`BaseballExperiment::arm_line_search`]): the set measured on the ten test arms (README,
+/// "Bring your own arm"); four factors cost four swings a step.
+pub const ARM_LINE_SEARCH: [f64; 4] = [8.0, 2.0, 1.0, 0.25];
+
+/// The exploration backoff that goes with [`ARM_LINE_SEARCH`]: σ halves at each step the search
+/// rejects.
+pub const ARM_EXPLORATION_BACKOFF: f64 = 0.5;
 
 impl Default for BaseballExperiment {
     fn default() -> Self {
@@ -136,8 +152,25 @@ impl BaseballExperiment {
             record_every: 10,
             learn_sigma: false,
             learn_duration: None,
+            arm_line_search: None,
             duration_sigma: 0.1,
         }
+    }
+
+    /// The run's settings for `setup`: [`Self::train`], with the line search of
+    /// [`Self::arm_line_search`] filled in where it applies.
+    pub fn train_for_setup(&self, setup: &SwingSetup) -> TrainConfig {
+        let mut train = self.train.clone();
+        if self.arm_line_search.unwrap_or(setup.generated_demo)
+            && train.step_halving
+            && train.line_search.is_empty()
+        {
+            train.line_search = ARM_LINE_SEARCH.to_vec();
+            train
+                .exploration_backoff
+                .get_or_insert(ARM_EXPLORATION_BACKOFF);
+        }
+        train
     }
 
     /// Whether the run learns the duration for `setup` (see [`Self::learn_duration`]).
@@ -307,6 +340,10 @@ impl Experiment for BaseballExperiment {
         check_range("duration_sigma", self.duration_sigma, 1e-4, 2.0)
     }
 
+    fn train_for(&self, task: &Baseball) -> TrainConfig {
+        self.train_for_setup(task.setup())
+    }
+
     fn build(&self) -> Result<(Baseball, Policy)> {
         let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
@@ -347,6 +384,7 @@ impl Experiment for BaseballExperiment {
                     .first()
                     .map_or(1.0, |eta| Baseball::duration_scale(*eta)),
             updates: finished.run.update,
+            line_search: self.train_for_setup(setup).line_search,
             rollouts: self.train.rollouts,
             episodes: finished.run.episodes,
             initial_distance_m: first,
@@ -443,6 +481,10 @@ pub struct BaseballSummary {
     pub duration_s: f64,
     /// Updates applied.
     pub updates: usize,
+    /// The step factors the run searched along each step (`train.line_search`, or
+    /// [`ARM_LINE_SEARCH`] by [`BaseballExperiment::arm_line_search`]); absent without a search.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub line_search: Vec<f64>,
     /// Exploring rollouts per update.
     pub rollouts: usize,
     /// Exploring episodes in all.

@@ -63,6 +63,12 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     fn train_mut(&mut self) -> &mut TrainConfig;
     /// Builds the task and the initial policy (deterministic in the configuration and seed).
     fn build(&self) -> Result<(Self::Task, Policy)>;
+    /// The run's settings for `task` as built: [`Self::train`] unless the experiment fills in
+    /// what the configuration left to the task (the baseball swing of an arm with a generated
+    /// demonstration searches along its steps, [`baseball::BaseballExperiment::arm_line_search`]).
+    fn train_for(&self, _task: &Self::Task) -> TrainConfig {
+        self.train().clone()
+    }
     /// `algorithm` if this experiment runs it, else an error naming `field` and listing those it
     /// runs.
     fn check_algorithm(field: &str, algorithm: Algorithm) -> Result<Algorithm> {
@@ -255,7 +261,7 @@ pub fn run_built<'a, E: Experiment>(
             all.push(c);
         }
         all.extend(observers);
-        run.train(&task, experiment.train(), pool, &mut all)?
+        run.train(&task, &experiment.train_for(&task), pool, &mut all)?
     };
     Ok(Finished {
         task,

@@ -266,3 +266,60 @@ fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
     let again = run("b.json");
     assert_eq!(summary["curve"], again["curve"]);
 }
+
+/// `arm_line_search`: an arm whose demonstration is generated (here the shipped arm under other
+/// joint names, so that the shipped demonstration does not fit) searches along its steps by
+/// default, with the factors the summary reports, and spends its searched swings from the
+/// budget; `"arm_line_search": false` gives the plain step back. The shipped arm's default run,
+/// with its own demonstration, does not search (its goldens in `baseball.rs` hold).
+#[test]
+fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let text = std::fs::read_to_string(crate::common::arm_urdf()).unwrap();
+    std::fs::write(
+        p.join("renamed.urdf"),
+        text.replace(r#"<joint name=""#, r#"<joint name="other_"#),
+    )
+    .unwrap();
+    std::fs::write(p.join("plain.json"), r#"{"arm_line_search": false}"#).unwrap();
+    let run = |summary: &str, extra: &[&str]| {
+        let mut args = vec![
+            "baseball",
+            "--urdf",
+            "renamed.urdf",
+            "--episodes",
+            "150",
+            "--no-rrd",
+            "--summary",
+            summary,
+        ];
+        args.extend_from_slice(extra);
+        let out = crate::common::nac_sim(p, &args);
+        assert!(out.status.success(), "{}", crate::common::stderr(&out));
+        let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+        let text = std::fs::read_to_string(p.join(summary)).unwrap();
+        (
+            serde_json::from_str::<serde_json::Value>(&text).unwrap(),
+            stdout,
+        )
+    };
+    let (searched, stdout) = run("searched.json", &[]);
+    assert_eq!(
+        searched["line_search"],
+        serde_json::json!([8.0, 2.0, 1.0, 0.25])
+    );
+    assert!(stdout.contains("line search"), "{stdout}");
+    let (episodes, updates) = (
+        searched["episodes"].as_u64().unwrap(),
+        searched["updates"].as_u64().unwrap(),
+    );
+    assert!(
+        episodes >= 150 && episodes > 10 * updates,
+        "{episodes} swings in {updates} updates"
+    );
+    let (plain, stdout) = run("plain.json.summary", &["--config", "plain.json"]);
+    assert!(plain.get("line_search").is_none(), "{plain}");
+    assert!(stdout.contains("step halving"), "{stdout}");
+    assert_eq!(plain["episodes"].as_u64(), Some(150));
+}
