@@ -69,7 +69,14 @@ pub fn run(args: BaseballArgs) -> Result<()> {
     let recorder = prepared.open_recorder("nac-sim baseball")?;
     let mut recording = recorder
         .as_ref()
-        .map(|r| BaseballRecorder::new(r.stream.clone(), cfg.record_every, cfg.settings_markdown()))
+        .map(|r| {
+            let setup = prepared.built.as_ref().map(|b| b.task.setup());
+            BaseballRecorder::new(
+                r.stream.clone(),
+                cfg.record_every,
+                cfg.settings_markdown(setup.map(|s| s.as_ref())),
+            )
+        })
         .transpose()?;
     let finished = {
         let mut observers = Observers::new();

@@ -187,13 +187,14 @@ impl BaseballExperiment {
         }
     }
 
-    /// The run's settings as a Markdown list, for the recording's text panel.
-    pub fn settings_markdown(&self) -> String {
+    /// The run's settings as a Markdown list, for the recording's text panel; with the `setup`
+    /// built, as the run applies them (a generated demonstration, the arm's line search).
+    pub fn settings_markdown(&self, setup: Option<&SwingSetup>) -> String {
         let step = match self.learner.step {
             StepRule::Fixed { alpha } => format!("fixed, α = {alpha}"),
             StepRule::Normalized { epsilon } => format!("ε = {epsilon} in the Fisher metric"),
         };
-        format!(
+        let mut text = format!(
             "- learner: {} ({step})\n- exploration: {}, σ = {}\n- {} updates × {} rollouts, seed {}\n- arm: {}\n- demonstration: {}",
             self.learner.algorithm.name(),
             self.exploration.name(),
@@ -202,8 +203,19 @@ impl BaseballExperiment {
             self.train.rollouts,
             self.train.seed,
             self.swing.scene.urdf.display(),
-            self.swing.demonstration.display(),
-        )
+            match setup {
+                Some(s) if s.generated_demo => "generated for this arm".to_string(),
+                _ => self.swing.demonstration.display().to_string(),
+            },
+        );
+        let train = setup.map_or_else(|| self.train.clone(), |s| self.train_for_setup(s));
+        if !train.line_search.is_empty() {
+            text.push_str(&format!(
+                "\n- line search along each step: factors {:?}",
+                train.line_search
+            ));
+        }
+        text
     }
 
     /// The initial policy for the primitive of `setup`: its imitation weights, the exploration,

@@ -262,7 +262,7 @@ fn baseball_recording_carries_a_layout_with_one_view_per_recorded_update() {
     config.record_every = 1;
     let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
     let mut observer =
-        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown()).unwrap();
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None)).unwrap();
     let pool = thread_pool(1).unwrap();
     experiment::run(
         &config,

@@ -409,7 +409,7 @@ fn update_times(config: &BaseballExperiment, figures: &mut Figures) -> Result<()
     );
     let recorder = Recorder::open("nac-sim bench", RecordingTarget::Memory)?;
     let mut observer =
-        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown())?;
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None))?;
     let (s, r) = timed(|| {
         experiment::run(
             &short,
@@ -449,7 +449,7 @@ pub fn long_run(factor: usize, figures: &mut Figures) -> Result<()> {
     let mut observer = BaseballRecorder::new(
         recorder.stream.clone(),
         config.record_every,
-        config.settings_markdown(),
+        config.settings_markdown(None),
     )?;
     let finished = experiment::run(
         &config,
