@@ -150,7 +150,7 @@ fn policy_setup(
     let robot = config.scene.load_robot().within("scene")?;
     let names = robot.model.actuated_joint_names();
     if names != file.joint_names {
-        return Err(Error::Json {
+        return Err(robot.annotate(Error::Json {
             path: path.to_path_buf(),
             message: format!(
                 "was learned for joints [{}] but the robot {} has [{}]",
@@ -158,7 +158,8 @@ fn policy_setup(
                 robot.model.source().display(),
                 names.join(", ")
             ),
-        });
+        }));
     }
-    SwingSetup::with_dmp(config, robot, names, file.primitive()?)
+    let primitive = file.primitive().map_err(|e| robot.annotate(e))?;
+    SwingSetup::with_dmp(config, robot, names, primitive)
 }
