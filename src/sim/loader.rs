@@ -246,24 +246,14 @@ fn with_warnings(error: Error, urdf: &Path, warnings: &[String]) -> Error {
             warnings.join("; ")
         )
     };
-    match error {
-        Error::Invalid { field, message } => Error::Invalid {
-            field,
-            message: note(message),
-        },
-        Error::Urdf { path, message } => Error::Urdf {
-            path,
-            message: note(message),
-        },
-        Error::Json { path, message } => Error::Json {
-            path,
-            message: note(message),
-        },
-        Error::Srdf { path, message } => Error::Srdf {
-            path,
-            message: note(message),
-        },
-        Error::Divergence(message) => Error::Divergence(note(message)),
-        other => other,
+    let mut error = error;
+    match &mut error {
+        Error::Invalid { message, .. }
+        | Error::Urdf { message, .. }
+        | Error::Json { message, .. }
+        | Error::Srdf { message, .. }
+        | Error::Divergence(message) => *message = note(std::mem::take(message)),
+        _ => {}
     }
+    error
 }

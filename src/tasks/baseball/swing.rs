@@ -103,28 +103,8 @@ impl SwingSetup {
         let robot = config.scene.load_robot().within("scene")?;
         let mut config = config;
         let joint_names = robot.model.actuated_joint_names();
-        let prepared = (|| {
-            let demo_path = resolve_asset(&config.demonstration);
-            let demo = Demonstration::load(&demo_path)?;
-            match demo.check_joints(&joint_names, &demo_path) {
-                Ok(()) => {
-                    config.scene = mount::stand(&config.scene, &robot).within("scene")?;
-                    Ok((fit_weights(&demo, config.dmp.clone())?, false))
-                }
-                // The default demonstration is the shipped arm's: another arm gets one generated
-                // for it (and the stance searched with it). A demonstration the user named must
-                // fit.
-                Err(mismatch) if config.demonstration != SwingConfig::default().demonstration => {
-                    Err(mismatch)
-                }
-                Err(_) => {
-                    let (scene, generated) = demo::stand_and_generate(&config, &robot)?;
-                    config.scene = scene;
-                    Ok((fit_weights(&generated.demo, config.dmp.clone())?, true))
-                }
-            }
-        })();
-        let (dmp, generated_demo) = prepared.map_err(|e| robot.annotate(e))?;
+        let (dmp, generated_demo) =
+            primitive_for(&mut config, &robot, &joint_names).map_err(|e| robot.annotate(e))?;
         Self::build(config, robot, joint_names, dmp, generated_demo)
     }
 
@@ -311,6 +291,35 @@ impl SwingEpisode {
             outcome,
             effort: self.effort,
             trace,
+        }
+    }
+}
+
+/// The primitive of `robot` (actuated joints `joint_names`) fitted by imitation, and whether its
+/// demonstration was generated: the configured demonstration at the stance searched for it, or,
+/// for an arm the default demonstration does not fit, one generated for it with its stance
+/// (`config.scene` is left as mounted).
+fn primitive_for(
+    config: &mut SwingConfig,
+    robot: &LoadedRobot,
+    joint_names: &[String],
+) -> Result<(Dmp, bool)> {
+    let demo_path = resolve_asset(&config.demonstration);
+    let demo = Demonstration::load(&demo_path)?;
+    match demo.check_joints(joint_names, &demo_path) {
+        Ok(()) => {
+            config.scene = mount::stand(&config.scene, robot).within("scene")?;
+            Ok((fit_weights(&demo, config.dmp.clone())?, false))
+        }
+        // The default demonstration is the shipped arm's: another arm gets one generated for it
+        // (and the stance searched with it). A demonstration the user named must fit.
+        Err(mismatch) if config.demonstration != SwingConfig::default().demonstration => {
+            Err(mismatch)
+        }
+        Err(_) => {
+            let (scene, generated) = demo::stand_and_generate(config, robot)?;
+            config.scene = scene;
+            Ok((fit_weights(&generated.demo, config.dmp.clone())?, true))
         }
     }
 }
