@@ -90,6 +90,13 @@ pub trait Task: Sync {
     fn step(&self, state: &mut Self::State, action: &[f64], rng: &mut Rng) -> Result<Step>;
     /// Ends the episode.
     fn finish(&self, state: Self::State) -> Result<Self::Outcome>;
+    /// Whether `outcome`'s return is a penalty standing in for a measurement the episode did not
+    /// give (a swing that struck the tee before the ball: −strike cost, whatever the swing was
+    /// like). A learner fitting the return as a smooth function of the policy may leave such
+    /// episodes out (eNAC's `exclude_penalised`). Default false.
+    fn penalised(&self, _outcome: &Self::Outcome) -> bool {
+        false
+    }
     /// The statistics of one update: the mean policy's `evaluation` outcomes and the exploring
     /// `batch`'s (empty for the final evaluation).
     fn stats(&self, _evaluation: &[&Self::Outcome], _batch: &[&Self::Outcome]) -> Self::Stats {
@@ -121,6 +128,9 @@ pub struct Trajectory {
     pub critic_dim: usize,
     /// Whether the episode ended by termination rather than its time limit.
     pub terminated: bool,
+    /// Whether the task scored the episode with a penalty in place of a measurement (see
+    /// [`Task::penalised`]): its return says that the episode failed, not how well it did.
+    pub penalised: bool,
 }
 
 impl Trajectory {
@@ -221,6 +231,7 @@ impl Trajectory {
             critic_features: Vec::with_capacity((horizon + 1) * c),
             critic_dim: c,
             terminated: false,
+            penalised: false,
         }
     }
 }
@@ -305,6 +316,7 @@ pub fn run_episode<T: Task>(
         tr.critic_features.extend_from_slice(&critic);
     }
     let outcome = task.finish(state)?;
+    tr.penalised = task.penalised(&outcome);
     Ok(Rollout {
         trajectory: tr,
         outcome,

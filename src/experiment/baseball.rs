@@ -138,6 +138,12 @@ impl BaseballExperiment {
                 algorithm,
                 step,
                 forgetting,
+                // A tee strike's −10 says the swing failed, not how good it was; fitted as a
+                // return it turns w away from the tee, beside which the best swing lies (issue
+                // 20: at the stall, w ascends the mean swing only without those rows). Seeds
+                // 1–10, 600 episodes: final 17.88 m median [17.78, 18.05] against 17.66
+                // [16.67, 17.84] with them.
+                exclude_penalised: algorithm == Algorithm::Enac,
                 ..LearnerConfig::default()
             },
             train: TrainConfig {

@@ -8,7 +8,8 @@
 //! batches at a fixed cost of (dim θ + 1)² numbers; `[w; J] = Φ⁺b` (pseudo-inverse with a rank
 //! check) needs dim θ + 1 independent rows. Optionally the actor waits until the angle between w
 //! and the estimate τ batches earlier is at most ε; after an actor step the statistics are scaled
-//! by the forgetting factor β (0: start afresh).
+//! by the forgetting factor β (0: start afresh). Optionally the rows of rollouts the task scored
+//! with a penalty instead of a measurement are left out ([`Enac::excluding_penalised`]).
 
 use std::collections::VecDeque;
 
@@ -80,6 +81,7 @@ pub struct Enac {
     convergence_deg: Option<f64>,
     lag: usize,
     forgetting: f64,
+    exclude_penalised: bool,
     statistics: EnacStatistics,
     history: VecDeque<DVector<f64>>,
 }
@@ -108,9 +110,18 @@ impl Enac {
             convergence_deg,
             lag: lag.max(1),
             forgetting,
+            exclude_penalised: false,
             statistics: EnacStatistics::default(),
             history: VecDeque::new(),
         }
+    }
+
+    /// Leaves trajectories the task scored with a penalty ([`Trajectory::penalised`]) out of the
+    /// regression: their return is a constant, not the value of the swing, and fitted as one it
+    /// tilts w away from wherever the penalty lies (issue 20: the tee beside the best swing).
+    pub fn excluding_penalised(mut self, exclude: bool) -> Self {
+        self.exclude_penalised = exclude;
+        self
     }
 
     /// Solves `min Σᵢ cᵢ ([ψᵢᵀ, 1][w; J] − Rᵢ)²` for rows (ψᵢ, Rᵢ, cᵢ).
@@ -225,6 +236,9 @@ impl Learner for Enac {
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {
         check_batch("enac", batch, 1)?;
         for t in batch {
+            if self.exclude_penalised && t.penalised {
+                continue;
+            }
             self.statistics
                 .add(&t.discounted_score(gamma), t.discounted_return(gamma));
         }

@@ -178,6 +178,10 @@ pub struct LearnerConfig {
     pub forgetting: f64,
     /// LSTD-Q's eligibility λ. Default 0.
     pub lambda: f64,
+    /// eNAC: leave out of the regression the rollouts the task scored with a penalty in place of
+    /// a measurement (a swing that struck the tee before the ball), so that w fits the return
+    /// where it is a smooth function of θ. Default false (the baseball preset turns it on).
+    pub exclude_penalised: bool,
 }
 
 impl Default for LearnerConfig {
@@ -189,6 +193,7 @@ impl Default for LearnerConfig {
             convergence_lag: 1,
             forgetting: 0.0,
             lambda: 0.0,
+            exclude_penalised: false,
         }
     }
 }
@@ -205,6 +210,15 @@ impl LearnerConfig {
             return Err(Error::invalid("convergence_lag", "must be >= 1"));
         }
         check_range("forgetting", self.forgetting, 0.0, 1.0)?;
+        if self.exclude_penalised && self.algorithm != Algorithm::Enac {
+            return Err(Error::invalid(
+                "exclude_penalised",
+                format!(
+                    "is eNAC's (its regression's rows), not {}'s",
+                    self.algorithm.name()
+                ),
+            ));
+        }
         check_range("lambda", self.lambda, 0.0, 1.0)
     }
 
@@ -212,12 +226,15 @@ impl LearnerConfig {
     pub fn build(&self) -> Result<Box<dyn Learner>> {
         self.validate().within("learner")?;
         Ok(match self.algorithm {
-            Algorithm::Enac => Box::new(enac::Enac::new(
-                self.step,
-                self.convergence_angle_deg,
-                self.convergence_lag,
-                self.forgetting,
-            )),
+            Algorithm::Enac => Box::new(
+                enac::Enac::new(
+                    self.step,
+                    self.convergence_angle_deg,
+                    self.convergence_lag,
+                    self.forgetting,
+                )
+                .excluding_penalised(self.exclude_penalised),
+            ),
             Algorithm::Lstdq => Box::new(lstdq::LstdQ::new(
                 self.step,
                 self.convergence_angle_deg.unwrap_or(1.0),

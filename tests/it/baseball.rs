@@ -43,9 +43,10 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 
 /// Final distance of the short run (m), measured when the test was written (default
 /// configuration, 20 updates × 10 rollouts, seed 1; eNAC carrying its statistics with β = 0.9,
-/// step halving; 18.0144 m under the motor-row drive before issue 21). Change it only
-/// deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 17.3989;
+/// step halving; 18.0144 m under the motor-row drive before issue 21; 17.3989 m before eNAC
+/// left the tee strikes' penalty out of its regression, issue 20). Change it only deliberately,
+/// saying why.
+const GOLDEN_FINAL_DISTANCE_M: f64 = 17.8656;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
 /// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
 /// must get there within 600, as the paper's few hundred episodes.

@@ -4,6 +4,7 @@
 //! It runs the default `baseball` experiment with a given learner configuration, takes the best
 //! policy θ* it reached, and there measures
 //! - the eNAC estimate w from fresh rollouts at θ* (no forgetting), and its Fisher estimate F;
+//!   and the same estimate without the rollouts scored with the tee's penalty;
 //! - the finite-difference gradient g of the *mean* swing's return (central, h = 0.5 forcing
 //!   units on each weight), and whether w ascends it (gᵀw > 0);
 //! - the mean swing's return and the *expected* return under the exploration noise (the same
@@ -120,6 +121,19 @@ fn probe(
             .collect();
         let g = DVector::from_vec(g);
         let cos = g.dot(&w) / (g.norm() * w.norm());
+        // The same regression without the penalised rows (`learner.exclude_penalised`).
+        let mut kept = EnacStatistics::default();
+        for r in rollouts.iter().filter(|r| !r.trajectory.penalised) {
+            kept.add(&r.trajectory.discounted_score(1.0), r.trajectory.discounted_return(1.0));
+        }
+        let wk = Enac::solve_statistics(&kept).unwrap().w;
+        let kunit = &wk / (wk.transpose() * &kept.fisher() * &wk)[0].sqrt();
+        println!(
+            "   without the {} penalised rows: cos(g, w) {:.3}; gᵀ(natural step of 1) {:.4}",
+            rollouts.len() - kept.rows,
+            g.dot(&wk) / (g.norm() * wk.norm()),
+            g.dot(&kunit)
+        );
         println!(
             "   mean-swing gradient |g| {:.4}; gᵀw {:.4e} (cos {cos:.3}); gᵀ(natural step of 1) {:.4}",
             g.norm(),
@@ -157,11 +171,12 @@ fn probe(
 #[test]
 #[ignore = "the issue-20 diagnosis: about 2 minutes; run with --ignored --nocapture"]
 fn enac_stall() {
-    // The defaults before issue 20: σ fixed.
-    let exp = BaseballExperiment {
+    // The defaults before issue 20: σ fixed, every row in the regression.
+    let mut exp = BaseballExperiment {
         learn_sigma: false,
         ..BaseballExperiment::default()
     };
+    exp.learner.exclude_penalised = false;
     let built = nac_sim::experiment::build(&exp).unwrap();
     let task = Arc::new(built.task);
     diagnose("default eNAC", &exp, &task);
@@ -322,4 +337,58 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
     assert!(plain.get("line_search").is_none(), "{plain}");
     assert!(stdout.contains("step halving"), "{stdout}");
     assert_eq!(plain["episodes"].as_u64(), Some(150));
+}
+
+/// `learner.exclude_penalised` (issue 20): a swing that strikes the tee before the ball returns
+/// the strike cost whatever the swing was like; the task flags such a rollout as penalised, and
+/// eNAC with the option fits its regression to the other rollouts alone, giving exactly the
+/// estimate of a regression fed only those.
+#[test]
+fn enac_can_leave_penalised_swings_out_of_its_regression() {
+    use nac_sim::learn::LearnerConfig;
+    let exp = BaseballExperiment::default();
+    let built = nac_sim::experiment::build(&exp).unwrap();
+    let task = built.task;
+    let mut policy = built.initial.clone();
+    // Wide exploration around the imitation, so that some swings clip the tee.
+    policy.exploration = nac_sim::policy::Exploration::Action {
+        sigma: nac_sim::policy::Sigma::Fixed { sigma: 40.0 },
+    };
+    let pool = thread_pool(2).unwrap();
+    let rollouts = pool.install(|| explore(&task, &policy, 90));
+    for r in &rollouts {
+        assert_eq!(
+            r.trajectory.penalised,
+            r.outcome.outcome.struck() || r.outcome.outcome.diverged
+        );
+    }
+    let penalised = rollouts.iter().filter(|r| r.trajectory.penalised).count();
+    assert!(
+        (5..=30).contains(&penalised),
+        "{penalised} of 90 swings at σ 40 penalised"
+    );
+    let config = |exclude| LearnerConfig {
+        exclude_penalised: exclude,
+        ..exp.learner.clone()
+    };
+    let all: Vec<_> = rollouts.iter().map(|r| &r.trajectory).collect();
+    let kept: Vec<_> = all.iter().copied().filter(|t| !t.penalised).collect();
+    let w = |config: LearnerConfig, batch: &[&nac_sim::rollout::Trajectory]| {
+        let mut learner = config.build().unwrap();
+        learner.update(batch, 1.0).unwrap().gradient
+    };
+    let excluded = w(config(true), &all);
+    assert_eq!(excluded, w(config(false), &kept));
+    assert_ne!(excluded, w(config(false), &all));
+    // eNAC's alone: the other learners refuse it, naming the field.
+    let err = LearnerConfig {
+        algorithm: nac_sim::learn::Algorithm::Gpomdp,
+        exclude_penalised: true,
+        ..LearnerConfig::default()
+    }
+    .build()
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(err.contains("exclude_penalised"), "{err}");
 }

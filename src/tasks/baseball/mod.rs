@@ -228,6 +228,11 @@ impl Task for Baseball {
             (None, None) => Err(Error::invalid("baseball", "no swing to finish")),
         }
     }
+    /// A swing that struck its body, the ground or the tee before the ball (−strike cost) or whose
+    /// simulation diverged (0): the return says it failed, not how far it would have carried.
+    fn penalised(&self, result: &SwingResult) -> bool {
+        result.outcome.struck() || result.outcome.diverged
+    }
     fn stats(&self, evaluation: &[&SwingResult], batch: &[&SwingResult]) -> BaseballStats {
         let mean = evaluation.first().map(|r| &r.outcome);
         BaseballStats {
