@@ -15,7 +15,7 @@
 use std::io::Write;
 
 /// Joint names, in the URDF's order.
-const JOINTS: [&str; 7] = nac_sim::tasks::baseball::mount::SHIPPED_ARM_JOINTS;
+const JOINTS: [&str; 7] = nac_sim::sim::model::SHIPPED_ARM_JOINTS;
 /// Duration (s), time of the contact key (s) and sample period (s).
 const DURATION: f64 = 0.736;
 const CONTACT: f64 = 0.455;

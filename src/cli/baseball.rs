@@ -170,7 +170,8 @@ fn print_header(prepared: &Prepared<BaseballExperiment>) {
                 .map_or(String::new(), |s| format!(", SRDF {}", s.display()))
         );
         if let Some(built) = &prepared.built {
-            super::print_robot(&built.task.setup().robot);
+            let setup = built.task.setup();
+            super::print_robot(&setup.robot, &setup.config.scene.actuators);
         }
     }
 }

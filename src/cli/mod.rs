@@ -160,13 +160,23 @@ impl RobotArgs {
 }
 
 /// What a loaded robot's report says besides the swing: its URDF's warnings (on standard error),
-/// the bat and its grip, the joints held (by reason), the bodies whose mass was bounded, and the
-/// link pairs not checked for self-collision.
-pub fn print_robot(robot: &nac_sim::sim::loader::LoadedRobot) {
+/// the actuators' torque–speed law, the bat and its grip, the joints held (by reason), the
+/// bodies whose mass was bounded, and the link pairs not checked for self-collision.
+pub fn print_robot(
+    robot: &nac_sim::sim::loader::LoadedRobot,
+    actuators: &nac_sim::sim::actuator::ActuatorConfig,
+) {
     let model = &robot.model;
     for warning in model.warnings() {
         eprintln!("warning: URDF {}: {warning}", model.source().display());
     }
+    let law = actuators.for_model(model).torque_velocity;
+    let why = match (actuators.torque_velocity, model.is_shipped_arm()) {
+        (nac_sim::sim::actuator::TorqueVelocity::Auto, true) => " (human joint strengths)",
+        (nac_sim::sim::actuator::TorqueVelocity::Auto, false) => " (the URDF's limits)",
+        _ => "",
+    };
+    println!("  torque–speed     {law}{why}");
     if let Some(bat) = &robot.held {
         println!("  bat              {bat}");
     }

@@ -134,7 +134,7 @@ fn print_report(setup: &SwingSetup, source: &str, outcome: &SwingOutcome) {
         setup.urdf_path().display(),
         setup.dof()
     );
-    super::print_robot(&setup.robot);
+    super::print_robot(&setup.robot, &setup.config.scene.actuators);
     for (label, value) in outcome.report() {
         println!("  {label:<16} {value}");
     }

@@ -76,12 +76,10 @@ pub struct BaseballExperiment {
     /// generated demonstration is slowed to half its joints' speed limits, and the learner can
     /// take that back. Default (null): for a generated demonstration.
     pub learn_duration: Option<bool>,
-    /// Search along each step with [`ARM_LINE_SEARCH`] and back the exploration off by
-    /// [`ARM_EXPLORATION_BACKOFF`] at each rejection, when `train.line_search` is left empty and
+    /// Search along each step with [`ARM_LINE_SEARCH`] when `train.line_search` is left empty and
     /// step halving is on: on ten arms from example-robot-data with generated demonstrations,
-    /// seed 1, 300 episodes, it raised 7 carries by at least half where the plain step raised 4
-    /// (README, "Bring your own arm"). Default (null): for a generated demonstration; the shipped
-    /// arm's run is unchanged.
+    /// seed 1, 300 episodes, it raised all ten carries by at least half (README, "Bring your own
+    /// arm"). Default (null): for a generated demonstration; the shipped arm's run is unchanged.
     pub arm_line_search: Option<bool>,
     /// Standard deviation of the log-duration's draw per swing. Default 0.1.
     pub duration_sigma: f64,
@@ -99,10 +97,6 @@ pub struct BaseballExperiment {
 /// ([`BaseballExperiment::arm_line_search`]): the set measured on the ten test arms (README,
 /// "Bring your own arm"); four factors cost four swings a step.
 pub const ARM_LINE_SEARCH: [f64; 4] = [8.0, 2.0, 1.0, 0.25];
-
-/// The exploration backoff that goes with [`ARM_LINE_SEARCH`]: σ halves at each step the search
-/// rejects.
-pub const ARM_EXPLORATION_BACKOFF: f64 = 0.5;
 
 impl Default for BaseballExperiment {
     fn default() -> Self {
@@ -171,10 +165,9 @@ impl BaseballExperiment {
             && train.step_halving
             && train.line_search.is_empty()
         {
+            // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
+            // limits were read as a motor's) left the human body at 1.33× instead of 2.3×.
             train.line_search = ARM_LINE_SEARCH.to_vec();
-            train
-                .exploration_backoff
-                .get_or_insert(ARM_EXPLORATION_BACKOFF);
         }
         train
     }

@@ -10,7 +10,14 @@
 //! τ ≤ τ₀ (ω_max − |ω|) / (ω_max + |ω|/κ)      κ = a/F₀ = 0.25 (Hill's value)
 //! ```
 //!
-//! which is τ₀ at rest and 0 at ω_max. Torque that opposes the motion (braking, eccentric work) or
+//! which is τ₀ at rest and 0 at ω_max. That is the shipped arm's law: its efforts are the
+//! isometric strengths of human joints (`urdf/arm7.urdf` names the studies). Any other URDF's
+//! `effort` and `velocity` are a robot's peak joint torque and speed, two independent limits as
+//! the URDF specification defines them (wiki.ros.org/urdf/XML/joint: "|applied effort| <
+//! |effort|", "maximum joint velocity") and as MuJoCo, Gazebo and Pinocchio read them; by
+//! default ([`TorqueVelocity::Auto`]) such an arm gives its full effort at any speed below the
+//! limit. A Hill law on a motor's limits would leave a robot 12 % of its torque at 60 % of its
+//! speed. Torque that opposes the motion (braking, eccentric work) or
 //! holds still is limited by `braking_factor · τ₀` (default 1: real muscle gives up to ~1.5 τ₀
 //! eccentrically; 1 is the conservative choice). `linear` derating, τ₀ (1 − |ω|/ω_max), the usual
 //! model of an electric motor, and `constant` (τ₀ at any speed) are also available.
@@ -38,6 +45,10 @@ use crate::error::{Result, check_range};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TorqueVelocity {
+    /// Hill's hyperbola (κ = 0.25) for the shipped arm, whose efforts are human strengths;
+    /// [`Self::Constant`] for any other robot, whose URDF limits are a motor's
+    /// ([`ActuatorConfig::for_model`]).
+    Auto,
     /// Hill's hyperbola with curvature κ = a/F₀.
     Hill {
         /// κ = a/F₀ (dimensionless). Default 0.25.
@@ -47,6 +58,21 @@ pub enum TorqueVelocity {
     Linear,
     /// τ₀ at any speed below ω_max (the limit is still enforced).
     Constant,
+}
+
+/// Hill's curvature κ = a/F₀ = 0.25 (A. V. Hill 1938), the shipped arm's law under
+/// [`TorqueVelocity::Auto`].
+pub const HILL_CURVATURE: f64 = 0.25;
+
+impl std::fmt::Display for TorqueVelocity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Auto => write!(f, "auto"),
+            Self::Hill { curvature } => write!(f, "Hill's hyperbola, κ = {curvature}"),
+            Self::Linear => write!(f, "linear, τ₀ (1 − |ω|/ω_max)"),
+            Self::Constant => write!(f, "constant, τ₀ up to the speed limit"),
+        }
+    }
 }
 
 /// How the PD law's torque reaches the multibody.
@@ -75,7 +101,8 @@ pub enum Drive {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ActuatorConfig {
-    /// Torque–velocity relation of concentric work. Default Hill, κ = 0.25.
+    /// Torque–velocity relation of concentric work. Default `auto`: Hill's, κ = 0.25, for the
+    /// shipped arm, constant for any other URDF.
     pub torque_velocity: TorqueVelocity,
     /// Braking (eccentric) and holding torque as a multiple of τ₀. Default 1.
     pub braking_factor: f64,
@@ -86,7 +113,7 @@ pub struct ActuatorConfig {
 impl Default for ActuatorConfig {
     fn default() -> Self {
         Self {
-            torque_velocity: TorqueVelocity::Hill { curvature: 0.25 },
+            torque_velocity: TorqueVelocity::Auto,
             braking_factor: 1.0,
             drive: Drive::default(),
         }
@@ -102,6 +129,22 @@ impl ActuatorConfig {
         check_range("braking_factor", self.braking_factor, 0.1, 10.0)
     }
 
+    /// These settings for the arm of `model`, [`TorqueVelocity::Auto`] resolved: Hill's hyperbola
+    /// for the shipped arm, constant for any other.
+    pub fn for_model(&self, model: &crate::sim::model::RobotModel) -> Self {
+        let mut resolved = *self;
+        if self.torque_velocity == TorqueVelocity::Auto {
+            resolved.torque_velocity = if model.is_shipped_arm() {
+                TorqueVelocity::Hill {
+                    curvature: HILL_CURVATURE,
+                }
+            } else {
+                TorqueVelocity::Constant
+            };
+        }
+        resolved
+    }
+
     /// The largest torque (N·m) a joint of isometric torque `effort` and unloaded speed `speed`
     /// can give in the direction of its motion at angular velocity magnitude `omega` (rad/s).
     pub fn concentric_limit(&self, effort: f64, speed: f64, omega: f64) -> f64 {
@@ -112,7 +155,8 @@ impl ActuatorConfig {
         match self.torque_velocity {
             TorqueVelocity::Hill { curvature } => effort * (speed - w) / (speed + w / curvature),
             TorqueVelocity::Linear => effort * (1.0 - w / speed),
-            TorqueVelocity::Constant => effort,
+            // Unresolved (see `for_model`), the URDF's limits as given.
+            TorqueVelocity::Constant | TorqueVelocity::Auto => effort,
         }
     }
 }
@@ -287,9 +331,28 @@ impl JointUse {
 mod tests {
     use super::*;
 
+    /// The shipped arm's law.
+    fn hill() -> ActuatorConfig {
+        ActuatorConfig {
+            torque_velocity: TorqueVelocity::Hill {
+                curvature: HILL_CURVATURE,
+            },
+            ..ActuatorConfig::default()
+        }
+    }
+
+    #[test]
+    fn an_unresolved_auto_law_reads_the_limits_as_given() {
+        let m = ActuatorConfig::default();
+        assert_eq!(m.torque_velocity, TorqueVelocity::Auto);
+        assert_eq!(m.concentric_limit(33.0, 3.0, 0.0), 33.0);
+        assert_eq!(m.concentric_limit(33.0, 3.0, 2.9), 33.0);
+        assert_eq!(m.concentric_limit(33.0, 3.0, 3.0), 0.0);
+    }
+
     #[test]
     fn hill_limit_falls_from_isometric_to_zero_at_the_unloaded_speed() {
-        let m = ActuatorConfig::default();
+        let m = hill();
         assert_eq!(m.concentric_limit(90.0, 16.4, 0.0), 90.0);
         assert_eq!(m.concentric_limit(90.0, 16.4, 16.4), 0.0);
         // Hill's hyperbola with κ = 0.25: at 10 % of ω_max, 0.9 / 1.4 of τ₀.
@@ -307,7 +370,7 @@ mod tests {
 
     #[test]
     fn braking_keeps_the_full_torque_and_nothing_accelerates_past_the_limit() {
-        let m = ActuatorConfig::default();
+        let m = hill();
         let a = Actuator {
             effort: 10.0,
             speed: 20.0,

@@ -27,6 +27,17 @@ use crate::error::Error;
 use crate::sim::mesh::PackagePaths;
 use crate::sim::urdf::{Inertial, Joint, JointKind, Link, RobotSpec};
 
+/// The driven joints of the shipped arm (`urdf/arm7.urdf`), root to hand.
+pub const SHIPPED_ARM_JOINTS: [&str; 7] = [
+    "shoulder_yaw",
+    "shoulder_pitch",
+    "shoulder_roll",
+    "elbow",
+    "wrist_roll",
+    "wrist_pitch",
+    "wrist_yaw",
+];
+
 /// Why a movable joint of the URDF is not driven by the swing.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HeldReason {
@@ -369,6 +380,12 @@ impl RobotModel {
         (0..self.joints.len())
             .filter(|&j| self.joints[j].is_actuated())
             .collect()
+    }
+
+    /// Whether the driven joints are the shipped arm's ([`SHIPPED_ARM_JOINTS`]): the arm whose
+    /// measured mount, demonstration and human joint strengths are the defaults.
+    pub fn is_shipped_arm(&self) -> bool {
+        self.actuated_joint_names() == SHIPPED_ARM_JOINTS
     }
 
     /// The names of the driven joints, in [`Self::actuated_joints`]' order.

@@ -428,7 +428,7 @@ impl SwingSim {
             dt: config.dt,
             steps_per_period: control.physics_steps_per_period(config.dt),
             substeps: config.solver_iterations,
-            actuation: config.actuators,
+            actuation: config.actuators.for_model(&scene.model),
             commands: Vec::with_capacity(dof),
             drives: Vec::with_capacity(dof),
             joints: vec![JointUse::default(); dof],

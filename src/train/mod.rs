@@ -52,7 +52,8 @@ pub struct TrainConfig {
     pub exploration_backoff: Option<f64>,
     /// Line search along each step (needs step halving): the mean policy is evaluated at the
     /// step times each of these factors, in parallel, and the run moves to the best of them if
-    /// it beats the best policy so far, else stays (a rejection). Its evaluation swings count as
+    /// it beats the best policy so far, else stays (a rejection: the learner drops its rows, so
+    /// that the next step is estimated from new swings at the policy held). Its evaluation swings count as
     /// episodes, and the run starts no update once its swings reach [`Self::episodes`] (the last
     /// update may pass it by its batch and search). Default none (the
     /// step is applied whole and judged at the next update).
@@ -596,7 +597,10 @@ impl<S: TaskStats> Run<S> {
                 None
             }
             _ => {
+                // The rows' estimate proposed a step no factor made better: the next is
+                // estimated afresh at the policy held (a narrowed σ, if any, as well).
                 self.back_off(config);
+                self.learner.rejected();
                 Some(winner.map_or(f64::NAN, |(_, &r)| r))
             }
         };

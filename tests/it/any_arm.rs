@@ -219,9 +219,10 @@ fn learning_raises_every_arms_carry() {
             b["bat_speed_mps"].as_f64().unwrap(),
             b["bat_speed_bound_mps"].as_f64().unwrap(),
         );
+        // Issue 19's target: every arm's carry up by at least half within 300 episodes.
         assert!(
-            carry(b) > carry(a),
-            "{name}: learning did not raise the carry ({} → {} m)",
+            carry(b) >= 1.5 * carry(a),
+            "{name}: learning raised the carry by less than half ({} → {} m)",
             carry(a),
             carry(b)
         );

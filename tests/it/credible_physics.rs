@@ -363,3 +363,57 @@ fn the_flight_command_reports_carry_hang_time_apex_and_landing() {
         );
     }
 }
+
+/// The actuators' default law (`auto`): Hill's hyperbola for the shipped arm, whose efforts are
+/// human joint strengths; for any other URDF its limits as a motor's, the full effort up to the
+/// speed limit (here the shipped arm under other joint names, as another vendor would name
+/// them). The law reaches the swing: the renamed arm swings differently under its default and
+/// under Hill's hyperbola set by hand.
+#[test]
+fn a_robots_urdf_limits_are_a_motors_and_the_shipped_arms_a_humans() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    let text = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    std::fs::write(
+        p.join("renamed.urdf"),
+        text.replace(r#"<joint name=""#, r#"<joint name="other_"#),
+    )
+    .unwrap();
+    std::fs::write(
+        p.join("hill.json"),
+        r#"{"scene": {"actuators": {"torque_velocity": {"kind": "hill", "curvature": 0.25}}}}"#,
+    )
+    .unwrap();
+    let swing = |summary: &str, extra: &[&str]| {
+        let mut args = vec!["swing", "--no-rrd", "--summary", summary];
+        args.extend_from_slice(extra);
+        let out = common::nac_sim(p, &args);
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(p.join(summary)).unwrap()).unwrap();
+        (String::from_utf8_lossy(&out.stdout).to_string(), s)
+    };
+    let (shipped, _) = swing("shipped.json", &[]);
+    assert!(
+        shipped.contains("torque–speed     Hill's hyperbola, κ = 0.25 (human joint strengths)"),
+        "{shipped}"
+    );
+    let (robot, motor) = swing("motor.json", &["--urdf", "renamed.urdf"]);
+    assert!(
+        robot.contains("torque–speed     constant, τ₀ up to the speed limit (the URDF's limits)"),
+        "{robot}"
+    );
+    let (set, hill) = swing(
+        "hill_set.json",
+        &["--urdf", "renamed.urdf", "--config", "hill.json"],
+    );
+    assert!(
+        set.contains("torque–speed     Hill's hyperbola, κ = 0.25\n"),
+        "{set}"
+    );
+    assert_eq!(motor["contact"], true, "{motor}");
+    assert_ne!(
+        motor["flight_distance_m"], hill["flight_distance_m"],
+        "the law did not reach the swing"
+    );
+}

@@ -45,7 +45,7 @@ fn against_reference(setup: &Arc<SwingSetup>, params: &[f64], python: &str) -> (
         "kd": kp.iter().map(|k| control.damping_time * k).collect::<Vec<_>>(),
         "tau0": joints.iter().map(|j| j.effort).collect::<Vec<_>>(),
         "w_max": joints.iter().map(|j| j.velocity).collect::<Vec<_>>(),
-        "torque_velocity": setup.config.scene.actuators.torque_velocity,
+        "torque_velocity": setup.config.scene.actuators.for_model(&setup.robot.model).torque_velocity,
         "braking_factor": setup.config.scene.actuators.braking_factor,
         "q_des": trace.q_des[1..=rows],
         "qd_des": trace.qd_des[1..=rows],

@@ -8,10 +8,10 @@ use std::path::Path;
 
 use nac_sim::dmp::Demonstration;
 use nac_sim::sim::model::RobotModel;
+use nac_sim::sim::model::SHIPPED_ARM_JOINTS;
 use nac_sim::sim::robot::collider_for;
 use nac_sim::sim::scene::SceneConfig;
 use nac_sim::sim::urdf::{Geometry, JointKind};
-use nac_sim::tasks::baseball::mount::SHIPPED_ARM_JOINTS;
 use nalgebra::{Isometry3, Matrix3, Vector3};
 use parry3d::query;
 

@@ -17,18 +17,6 @@ use crate::sim::ik::{LinkPoints, ik_seed};
 use crate::sim::loader::LoadedRobot;
 use crate::sim::scene::SceneConfig;
 
-/// The driven joints of the shipped arm (`urdf/arm7.urdf`), root to hand: the arm whose
-/// measured mount and demonstration are the defaults.
-pub const SHIPPED_ARM_JOINTS: [&str; 7] = [
-    "shoulder_yaw",
-    "shoulder_pitch",
-    "shoulder_roll",
-    "elbow",
-    "wrist_roll",
-    "wrist_pitch",
-    "wrist_yaw",
-];
-
 /// The largest fraction of the arm's reach at which the automatic mount places the ball, the
 /// step by which it comes closer, and the nearest it tries: the shipped arm's own mount is at
 /// 0.88 of its reach and 32° up. The reach is an upper bound (joint offsets laid end to end), so
@@ -61,7 +49,7 @@ const SEARCH_RESTARTS: usize = 4;
 pub fn mounts_automatically(scene: &SceneConfig, robot: &LoadedRobot) -> bool {
     scene
         .auto_mount
-        .unwrap_or_else(|| robot.model.actuated_joint_names() != SHIPPED_ARM_JOINTS)
+        .unwrap_or_else(|| !robot.model.is_shipped_arm())
 }
 
 /// What the stance search found.
