@@ -8,10 +8,11 @@
 //! Data flows one way: configuration → [`experiment`] (task, policy, learner) → [`train`]
 //! (rollouts in parallel, update) → observers ([`record`], checkpoints, progress).
 //! - [`sim`]: the physical world — URDF loading with validation ([`sim::urdf`]) and its meshes
-//!   ([`sim::mesh`]), one Rapier multibody per robot with Hill-type actuators ([`sim::robot`],
-//!   [`sim::actuator`]), the T-ball scene ([`sim::scene`]), swing physics ([`sim::swing`]) with
-//!   the bat–ball impact ([`sim::impact`]) and strikes ([`sim::strikes`], with the link pairs an
-//!   SRDF or the rest pose leave out, [`sim::srdf`]), inverse kinematics ([`sim::ik`]), the
+//!   ([`sim::mesh`]), one Rapier multibody per robot with torque- and speed-limited actuators
+//!   (Hill-type for the shipped arm; [`sim::robot`], [`sim::actuator`]), the T-ball scene
+//!   ([`sim::scene`]), swing physics ([`sim::swing`]) with the bat–ball impact ([`sim::impact`])
+//!   and strikes ([`sim::strikes`], with the link pairs an SRDF or the rest pose leave out,
+//!   [`sim::srdf`]), inverse kinematics ([`sim::ik`]), the
 //!   ball's flight ([`sim::flight`]). Knows nothing of learning.
 //! - [`dmp`]: discrete DMPs (Ijspeert et al. 2013) with imitation learning.
 //! - [`policy`]: linear-Gaussian policies, exploration, ∇θ log π.
