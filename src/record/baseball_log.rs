@@ -259,6 +259,16 @@ impl Observer<Baseball> for BaseballRecorder {
             )));
         };
         self.point(p, &c.run.policy, true)?;
+        // A line search spends the budget sooner than the planned updates: the layout sent at
+        // the start then names a last update the run never reached; name the one it ended at.
+        let planned = Self::recorded_updates(c.config.updates(), self.record_every);
+        if planned.last() != Some(&p.update)
+            && let Some(setup) = &self.setup
+        {
+            let mut recorded: Vec<usize> = planned.into_iter().filter(|&u| u < p.update).collect();
+            recorded.push(p.update);
+            send_baseball_layout(&self.stream, &recorded, &setup.joint_names)?;
+        }
         let first = self.history.first().map_or(f64::NAN, |h| h.1);
         let results = format!(
             "**Results** after {} updates, {} episodes\n\n- imitation swing: {first:.2} m\n- final mean swing: {:.2} m ({:.2}×)\n- best: {:.2} m\n- final swing: exit {:.1} m/s, launch {:.1}°, bat {:.1} m/s",

@@ -301,3 +301,62 @@ fn baseball_recording_carries_a_layout_with_one_view_per_recorded_update() {
         );
     }
 }
+
+/// The blueprint activated last: `messages` without the arrow messages of every other blueprint.
+fn last_blueprint(messages: Vec<LogMsg>) -> Vec<LogMsg> {
+    let last = messages.iter().rev().find_map(|m| match m {
+        LogMsg::BlueprintActivationCommand(cmd) => Some(cmd.blueprint_id.clone()),
+        _ => None,
+    });
+    messages
+        .into_iter()
+        .filter(|m| match m {
+            LogMsg::ArrowMsg(store, _) => {
+                store.kind() == StoreKind::Recording || Some(store) == last.as_ref()
+            }
+            _ => true,
+        })
+        .collect()
+}
+
+/// A line search spends the budget of swings before the planned updates are done (its searched
+/// swings count): the recording's layout then names the update the run ended at, whose swing
+/// it holds, not the planned last one.
+#[test]
+fn a_run_its_line_search_ends_early_names_the_update_it_ended_at() {
+    let mut config = BaseballExperiment::default();
+    config.train.rollouts = 60;
+    config.train.episodes = 240;
+    // 30 searched swings a step: three updates of 90 swings spend the 240.
+    config.train.line_search = (1..=30).map(|k| 0.1 * f64::from(k)).collect();
+    config.record_every = 1;
+    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
+    let mut observer =
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None)).unwrap();
+    let pool = thread_pool(1).unwrap();
+    experiment::run(
+        &config,
+        &pool,
+        RunOptions::default(),
+        Observers::new().with(&mut observer),
+    )
+    .unwrap();
+    let last = *observer.recorded.last().unwrap();
+    assert!(
+        last < 4,
+        "planned 4 updates, recorded {:?}",
+        observer.recorded
+    );
+    recorder.stream.flush_blocking().unwrap();
+    let c = contents(last_blueprint(recorder.memory().unwrap().take()));
+    c.assert_views_name_data();
+    let q = format!("+ /world/update_{last:04}/robot/**");
+    assert!(
+        c.queries.iter().any(|x| x.contains(&q)),
+        "no view of the last update {last}"
+    );
+    assert!(
+        !c.queries.iter().any(|x| x.contains("/world/update_0004/")),
+        "a view of the planned last update"
+    );
+}
