@@ -166,7 +166,7 @@ impl BaseballExperiment {
             && train.line_search.is_empty()
         {
             // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
-            // limits were read as a motor's) left the human body at 1.33× instead of 2.3×.
+            // limits were read as a motor's) left the human body at 1.33× instead of 2.20×.
             train.line_search = ARM_LINE_SEARCH.to_vec();
         }
         train

@@ -385,7 +385,11 @@ impl RobotModel {
     /// Whether the driven joints are the shipped arm's ([`SHIPPED_ARM_JOINTS`]): the arm whose
     /// measured mount, demonstration and human joint strengths are the defaults.
     pub fn is_shipped_arm(&self) -> bool {
-        self.actuated_joint_names() == SHIPPED_ARM_JOINTS
+        self.joints
+            .iter()
+            .filter(|j| j.is_actuated())
+            .map(|j| j.name.as_str())
+            .eq(SHIPPED_ARM_JOINTS)
     }
 
     /// The names of the driven joints, in [`Self::actuated_joints`]' order.

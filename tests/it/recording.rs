@@ -254,23 +254,29 @@ fn swing_recording_carries_a_layout_whose_views_name_its_entities() {
     }
 }
 
+/// Runs `config` on one thread into a recording in memory; returns it and its recorder.
+fn record_baseball(config: &BaseballExperiment) -> (Recorder, BaseballRecorder) {
+    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
+    let mut observer =
+        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None)).unwrap();
+    let pool = thread_pool(1).unwrap();
+    experiment::run(
+        config,
+        &pool,
+        RunOptions::default(),
+        Observers::new().with(&mut observer),
+    )
+    .unwrap();
+    (recorder, observer)
+}
+
 #[test]
 fn baseball_recording_carries_a_layout_with_one_view_per_recorded_update() {
     let mut config = BaseballExperiment::default();
     config.train.rollouts = 60;
     config.train.episodes = 120;
     config.record_every = 1;
-    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
-    let mut observer =
-        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None)).unwrap();
-    let pool = thread_pool(1).unwrap();
-    experiment::run(
-        &config,
-        &pool,
-        RunOptions::default(),
-        Observers::new().with(&mut observer),
-    )
-    .unwrap();
+    let (recorder, observer) = record_baseball(&config);
     assert_eq!(observer.recorded, [0, 1, 2]);
     recorder.stream.flush_blocking().unwrap();
     let c = contents(recorder.memory().unwrap().take());
@@ -330,17 +336,7 @@ fn a_run_its_line_search_ends_early_names_the_update_it_ended_at() {
     // 30 searched swings a step: three updates of 90 swings spend the 240.
     config.train.line_search = (1..=30).map(|k| 0.1 * f64::from(k)).collect();
     config.record_every = 1;
-    let recorder = Recorder::open("nac-sim test", RecordingTarget::Memory).unwrap();
-    let mut observer =
-        BaseballRecorder::new(recorder.stream.clone(), 1, config.settings_markdown(None)).unwrap();
-    let pool = thread_pool(1).unwrap();
-    experiment::run(
-        &config,
-        &pool,
-        RunOptions::default(),
-        Observers::new().with(&mut observer),
-    )
-    .unwrap();
+    let (recorder, observer) = record_baseball(&config);
     let last = *observer.recorded.last().unwrap();
     assert!(
         last < 4,
