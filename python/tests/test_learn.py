@@ -44,12 +44,23 @@ def test_bad_options_raise(tmp_path):
 
 def test_ctrl_c_raises_keyboard_interrupt_after_a_clean_checkpoint(tmp_path):
     run_dir = tmp_path / "run"
-    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    done = threading.Event()
+
+    def interrupt_after_the_first_checkpoint():
+        # Ctrl-C once an update has been checkpointed (not after a fixed delay: on a loaded
+        # machine the set-up alone may outlast it).
+        while not done.wait(0.05):
+            if (run_dir / "checkpoint.json").exists():
+                os.kill(os.getpid(), signal.SIGINT)
+                return
+
+    watcher = threading.Thread(target=interrupt_after_the_first_checkpoint, daemon=True)
+    watcher.start()
     try:
         with pytest.raises(KeyboardInterrupt, match="checkpoint in"):
             nac_sim.learn("baseball", episodes=5000, seed=1, threads=1, run_dir=run_dir)
     finally:
-        timer.cancel()
+        done.set()
+        watcher.join()
     checkpoint = json.loads((run_dir / "checkpoint.json").read_text())
     assert 1 <= checkpoint["run"]["update"] < 500

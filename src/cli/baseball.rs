@@ -214,6 +214,11 @@ fn print_report(cfg: &BaseballExperiment, s: &BaseballSummary) {
         "  joint speed       ≤ {:.2} → ≤ {:.2} of the limits (any mean swing: ≤ {:.2})",
         a.max_joint_speed_ratio, b.max_joint_speed_ratio, s.max_joint_speed_ratio
     );
+    if s.ridge {
+        println!(
+            "  regression        ridge, its penalty by generalized cross-validation (steps from the second swing)"
+        );
+    }
     if !s.line_search.is_empty() {
         println!(
             "  line search       {} of {} steps found no better swing (the run stayed)",

@@ -172,6 +172,18 @@ impl BaseballExperiment {
         train
     }
 
+    /// The learner's settings for `setup`: [`Self::learner`], with eNAC's `ridge` (left null)
+    /// on for a generated demonstration. A long chain's primitive has more unknowns than the
+    /// plain regression can afford to wait for: the human body's 105 took 106 swings per
+    /// estimate, all lost at a rejected step, and reached 1.12× and 1.46× at seeds 2 and 3.
+    pub fn learner_for_setup(&self, setup: &SwingSetup) -> LearnerConfig {
+        let mut learner = self.learner.clone();
+        if learner.ridge.is_none() && learner.algorithm == Algorithm::Enac {
+            learner.ridge = Some(setup.generated_demo);
+        }
+        learner
+    }
+
     /// Whether the run learns the duration for `setup` (see [`Self::learn_duration`]).
     pub fn learns_duration(&self, setup: &SwingSetup) -> bool {
         self.learn_duration.unwrap_or(setup.generated_demo)
@@ -207,6 +219,12 @@ impl BaseballExperiment {
                 _ => self.swing.demonstration.display().to_string(),
             },
         );
+        let ridge = setup.map_or(self.learner.ridge, |s| self.learner_for_setup(s).ridge);
+        if ridge == Some(true) {
+            text.push_str(
+                "\n- eNAC's regression: ridge, its penalty by generalized cross-validation",
+            );
+        }
         let train = setup.map_or_else(|| self.train.clone(), |s| self.train_for_setup(s));
         if !train.line_search.is_empty() {
             text.push_str(&format!(
@@ -355,6 +373,10 @@ impl Experiment for BaseballExperiment {
         self.train_for_setup(task.setup())
     }
 
+    fn learner_for(&self, task: &Baseball) -> LearnerConfig {
+        self.learner_for_setup(task.setup())
+    }
+
     fn build(&self) -> Result<(Baseball, Policy)> {
         let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
@@ -396,6 +418,7 @@ impl Experiment for BaseballExperiment {
                     .map_or(1.0, |eta| Baseball::duration_scale(*eta)),
             updates: finished.run.update,
             line_search: self.train_for_setup(setup).line_search,
+            ridge: self.learner_for_setup(setup).ridge.unwrap_or(false),
             rollouts: self.train.rollouts,
             episodes: finished.run.episodes,
             initial_distance_m: first,
@@ -496,6 +519,10 @@ pub struct BaseballSummary {
     /// [`ARM_LINE_SEARCH`] by [`BaseballExperiment::arm_line_search`]); absent without a search.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub line_search: Vec<f64>,
+    /// Whether eNAC's regression was ridge-regularised (`learner.ridge`, or on by
+    /// [`BaseballExperiment::learner_for_setup`]); absent when not.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub ridge: bool,
     /// Exploring rollouts per update.
     pub rollouts: usize,
     /// Exploring episodes in all.

@@ -69,6 +69,12 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     fn train_for(&self, _task: &Self::Task) -> TrainConfig {
         self.train().clone()
     }
+    /// The learner's settings for `task` as built: [`Self::learner`] unless the experiment fills
+    /// in what the configuration left to the task (eNAC's ridge for a baseball arm with a
+    /// generated demonstration, [`baseball::BaseballExperiment::learner_for_setup`]).
+    fn learner_for(&self, _task: &Self::Task) -> LearnerConfig {
+        self.learner().clone()
+    }
     /// `algorithm` if this experiment runs it, else an error naming `field` and listing those it
     /// runs.
     fn check_algorithm(field: &str, algorithm: Algorithm) -> Result<Algorithm> {
@@ -240,7 +246,7 @@ pub fn run_built<'a, E: Experiment>(
     observers: Observers<'a, E::Task>,
 ) -> Result<Finished<E>> {
     let Built { task, initial } = built;
-    let learner = experiment.learner().build()?;
+    let learner = experiment.learner_for(&task).build()?;
     let (mut run, wall_before) = match options.resume {
         Some(c) => (Run::resume(c.run, learner)?, c.wall_s),
         None => (Run::new(initial.clone(), learner), 0.0),

@@ -28,6 +28,10 @@ pub struct EnacStatistics {
     pub b: DVector<f64>,
     /// Rows added since the statistics were last cleared (whatever their weights).
     pub rows: usize,
+    /// Σ cᵢ Rᵢ², for the residual a regularised solve is scored by (0 in statistics saved
+    /// before it was kept).
+    #[serde(default)]
+    pub rr: f64,
 }
 
 impl EnacStatistics {
@@ -43,12 +47,14 @@ impl EnacStatistics {
             self.phi = DMatrix::zeros(d + 1, d + 1);
             self.b = DVector::zeros(d + 1);
             self.rows = 0;
+            self.rr = 0.0;
         }
         let mut row = DVector::zeros(d + 1);
         row.rows_mut(0, d).copy_from(psi);
         row[d] = 1.0;
         self.phi.ger(c, &row, &row, 1.0);
         self.b.axpy(c * r, &row, 1.0);
+        self.rr += c * r * r;
         self.rows += 1;
     }
 
@@ -59,6 +65,7 @@ impl EnacStatistics {
         } else {
             self.phi *= beta;
             self.b *= beta;
+            self.rr *= beta;
         }
     }
 
@@ -82,6 +89,7 @@ pub struct Enac {
     lag: usize,
     forgetting: f64,
     exclude_penalised: bool,
+    ridge: bool,
     statistics: EnacStatistics,
     history: VecDeque<DVector<f64>>,
 }
@@ -111,6 +119,7 @@ impl Enac {
             lag: lag.max(1),
             forgetting,
             exclude_penalised: false,
+            ridge: false,
             statistics: EnacStatistics::default(),
             history: VecDeque::new(),
         }
@@ -121,6 +130,15 @@ impl Enac {
     /// tilts w away from wherever the penalty lies (issue 20: the tee beside the best swing).
     pub fn excluding_penalised(mut self, exclude: bool) -> Self {
         self.exclude_penalised = exclude;
+        self
+    }
+
+    /// Solves the regression by [`Enac::solve_ridge`] instead of the plain least squares, and
+    /// so steps from its second row on rather than waiting for dim θ + 1 (a 13-joint chain's
+    /// primitive has 105 unknowns: 11 batches of 10 per estimate, all of them lost when a line
+    /// search rejects the step).
+    pub fn with_ridge(mut self, ridge: bool) -> Self {
+        self.ridge = ridge;
         self
     }
 
@@ -195,6 +213,124 @@ impl Enac {
     }
 }
 
+/// The ridge penalties [`Enac::solve_ridge`] scores, relative to the equilibrated regression's
+/// mean eigenvalue (1): 0 and 10⁻⁶ to 10³ in 64 log-spaced steps.
+const RIDGE_GRID: (f64, f64, usize) = (-6.0, 3.0, 64);
+
+/// A ridge solution of eNAC's regression.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RidgeSolution {
+    /// w and J.
+    pub solution: EnacSolution,
+    /// The penalty λ generalized cross-validation chose, relative to the equilibrated
+    /// regression's mean eigenvalue (0: the plain least-squares estimate).
+    pub lambda: f64,
+}
+
+impl Enac {
+    /// Solves the regression with a ridge penalty λ‖D⁻¹w‖² on w (D equilibrates the scores'
+    /// columns; J is not penalised), λ chosen by generalized cross-validation (Golub, Heath &
+    /// Wahba 1979, Technometrics 21(2)): the λ of least `n·RSS(λ) / (n − df(λ))²` with
+    /// n = Σ cᵢ and df the fit's degrees of freedom. With rows to spare it is the paper's
+    /// estimate or close to it; with fewer rows than unknowns (a long chain's first batches)
+    /// it still gives an estimate, which tends to the baseline-corrected vanilla gradient
+    /// Σ cᵢ ψᵢ (Rᵢ − J̄) as λ grows. Needs two rows.
+    pub fn solve_ridge(s: &EnacStatistics) -> Result<RidgeSolution> {
+        let d = s.phi.nrows().saturating_sub(1);
+        let n = if d == 0 { 0.0 } else { s.phi[(d, d)] };
+        if s.rows < 2 || d == 0 || n <= 0.0 {
+            return Err(Error::Learner {
+                learner: "enac",
+                message: format!("a ridge estimate needs two rollouts, has {}", s.rows),
+            });
+        }
+        // J eliminated: the scores and returns centred on their weighted means.
+        let sum_psi = s.phi.view((0, d), (d, 1)).column(0).into_owned();
+        let sum_r = s.b[d];
+        let mut centred = s.phi.view((0, 0), (d, d)).into_owned();
+        centred.ger(-1.0 / n, &sum_psi, &sum_psi, 1.0);
+        let mut moment = s.b.rows(0, d).into_owned();
+        moment.axpy(-sum_r / n, &sum_psi, 1.0);
+        let spread = s.rr - sum_r * sum_r / n;
+        let scale = DVector::from_iterator(
+            d,
+            (0..d).map(|k| {
+                let v = centred[(k, k)];
+                if v > 0.0 { 1.0 / v.sqrt() } else { 0.0 }
+            }),
+        );
+        for i in 0..d {
+            for k in 0..d {
+                centred[(i, k)] *= scale[i] * scale[k];
+            }
+        }
+        let moment = moment.component_mul(&scale);
+        let eigen = centred.symmetric_eigen();
+        let values: Vec<f64> = eigen.eigenvalues.iter().map(|e| e.max(0.0)).collect();
+        let projected = eigen.eigenvectors.transpose() * &moment;
+        let largest = values.iter().copied().fold(0.0, f64::max);
+        if !largest.is_finite() || largest <= 0.0 {
+            return Err(Error::Learner {
+                learner: "enac",
+                message: "the scores do not vary across rollouts".into(),
+            });
+        }
+        let floor = largest * 1e-13 * d as f64;
+        // GCV of penalty λ (relative to the mean eigenvalue, trace / d = 1 for unit diagonals).
+        let mean_value = values.iter().sum::<f64>() / d as f64;
+        let score = |lambda: f64| -> Option<f64> {
+            let l = lambda * mean_value;
+            let mut rss = spread;
+            let mut df = 1.0;
+            for (e, q) in values.iter().zip(projected.iter()) {
+                if *e <= floor && l == 0.0 {
+                    continue;
+                }
+                rss -= q * q * (e + 2.0 * l) / ((e + l) * (e + l));
+                df += e / (e + l);
+            }
+            let left = n - df;
+            (left > 0.5).then(|| n * rss.max(0.0) / (left * left))
+        };
+        let (lo, hi, steps) = RIDGE_GRID;
+        let lambda = std::iter::once(0.0)
+            .chain((0..steps).map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (steps - 1) as f64)))
+            .filter_map(|l| score(l).filter(|g| g.is_finite()).map(|g| (l, g)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(l, _)| l)
+            .ok_or_else(|| Error::Learner {
+                learner: "enac",
+                message: format!(
+                    "no ridge penalty leaves degrees of freedom to score ({} rows)",
+                    s.rows
+                ),
+            })?;
+        let l = lambda * mean_value;
+        let coefficients = DVector::from_iterator(
+            d,
+            values.iter().zip(projected.iter()).map(|(e, q)| {
+                if *e <= floor && l == 0.0 {
+                    0.0
+                } else {
+                    q / (e + l)
+                }
+            }),
+        );
+        let w = (&eigen.eigenvectors * coefficients).component_mul(&scale);
+        let j = (sum_r - sum_psi.dot(&w)) / n;
+        if !w.iter().all(|v| v.is_finite()) || !j.is_finite() {
+            return Err(Error::Learner {
+                learner: "enac",
+                message: "the ridge regression gave a non-finite solution".into(),
+            });
+        }
+        Ok(RidgeSolution {
+            solution: EnacSolution { w, j },
+            lambda,
+        })
+    }
+}
+
 impl Learner for Enac {
     fn name(&self) -> &'static str {
         "enac"
@@ -205,6 +341,8 @@ impl Learner for Enac {
     fn min_batch(&self, dim: usize) -> usize {
         if self.convergence_deg.is_some() || self.forgetting > 0.0 {
             1
+        } else if self.ridge {
+            2
         } else {
             dim + 1
         }
@@ -243,7 +381,8 @@ impl Learner for Enac {
                 .add(&t.discounted_score(gamma), t.discounted_return(gamma));
         }
         let d = batch[0].dim;
-        if self.statistics.rows < d + 1 {
+        let needed = if self.ridge { 2 } else { d + 1 };
+        if self.statistics.rows < needed {
             // Still collecting rows for a first estimate.
             return Ok(Update {
                 step: None,
@@ -255,7 +394,11 @@ impl Learner for Enac {
                 },
             });
         }
-        let solution = Self::solve_statistics(&self.statistics)?;
+        let solution = if self.ridge {
+            Self::solve_ridge(&self.statistics)?.solution
+        } else {
+            Self::solve_statistics(&self.statistics)?
+        };
         let w = solution.w;
         let angle = (self.history.len() >= self.lag)
             .then(|| angle_deg(&w, &self.history[self.history.len() - self.lag]));

@@ -182,6 +182,11 @@ pub struct LearnerConfig {
     /// a measurement (a swing that struck the tee before the ball), so that w fits the return
     /// where it is a smooth function of θ. Default false (the baseball preset turns it on).
     pub exclude_penalised: bool,
+    /// eNAC: ridge-regularise the regression, its penalty chosen by generalized
+    /// cross-validation, and step from the second rollout on instead of waiting for dim θ + 1
+    /// ([`enac::Enac::solve_ridge`]). Default (null): off, except where an experiment turns it
+    /// on (the baseball task, for an arm with a generated demonstration).
+    pub ridge: Option<bool>,
 }
 
 impl Default for LearnerConfig {
@@ -194,6 +199,7 @@ impl Default for LearnerConfig {
             forgetting: 0.0,
             lambda: 0.0,
             exclude_penalised: false,
+            ridge: None,
         }
     }
 }
@@ -219,6 +225,15 @@ impl LearnerConfig {
                 ),
             ));
         }
+        if self.ridge == Some(true) && self.algorithm != Algorithm::Enac {
+            return Err(Error::invalid(
+                "ridge",
+                format!(
+                    "is eNAC's (its regression), not {}'s",
+                    self.algorithm.name()
+                ),
+            ));
+        }
         check_range("lambda", self.lambda, 0.0, 1.0)
     }
 
@@ -233,7 +248,8 @@ impl LearnerConfig {
                     self.convergence_lag,
                     self.forgetting,
                 )
-                .excluding_penalised(self.exclude_penalised),
+                .excluding_penalised(self.exclude_penalised)
+                .with_ridge(self.ridge.unwrap_or(false)),
             ),
             Algorithm::Lstdq => Box::new(lstdq::LstdQ::new(
                 self.step,

@@ -325,6 +325,9 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
         serde_json::json!([8.0, 2.0, 1.0, 0.25])
     );
     assert!(stdout.contains("line search"), "{stdout}");
+    // And its eNAC regression is ridge-regularised (`learner.ridge` left null).
+    assert_eq!(searched["ridge"], serde_json::json!(true));
+    assert!(stdout.contains("regression        ridge"), "{stdout}");
     let (episodes, updates) = (
         searched["episodes"].as_u64().unwrap(),
         searched["updates"].as_u64().unwrap(),
@@ -337,6 +340,10 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
     assert!(plain.get("line_search").is_none(), "{plain}");
     assert!(stdout.contains("step halving"), "{stdout}");
     assert_eq!(plain["episodes"].as_u64(), Some(150));
+    std::fs::write(p.join("plain_lsq.json"), r#"{"learner": {"ridge": false}}"#).unwrap();
+    let (lsq, stdout) = run("lsq.json", &["--config", "plain_lsq.json"]);
+    assert!(lsq.get("ridge").is_none(), "{lsq}");
+    assert!(!stdout.contains("regression        ridge"), "{stdout}");
 }
 
 /// `learner.exclude_penalised` (issue 20): a swing that strikes the tee before the ball returns

@@ -2,7 +2,7 @@
 //! estimates of eNAC, GPOMDP and REINFORCE agree with the analytic LQR gradients.
 
 use nac_sim::learn::analytic_lqr::ScalarLqr;
-use nac_sim::learn::enac::Enac;
+use nac_sim::learn::enac::{Enac, EnacStatistics};
 use nac_sim::learn::gpomdp::Gpomdp;
 use nac_sim::learn::reinforce::Reinforce;
 use nac_sim::learn::{Learner, StepRule, angle_deg};
@@ -45,6 +45,121 @@ fn enac_solve_equals_a_plain_least_squares_fit() {
         );
     }
     assert!((sol.j - beta[d]).abs() < 1e-10);
+}
+
+/// Weighted regression rows (ψ, R, c).
+type Rows = Vec<(DVector<f64>, f64, f64)>;
+
+/// Rows (ψ, R = ψ·w_true + 2 + noise·ν) of `n` random scores in `d` dimensions, and w_true.
+fn linear_rows(n: usize, d: usize, noise: f64, seed: u64) -> (Rows, DVector<f64>) {
+    let mut rng = stream(seed, Purpose::Fixture, &[]);
+    let w_true = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
+    let rows = (0..n)
+        .map(|_| {
+            let psi = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
+            let r = psi.dot(&w_true) + 2.0 + noise * standard_normal(&mut rng);
+            (psi, r, 1.0)
+        })
+        .collect();
+    (rows, w_true)
+}
+
+fn statistics_of(rows: &[(DVector<f64>, f64, f64)]) -> EnacStatistics {
+    let mut s = EnacStatistics::default();
+    for (psi, r, c) in rows {
+        s.add_weighted(psi, *r, *c);
+    }
+    s
+}
+
+#[test]
+fn enac_ridge_keeps_an_exact_fit_and_estimates_from_fewer_rows_than_unknowns() {
+    // A deterministic (noiseless) regression with rows to spare: cross-validation picks no
+    // penalty, and the estimate is the paper's, exact.
+    let (rows, w_true) = linear_rows(30, 8, 0.0, 11);
+    let ridge = Enac::solve_ridge(&statistics_of(&rows)).unwrap();
+    assert_eq!(ridge.lambda, 0.0);
+    let plain = Enac::solve(&rows).unwrap();
+    assert!((&ridge.solution.w - &plain.w).norm() < 1e-9 * w_true.norm());
+    assert!((&ridge.solution.w - &w_true).norm() < 1e-9 * w_true.norm());
+    assert!((ridge.solution.j - 2.0).abs() < 1e-9);
+
+    // 105 unknowns (the human body's primitive), 60 noisy rows: the plain solve refuses, the
+    // ridge one points uphill, and a penalty was needed.
+    let d = 105;
+    let (rows, w_true) = linear_rows(60, d, 5.0, 12);
+    assert!(Enac::solve(&rows).is_err());
+    let ridge = Enac::solve_ridge(&statistics_of(&rows)).unwrap();
+    assert!(ridge.lambda > 0.0, "λ = {}", ridge.lambda);
+    let cos = ridge.solution.w.dot(&w_true) / (ridge.solution.w.norm() * w_true.norm());
+    // A random direction in 105 dimensions has |cos| ≈ 0.1; the rows' span holds ≈ √(60/105)
+    // = 0.76 of w_true.
+    assert!(cos > 0.5, "cos = {cos}");
+
+    // More rows, better direction; still two rows are enough to answer, one is not.
+    let (more, _) = linear_rows(200, d, 5.0, 12);
+    let more = Enac::solve_ridge(&statistics_of(&more)).unwrap();
+    let cos_more = more.solution.w.dot(&w_true) / (more.solution.w.norm() * w_true.norm());
+    assert!(cos_more > cos && cos_more > 0.85, "cos {cos} → {cos_more}");
+    assert!(Enac::solve_ridge(&statistics_of(&rows[..2])).is_ok());
+    let err = Enac::solve_ridge(&statistics_of(&rows[..1]))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("two rollouts"), "{err}");
+}
+
+/// `learner.ridge`: eNAC steps from its first batch instead of waiting for dim θ + 1 rows, its
+/// step uphill; the other learners refuse the option, naming it.
+#[test]
+fn enac_with_ridge_steps_before_it_has_dim_theta_plus_one_rows() {
+    use nac_sim::learn::{Algorithm, LearnerConfig};
+    let mut rng = stream(21, Purpose::Fixture, &[]);
+    let d = 30;
+    let w_true = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
+    let batch: Vec<Trajectory> = (0..10)
+        .map(|_| {
+            let score = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
+            Trajectory {
+                dim: d,
+                features: Vec::new(),
+                actions: Vec::new(),
+                rewards: vec![score.dot(&w_true)],
+                step_scores: score.as_slice().to_vec(),
+                episode_score: DVector::zeros(d),
+                perturbation: DVector::zeros(d),
+                critic_features: Vec::new(),
+                critic_dim: 0,
+                terminated: false,
+                penalised: false,
+            }
+        })
+        .collect();
+    let refs: Vec<&Trajectory> = batch.iter().collect();
+    let config = |ridge| LearnerConfig {
+        step: StepRule::Fixed { alpha: 1.0 },
+        forgetting: 0.9,
+        ridge,
+        ..LearnerConfig::default()
+    };
+    let plain = config(None).build().unwrap().update(&refs, 1.0).unwrap();
+    assert!(plain.step.is_none());
+    let ridge = config(Some(true))
+        .build()
+        .unwrap()
+        .update(&refs, 1.0)
+        .unwrap();
+    let step = ridge.step.expect("a ridge estimate from 10 rows");
+    assert!(step.dot(&w_true) > 0.0);
+    let err = LearnerConfig {
+        algorithm: Algorithm::Gpomdp,
+        ridge: Some(true),
+        ..LearnerConfig::default()
+    }
+    .build()
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(err.contains("ridge"), "{err}");
 }
 
 #[test]
