@@ -8,7 +8,8 @@
 //! sweet spot.
 //!
 //! With `NAC_SIM_LONG=1` each also learns for 300 episodes with the default settings, and the
-//! table of the README ("Bring your own arm") is printed (about 5 minutes on 2 cores).
+//! table of the README ("Bring your own arm") is printed (about 7 minutes on 2 cores); with
+//! `NAC_SIM_ARM_SEEDS=2,3` as well, the same for those seeds instead of seed 1.
 
 use crate::common::{self, robot_data};
 
@@ -160,72 +161,87 @@ fn learning_raises_every_arms_carry() {
     }
     let Some(data) = robot_data() else { return };
     let dir = tempfile::tempdir().unwrap();
-    println!(
-        "| arm | joints | bat | mount from ball | demo | demo bat speed | contact from tip | carry | after 300 episodes | learned bat speed (bound) | wall time |"
-    );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|");
-    for (name, urdf, end_link) in ARMS {
-        let summary = dir.path().join(format!("{}.json", name.replace(' ', "_")));
-        let started = std::time::Instant::now();
-        let out = common::nac_sim(
-            dir.path(),
-            &[
-                "baseball",
-                "--urdf",
-                data.join(urdf).to_str().unwrap(),
-                "--end-link",
-                end_link,
-                "--package-path",
-                &format!("example-robot-data={}", data.display()),
-                "--episodes",
-                "300",
-                "--no-rrd",
-                "--run-dir",
-                &format!("{}.run", name.replace(' ', "_")),
-                "--policy-out",
-                &format!("{}.policy.json", name.replace(' ', "_")),
-                "--summary",
-                summary.to_str().unwrap(),
-            ],
-        );
-        assert!(out.status.success(), "{name}: {}", common::stderr(&out));
-        let wall = started.elapsed().as_secs_f64();
-        let s: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
-        let (a, b) = (&s["initial_swing"], &s["final_swing"]);
-        let carry = |v: &serde_json::Value| v["flight_distance_m"].as_f64().unwrap();
-        let stdout = String::from_utf8_lossy(&out.stdout);
-        let bat = stdout
-            .lines()
-            .find_map(|l| l.trim().strip_prefix("bat "))
-            .map(|b| b.trim().split(" (").next().unwrap_or("").to_string())
-            .unwrap_or_default();
+    // `NAC_SIM_ARM_SEEDS=2,3` runs those seeds instead of seed 1 (the README's other seeds).
+    let seeds: Vec<u64> = std::env::var("NAC_SIM_ARM_SEEDS")
+        .map(|v| {
+            v.split(',')
+                .map(|s| {
+                    s.trim()
+                        .parse()
+                        .expect("NAC_SIM_ARM_SEEDS: seeds separated by commas")
+                })
+                .collect()
+        })
+        .unwrap_or_else(|_| vec![1]);
+    for seed in seeds {
+        println!("\nseed {seed}\n");
         println!(
-            "| {name} | {} | {bat} | {:.2} m | {:.2} s | {:.2} m/s | {:.3} m | {:.2} m | {:.2} m ({:.2}×) | {:.2} m/s (≤ {:.1}) | {wall:.0} s |",
-            a["joints"].as_array().map_or(0, Vec::len),
-            mount_distance(
-                &dir.path()
-                    .join(format!("{}.policy.json", name.replace(' ', "_")))
-            ),
-            s["duration_s"].as_f64().unwrap_or(f64::NAN)
-                / s["duration_scale"].as_f64().unwrap_or(1.0),
-            a["bat_speed_mps"].as_f64().unwrap(),
-            a["impact_from_knob_m"]
-                .as_f64()
-                .map_or(f64::NAN, |k| bat_length(&stdout) - k),
-            carry(a),
-            carry(b),
-            carry(b) / carry(a),
-            b["bat_speed_mps"].as_f64().unwrap(),
-            b["bat_speed_bound_mps"].as_f64().unwrap(),
+            "| arm | joints | bat | mount from ball | demo | demo bat speed | contact from tip | carry | after 300 episodes | learned bat speed (bound) | wall time |"
         );
-        // Issue 19's target: every arm's carry up by at least half within 300 episodes.
-        assert!(
-            carry(b) >= 1.5 * carry(a),
-            "{name}: learning raised the carry by less than half ({} → {} m)",
-            carry(a),
-            carry(b)
-        );
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
+        for (name, urdf, end_link) in ARMS {
+            let stem = format!("{}-s{seed}", name.replace(' ', "_"));
+            let summary = dir.path().join(format!("{stem}.json"));
+            let started = std::time::Instant::now();
+            let out = common::nac_sim(
+                dir.path(),
+                &[
+                    "baseball",
+                    "--urdf",
+                    data.join(urdf).to_str().unwrap(),
+                    "--end-link",
+                    end_link,
+                    "--package-path",
+                    &format!("example-robot-data={}", data.display()),
+                    "--episodes",
+                    "300",
+                    "--seed",
+                    &seed.to_string(),
+                    "--no-rrd",
+                    "--run-dir",
+                    &format!("{stem}.run"),
+                    "--policy-out",
+                    &format!("{stem}.policy.json"),
+                    "--summary",
+                    summary.to_str().unwrap(),
+                ],
+            );
+            assert!(out.status.success(), "{name}: {}", common::stderr(&out));
+            let wall = started.elapsed().as_secs_f64();
+            let s: serde_json::Value =
+                serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
+            let (a, b) = (&s["initial_swing"], &s["final_swing"]);
+            let carry = |v: &serde_json::Value| v["flight_distance_m"].as_f64().unwrap();
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            let bat = stdout
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("bat "))
+                .map(|b| b.trim().split(" (").next().unwrap_or("").to_string())
+                .unwrap_or_default();
+            println!(
+                "| {name} | {} | {bat} | {:.2} m | {:.2} s | {:.2} m/s | {:.3} m | {:.2} m | {:.2} m ({:.2}×) | {:.2} m/s (≤ {:.1}) | {wall:.0} s |",
+                a["joints"].as_array().map_or(0, Vec::len),
+                mount_distance(&dir.path().join(format!("{stem}.policy.json"))),
+                s["duration_s"].as_f64().unwrap_or(f64::NAN)
+                    / s["duration_scale"].as_f64().unwrap_or(1.0),
+                a["bat_speed_mps"].as_f64().unwrap(),
+                a["impact_from_knob_m"]
+                    .as_f64()
+                    .map_or(f64::NAN, |k| bat_length(&stdout) - k),
+                carry(a),
+                carry(b),
+                carry(b) / carry(a),
+                b["bat_speed_mps"].as_f64().unwrap(),
+                b["bat_speed_bound_mps"].as_f64().unwrap(),
+            );
+            // Issue 19's target: every arm's carry up by at least half within 300 episodes.
+            assert!(
+                carry(b) >= 1.5 * carry(a),
+                "{name}, seed {seed}: learning raised the carry by less than half ({} → {} m)",
+                carry(a),
+                carry(b)
+            );
+        }
     }
 }
 
