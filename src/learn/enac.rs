@@ -166,19 +166,8 @@ impl Enac {
         }
         // Equilibrate first (Φ's columns differ in scale as 1/σ² does), then the pseudo-inverse
         // of D Φ D with D = diag(Φ)^(-1/2): [w; J] = D (DΦD)⁺ D b.
-        let scale = DVector::from_iterator(
-            d + 1,
-            (0..=d).map(|k| {
-                let v = s.phi[(k, k)];
-                if v > 0.0 { 1.0 / v.sqrt() } else { 0.0 }
-            }),
-        );
         let mut equilibrated = s.phi.clone();
-        for i in 0..=d {
-            for k in 0..=d {
-                equilibrated[(i, k)] *= scale[i] * scale[k];
-            }
-        }
+        let scale = equilibrate(&mut equilibrated);
         let eigen = equilibrated.symmetric_eigen();
         let largest = eigen.eigenvalues.max();
         // Φ squares the rows' singular values: a relative 1e-10 on those is 1e-20 here, below
@@ -211,6 +200,25 @@ impl Enac {
             j: solution[d],
         })
     }
+}
+
+/// Scales the symmetric `m` to D m D with D = diag(m)^(-1/2) (0 where a diagonal entry is not
+/// positive), in place, and returns D's diagonal: Φ's columns differ in scale as 1/σ² does.
+fn equilibrate(m: &mut DMatrix<f64>) -> DVector<f64> {
+    let n = m.nrows();
+    let scale = DVector::from_iterator(
+        n,
+        (0..n).map(|k| {
+            let v = m[(k, k)];
+            if v > 0.0 { 1.0 / v.sqrt() } else { 0.0 }
+        }),
+    );
+    for i in 0..n {
+        for k in 0..n {
+            m[(i, k)] *= scale[i] * scale[k];
+        }
+    }
+    scale
 }
 
 /// The ridge penalties [`Enac::solve_ridge`] scores, relative to the equilibrated regression's
@@ -252,18 +260,7 @@ impl Enac {
         let mut moment = s.b.rows(0, d).into_owned();
         moment.axpy(-sum_r / n, &sum_psi, 1.0);
         let spread = s.rr - sum_r * sum_r / n;
-        let scale = DVector::from_iterator(
-            d,
-            (0..d).map(|k| {
-                let v = centred[(k, k)];
-                if v > 0.0 { 1.0 / v.sqrt() } else { 0.0 }
-            }),
-        );
-        for i in 0..d {
-            for k in 0..d {
-                centred[(i, k)] *= scale[i] * scale[k];
-            }
-        }
+        let scale = equilibrate(&mut centred);
         let moment = moment.component_mul(&scale);
         let eigen = centred.symmetric_eigen();
         let values: Vec<f64> = eigen.eigenvalues.iter().map(|e| e.max(0.0)).collect();
