@@ -214,6 +214,19 @@ fn print_report(cfg: &BaseballExperiment, s: &BaseballSummary) {
         "  joint speed       ≤ {:.2} → ≤ {:.2} of the limits (any mean swing: ≤ {:.2})",
         a.max_joint_speed_ratio, b.max_joint_speed_ratio, s.max_joint_speed_ratio
     );
+    if let Some(scale) = s.duration_scale {
+        println!(
+            "  duration          {:.3} s learned ({scale:.2}× the demonstration's)",
+            s.duration_s
+        );
+    }
+    if let Some(offsets) = &s.goal_offset_rad {
+        let shown: Vec<String> = offsets.iter().map(|g| format!("{g:+.3}")).collect();
+        println!(
+            "  goal              learned, offsets [{}] rad",
+            shown.join(", ")
+        );
+    }
     if s.ridge {
         println!(
             "  regression        ridge, its penalty by generalized cross-validation (steps from the second swing)"

@@ -83,6 +83,16 @@ pub struct BaseballExperiment {
     pub arm_line_search: Option<bool>,
     /// Standard deviation of the log-duration's draw per swing. Default 0.1.
     pub duration_sigma: f64,
+    /// Learn the primitive's goal too: an offset per joint from the imitation's goal (rad), an
+    /// episodic parameter explored by `goal_sigma` per swing, within
+    /// ±[`GOAL_OFFSET_MAX_RAD`](crate::tasks::baseball::GOAL_OFFSET_MAX_RAD); for every learner
+    /// alike. Default false: the shipped arm's comparison keeps the paper's weights-only
+    /// primitive (README, "Why eNAC stalls", measures what the goal adds).
+    pub learn_goal: bool,
+    /// Standard deviation of each goal offset's draw per swing (rad). Default 0.02 (of 0.02,
+    /// 0.05 and 0.1 on the shipped arm: at 0.05 a third of PoWER's exploring swings strike the
+    /// tee and 3 of 10 seeds end on it).
+    pub goal_sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
     /// The run. Default 600 episodes in updates of 10 rollouts (eNAC; 20 for the others), seed 1,
@@ -154,6 +164,8 @@ impl BaseballExperiment {
             learn_duration: None,
             arm_line_search: None,
             duration_sigma: 0.1,
+            learn_goal: false,
+            goal_sigma: 0.02,
         }
     }
 
@@ -263,10 +275,20 @@ impl BaseballExperiment {
             exploration,
             sigma,
         )?;
+        let mut initial = Vec::new();
+        let mut sigmas = Vec::new();
         if self.learns_duration(setup) {
-            policy.with_episodic(vec![0.0], vec![self.duration_sigma])
-        } else {
+            initial.push(0.0);
+            sigmas.push(self.duration_sigma);
+        }
+        if self.learn_goal {
+            initial.extend(std::iter::repeat_n(0.0, dmp.dof()));
+            sigmas.extend(std::iter::repeat_n(self.goal_sigma, dmp.dof()));
+        }
+        if initial.is_empty() {
             Ok(policy)
+        } else {
+            policy.with_episodic(initial, sigmas)
         }
     }
 
@@ -366,7 +388,8 @@ impl Experiment for BaseballExperiment {
         if self.record_every == 0 {
             return Err(Error::invalid("record_every", "must be at least 1"));
         }
-        check_range("duration_sigma", self.duration_sigma, 1e-4, 2.0)
+        check_range("duration_sigma", self.duration_sigma, 1e-4, 2.0)?;
+        check_range("goal_sigma", self.goal_sigma, 1e-4, 1.0)
     }
 
     fn train_for(&self, task: &Baseball) -> TrainConfig {
@@ -380,12 +403,8 @@ impl Experiment for BaseballExperiment {
     fn build(&self) -> Result<(Baseball, Policy)> {
         let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
-        let task = Baseball::new(setup, false);
-        if policy.episodic_dim() == 1 {
-            Ok((task.learning_duration(), policy))
-        } else {
-            Ok((task, policy))
-        }
+        let task = Baseball::for_episodic_dim(setup, false, policy.episodic_dim())?;
+        Ok((task, policy))
     }
 
     fn summarize(&self, finished: &Finished<Self>) -> Result<BaseballSummary> {
@@ -407,15 +426,13 @@ impl Experiment for BaseballExperiment {
             exploration: self.exploration,
             sigma: self.sigma,
             effective_sigma: self.effective_sigma(setup),
-            duration_scale: (finished.run.policy.episodic_dim() == 1)
-                .then(|| Baseball::duration_scale(finished.run.policy.episodic()[0])),
+            duration_scale: finished.task.learned_duration_scale(&finished.run.policy),
             duration_s: setup.dmp.tau
                 * finished
-                    .run
-                    .policy
-                    .episodic()
-                    .first()
-                    .map_or(1.0, |eta| Baseball::duration_scale(*eta)),
+                    .task
+                    .learned_duration_scale(&finished.run.policy)
+                    .unwrap_or(1.0),
+            goal_offset_rad: finished.task.learned_goal_offset(&finished.run.policy),
             updates: finished.run.update,
             line_search: self.train_for_setup(setup).line_search,
             ridge: self.learner_for_setup(setup).ridge.unwrap_or(false),
@@ -513,6 +530,9 @@ pub struct BaseballSummary {
     /// The final policy's swing duration (s).
     #[serde(default)]
     pub duration_s: f64,
+    /// The learned goal's offset from the imitation's, per joint (rad); absent when not learned.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_offset_rad: Option<Vec<f64>>,
     /// Updates applied.
     pub updates: usize,
     /// The step factors the run searched along each step (`train.line_search`, or

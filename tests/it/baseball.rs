@@ -181,6 +181,11 @@ fn bad_options_get_clear_errors_and_leave_outputs_alone() {
     fs::write(p.join("baseball_policy.json"), b"old policy").unwrap();
     fs::write(p.join("neg.json"), r#"{"sigma": -3}"#).unwrap();
     fs::write(p.join("fresh.json"), r#"{"learner": {"forgetting": 0}}"#).unwrap();
+    fs::write(
+        p.join("goal0.json"),
+        r#"{"learn_goal": true, "goal_sigma": 0}"#,
+    )
+    .unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["baseball", "--rollouts", "0"], "--rollouts"),
         (
@@ -196,6 +201,7 @@ fn bad_options_get_clear_errors_and_leave_outputs_alone() {
         (vec!["baseball", "--algo", "lstdq"], "lstdq"),
         (vec!["baseball", "--seed", "NaN"], "--seed"),
         (vec!["baseball", "--config", "neg.json"], "sigma"),
+        (vec!["baseball", "--config", "goal0.json"], "goal_sigma"),
     ];
     for (args, culprit) in cases {
         let out = common::nac_sim(p, &args);
@@ -274,4 +280,111 @@ fn policy_files_of_the_wrong_size_or_another_arm_are_rejected() {
     let out = common::nac_sim(p, &["swing", "--policy", "garbage.json", "--no-rrd"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(common::stderr(&out).contains("garbage.json"));
+}
+
+/// A goal offset moves that joint's desired path towards the moved goal and leaves the others'
+/// untouched (each joint's primitive is its own); a policy with an episodic layout no swing
+/// takes is refused, naming it.
+#[test]
+fn a_learned_goal_offset_moves_where_that_joint_ends() {
+    use nac_sim::tasks::baseball::{mean_swing, weights_policy};
+    let setup = common::default_setup();
+    let dof = setup.dof();
+    let params = setup.dmp.param_vector();
+    let base = weights_policy(&setup, &params).unwrap();
+    let mut offsets = vec![0.0; dof];
+    offsets[1] = 0.1;
+    let moved = weights_policy(&setup, &params)
+        .unwrap()
+        .with_episodic(offsets, vec![0.02; dof])
+        .unwrap();
+    let a = mean_swing(&setup, &base, true).unwrap().trace.unwrap();
+    let b = mean_swing(&setup, &moved, true).unwrap().trace.unwrap();
+    let (qa, qb) = (a.q_des.last().unwrap(), b.q_des.last().unwrap());
+    let shift = qb[1] - qa[1];
+    assert!(
+        (0.08..=0.1 + 1e-9).contains(&shift),
+        "joint 1's desired end moved by {shift} rad towards a goal 0.1 rad on"
+    );
+    for j in (0..dof).filter(|&j| j != 1) {
+        for (ra, rb) in a.q_des.iter().zip(&b.q_des) {
+            assert_eq!(ra[j].to_bits(), rb[j].to_bits(), "joint {j} moved");
+        }
+    }
+
+    let odd = weights_policy(&setup, &params)
+        .unwrap()
+        .with_episodic(vec![0.0; 3], vec![0.1; 3])
+        .unwrap();
+    let err = mean_swing(&setup, &odd, false).err().unwrap().to_string();
+    assert!(err.contains("3 episodic parameters"), "{err}");
+}
+
+/// Learning the goal with the duration (the ridge regression, so that eNAC steps within a few
+/// batches): the summary reports both, the policy carries 1 + dof episodic parameters, and the
+/// saved policy replays the final distance exactly.
+#[test]
+fn a_run_that_learns_the_goal_reports_it_and_replays_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    fs::write(
+        p.join("goal.json"),
+        r#"{"learn_goal": true, "learn_duration": true, "learner": {"ridge": true}}"#,
+    )
+    .unwrap();
+    let out = common::nac_sim(
+        p,
+        &[
+            "baseball",
+            "--config",
+            "goal.json",
+            "--episodes",
+            "60",
+            "--no-rrd",
+            "--summary",
+            "s.json",
+            "--policy-out",
+            "pol.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("goal              learned, offsets ["),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let s = json(&p.join("s.json"));
+    let offsets: Vec<f64> = s["goal_offset_rad"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g.as_f64().unwrap())
+        .collect();
+    assert_eq!(offsets.len(), 7);
+    assert!(offsets.iter().all(|g| g.abs() <= 0.5), "{offsets:?}");
+    assert!(offsets.iter().any(|g| *g != 0.0), "the goal never moved");
+    assert!(s["duration_scale"].as_f64().is_some());
+    let policy = json(&p.join("pol.json"));
+    let theta = policy["policy"]["theta"].as_array().unwrap().len();
+    assert_eq!(theta, 7 * 8 + 1 + 7, "weights, log-duration, goal offsets");
+
+    let out = common::nac_sim(
+        p,
+        &[
+            "swing",
+            "--policy",
+            "pol.json",
+            "--no-rrd",
+            "--summary",
+            "r.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    assert_eq!(
+        json(&p.join("r.json"))["flight_distance_m"]
+            .as_f64()
+            .unwrap()
+            .to_bits(),
+        s["final_distance_m"].as_f64().unwrap().to_bits()
+    );
 }

@@ -8,7 +8,8 @@
 //! the closest the bat came to the ball (m), so that the return has no cliff at the contact
 //! boundary; a swing that strikes its own body, the ground or the tee before the ball returns
 //! `−strike_cost`, below any near miss. The weights are learned, and optionally the duration
-//! ([`Baseball::learning_duration`]); start and goal stay those of the imitation. Discount 1. A swing whose simulation diverges (non-finite
+//! ([`Baseball::learning_duration`]) and the goal ([`Baseball::learning_goal`]); the start stays
+//! the imitation's. Discount 1. A swing whose simulation diverges (non-finite
 //! state, or a joint or the ball faster than 1000 rad/s or m/s) ends at once with return 0 and is
 //! flagged in its outcome, so that it never feeds NaN to the learner.
 
@@ -35,12 +36,16 @@ pub struct Baseball {
     setup: Arc<SwingSetup>,
     record: bool,
     learns_duration: bool,
+    learns_goal: bool,
 }
 
 /// The range of the primitive's duration a learned duration may take, as a multiple of the
 /// demonstration's: from four times faster to twice as slow (the episodic parameter is its
 /// natural logarithm, clamped into this range).
 pub const DURATION_SCALE_RANGE: [f64; 2] = [0.25, 2.0];
+
+/// The largest offset a learned goal may take from the imitation's, per joint (rad).
+pub const GOAL_OFFSET_MAX_RAD: f64 = 0.5;
 
 /// A swing in progress.
 pub struct BaseballState {
@@ -67,6 +72,39 @@ impl Baseball {
             setup,
             record,
             learns_duration: false,
+            learns_goal: false,
+        }
+    }
+
+    /// The task with the primitive's goal offset per joint an episodic parameter too (rad from
+    /// the imitation's goal, after the log-duration when that is learned too), within
+    /// ±[`GOAL_OFFSET_MAX_RAD`].
+    pub fn learning_goal(mut self) -> Self {
+        self.learns_goal = true;
+        self
+    }
+
+    /// The task that runs a policy with `episodic_dim` episodic parameters: none; 1, the
+    /// log-duration; the arm's dof, the goal offsets; one more, the log-duration and then them.
+    pub fn for_episodic_dim(
+        setup: Arc<SwingSetup>,
+        record: bool,
+        episodic_dim: usize,
+    ) -> Result<Self> {
+        let dof = setup.dof();
+        let task = Self::new(setup, record);
+        match episodic_dim {
+            0 => Ok(task),
+            1 => Ok(task.learning_duration()),
+            d if d == dof => Ok(task.learning_goal()),
+            d if d == dof + 1 => Ok(task.learning_duration().learning_goal()),
+            d => Err(Error::invalid(
+                "policy",
+                format!(
+                    "{d} episodic parameters: a swing of {dof} joints takes 0, 1 (the log-duration), {dof} (goal offsets) or {} (both)",
+                    dof + 1
+                ),
+            )),
         }
     }
 
@@ -82,6 +120,36 @@ impl Baseball {
     pub fn duration_scale(eta: f64) -> f64 {
         eta.exp()
             .clamp(DURATION_SCALE_RANGE[0], DURATION_SCALE_RANGE[1])
+    }
+
+    /// The duration scale `policy` swings with, when this task learns the duration.
+    pub fn learned_duration_scale(&self, policy: &Policy) -> Option<f64> {
+        if self.learns_duration {
+            policy
+                .episodic()
+                .first()
+                .map(|eta| Self::duration_scale(*eta))
+        } else {
+            None
+        }
+    }
+
+    /// The goal offsets (rad, per joint, clamped as a swing applies them) of `policy`, when this
+    /// task learns the goal.
+    pub fn learned_goal_offset(&self, policy: &Policy) -> Option<Vec<f64>> {
+        if !self.learns_goal {
+            return None;
+        }
+        let offsets = policy
+            .episodic()
+            .get(usize::from(self.learns_duration)..)
+            .unwrap_or(&[]);
+        Some(offsets.iter().map(|g| Self::goal_offset(*g)).collect())
+    }
+
+    /// The goal offset of episodic parameter `g` (rad): `g` within ±[`GOAL_OFFSET_MAX_RAD`].
+    pub fn goal_offset(g: f64) -> f64 {
+        g.clamp(-GOAL_OFFSET_MAX_RAD, GOAL_OFFSET_MAX_RAD)
     }
 
     /// The swing setup.
@@ -149,15 +217,28 @@ impl Task for Baseball {
     }
     fn episodic_dim(&self) -> usize {
         usize::from(self.learns_duration)
+            + if self.learns_goal {
+                self.setup.dof()
+            } else {
+                0
+            }
     }
     fn begin(&self, state: &mut BaseballState, episodic: &[f64]) -> Result<()> {
-        if let [eta] = episodic {
-            state.episode = Some(SwingEpisode::retimed(
-                self.setup.clone(),
-                self.record,
-                Self::duration_scale(*eta),
-            )?);
+        if episodic.is_empty() {
+            return Ok(());
         }
+        let (scale, offsets) = if self.learns_duration {
+            (Self::duration_scale(episodic[0]), &episodic[1..])
+        } else {
+            (1.0, episodic)
+        };
+        let offsets: Vec<f64> = offsets.iter().map(|g| Self::goal_offset(*g)).collect();
+        state.episode = Some(SwingEpisode::adjusted(
+            self.setup.clone(),
+            self.record,
+            scale,
+            &offsets,
+        )?);
         Ok(())
     }
     fn discount(&self) -> f64 {
@@ -266,10 +347,7 @@ impl Task for Baseball {
 /// The mean swing of `policy` (no exploration), run exactly as the learning loop evaluates it;
 /// `record` keeps its trace. A policy with an episodic parameter learns the duration.
 pub fn mean_swing(setup: &Arc<SwingSetup>, policy: &Policy, record: bool) -> Result<SwingResult> {
-    let mut task = Baseball::new(setup.clone(), record);
-    if policy.episodic_dim() == 1 {
-        task = task.learning_duration();
-    }
+    let task = Baseball::for_episodic_dim(setup.clone(), record, policy.episodic_dim())?;
     // The swing draws nothing without exploration; the evaluation stream is passed for form.
     let mut rng = stream(0, Purpose::Evaluation, &[0]);
     Ok(run_episode(&task, policy, &mut rng, false)?.outcome)

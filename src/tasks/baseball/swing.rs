@@ -214,6 +214,31 @@ impl SwingEpisode {
         Self::start(dmp, setup, record, 0.0)
     }
 
+    /// A swing retimed by `scale` ([`Self::retimed`]) whose goal is moved by `goal_offset` (rad
+    /// per joint; empty: the setup's goal).
+    pub fn adjusted(
+        setup: Arc<SwingSetup>,
+        record: bool,
+        scale: f64,
+        goal_offset: &[f64],
+    ) -> Result<Self> {
+        check_range("swing duration scale", scale, 0.01, 100.0)?;
+        let mut dmp = setup.dmp.clone();
+        dmp.tau *= scale;
+        if !goal_offset.is_empty() {
+            if goal_offset.len() != dmp.goal.len() {
+                return Err(Error::invalid(
+                    "goal offset",
+                    format!("{} values for {} joints", goal_offset.len(), dmp.goal.len()),
+                ));
+            }
+            for (g, d) in dmp.goal.iter_mut().zip(goal_offset) {
+                *g += d;
+            }
+        }
+        Self::start(dmp, setup, record, 0.0)
+    }
+
     fn start(dmp: Dmp, setup: Arc<SwingSetup>, record: bool, delay: f64) -> Result<Self> {
         let scene = Scene::build(&setup.config.scene, &setup.robot, &dmp.start)?;
         let sim = SwingSim::new(scene, &setup.config.scene, &setup.config.control, record);
