@@ -43,12 +43,24 @@ pub struct CompareArgs {
     /// Merge the shard folders DIR... into --out instead of running.
     #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["algos", "episodes", "first_seed"])]
     merge: Vec<PathBuf>,
+    /// The score the "episodes to 50 % / 90 %" columns measure against: the best known on the
+    /// task, e.g. from long runs (README, "Comparing learners") [default: the best of the runs
+    /// compared].
+    #[arg(long, value_name = "SCORE", value_parser = parse_reference)]
+    reference: Option<f64>,
     /// Output folder: runs/, compare.json, compare.csv, compare.md, compare.png [default:
     /// compare_<task>].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     #[command(flatten)]
     record: RecordArgs,
+}
+
+fn parse_reference(text: &str) -> std::result::Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(format!("expected a finite score, got '{text}'")),
+    }
 }
 
 fn parse_shard(text: &str) -> std::result::Result<(usize, usize), String> {
@@ -84,7 +96,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
             spec.task.name(),
             args.merge.len()
         );
-        return conclude(&spec, &runs, &out, &args.record);
+        return conclude(&spec, &runs, &out, &args);
     }
     let algorithms = if args.algos.is_empty() {
         args.task.algorithms().to_vec()
@@ -153,13 +165,14 @@ pub fn run(args: CompareArgs) -> Result<()> {
         );
         return Ok(());
     }
-    conclude(&spec, &runs, &out, &args.record)
+    conclude(&spec, &runs, &out, &args)
 }
 
 /// Writes the table, the curves and the recording of a complete comparison into `out`.
-fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordArgs) -> Result<()> {
+fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, args: &CompareArgs) -> Result<()> {
+    let record: &RecordArgs = &args.record;
     std::fs::create_dir_all(out).map_err(|e| nac_sim::Error::io(out, e))?;
-    let table = summarize(spec, runs, spec.task.score_label());
+    let table = summarize(spec, runs, spec.task.score_label(), args.reference);
     files::save(&out.join("compare.json"), &table)?;
     files::write_atomically(&out.join("compare.csv"), CompareTable::csv(runs).as_bytes())?;
     let markdown = table.markdown();
@@ -182,10 +195,16 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, record: &RecordAr
         recorder.finish()?;
     }
     println!("{markdown}");
-    println!(
-        "  best of all runs  {:.3}; the targets are 50 % and 90 % of the way to it from each run's start",
-        table.best_of_all
-    );
+    match table.reference {
+        Some(reference) => println!(
+            "  reference         {reference:.3} (--reference; best of these runs {:.3}); the targets are 50 % and 90 % of the way to it from each run's start",
+            table.best_of_all
+        ),
+        None => println!(
+            "  best of all runs  {:.3}; the targets are 50 % and 90 % of the way to it from each run's start",
+            table.best_of_all
+        ),
+    }
     println!(
         "  outputs           {}/compare.{{json,csv,md,png,rrd}}",
         out.display()

@@ -84,9 +84,12 @@ pub struct CompareTable {
     pub spec: CompareSpec,
     /// What the score is.
     pub score: String,
-    /// The best score of any run; a run's targets are its initial score plus 50 % and 90 % of
-    /// the way to it.
+    /// The best score of any run.
     pub best_of_all: f64,
+    /// The score the targets are measured against when given (`compare --reference`: the best
+    /// known, e.g. from long runs); absent: [`Self::best_of_all`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<f64>,
     /// One row per algorithm, in the spec's order.
     pub rows: Vec<AlgorithmRow>,
 }
@@ -118,9 +121,24 @@ fn best(run: &PairFile) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Summarises the runs of `spec` (every pair, in the spec's order).
-pub fn summarize(spec: &CompareSpec, runs: &[PairFile], score: &str) -> CompareTable {
+impl CompareTable {
+    /// The score a run's targets lead to: its initial score plus 50 % and 90 % of the way to
+    /// this, the reference given or else the best of all runs.
+    pub fn target(&self) -> f64 {
+        self.reference.unwrap_or(self.best_of_all)
+    }
+}
+
+/// Summarises the runs of `spec` (every pair, in the spec's order), the targets measured against
+/// `reference` when given, else against the best score of any run.
+pub fn summarize(
+    spec: &CompareSpec,
+    runs: &[PairFile],
+    score: &str,
+    reference: Option<f64>,
+) -> CompareTable {
     let best_of_all = runs.iter().map(best).fold(f64::NEG_INFINITY, f64::max);
+    let target = reference.unwrap_or(best_of_all);
     let rows = spec
         .algorithms
         .iter()
@@ -139,7 +157,7 @@ pub fn summarize(spec: &CompareSpec, runs: &[PairFile], score: &str) -> CompareT
             let to = |f: f64| -> (f64, usize) {
                 let e: Vec<f64> = mine
                     .iter()
-                    .map(|r| episodes_to(r, f, best_of_all))
+                    .map(|r| episodes_to(r, f, target))
                     .filter(|e| !e.is_nan())
                     .collect();
                 (quantile(&e, 0.5), e.len())
@@ -178,6 +196,7 @@ pub fn summarize(spec: &CompareSpec, runs: &[PairFile], score: &str) -> CompareT
         spec: spec.clone(),
         score: score.to_string(),
         best_of_all,
+        reference,
         rows,
     }
 }
@@ -260,8 +279,9 @@ mod tests {
             run(Algorithm::Gpomdp, 3, &[0.0, 3.0, 6.0], &spec),
         ];
         runs[4].failure = Some("simulation diverged".into());
-        let t = summarize(&spec, &runs, "return");
+        let t = summarize(&spec, &runs, "return", None);
         assert_eq!(t.best_of_all, 10.0);
+        assert_eq!(t.target(), 10.0);
         let (enac, gpomdp) = (&t.rows[0], &t.rows[1]);
         assert_eq!((enac.runs, enac.failed), (3, 0));
         assert_eq!((gpomdp.runs, gpomdp.failed), (3, 1));
@@ -272,6 +292,14 @@ mod tests {
         assert_eq!((gpomdp.episodes_to_50, gpomdp.reached_50), (20.0, 1));
         assert_eq!(enac.band.median, vec![0.0, 5.0, 9.0]);
         assert!(t.markdown().contains("| gpomdp | 10 | 1/3 |"));
+
+        // Measured against a reference of 20 (a best known above every run's): 50 % is 10, which
+        // only enac seed 1 reached (at 20 episodes); 90 % nobody.
+        let r = summarize(&spec, &runs, "return", Some(20.0));
+        assert_eq!((r.best_of_all, r.target()), (10.0, 20.0));
+        assert_eq!((r.rows[0].episodes_to_50, r.rows[0].reached_50), (20.0, 1));
+        assert_eq!(r.rows[0].reached_90, 0);
+        assert_eq!(r.rows[0].final_score, enac.final_score);
     }
 
     #[test]

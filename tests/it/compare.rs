@@ -141,6 +141,40 @@ fn shards_merge_into_exactly_the_unsharded_result_for_any_thread_count() {
         enac > initial + 0.3 * initial.abs(),
         "eNAC {enac} vs initial {initial}"
     );
+    // The same runs measured against a given reference: a return of 0 (no cost at all) is above
+    // every run's, so nobody gets 90 % of the way there, while the scores stay as they were.
+    let referenced = common::nac_sim(
+        d,
+        &[
+            "compare",
+            "--merge",
+            "s1",
+            "s2",
+            "s3",
+            "--out",
+            "ref",
+            "--reference",
+            "0",
+        ],
+    );
+    assert!(
+        referenced.status.success(),
+        "{}",
+        common::stderr(&referenced)
+    );
+    assert!(
+        String::from_utf8_lossy(&referenced.stdout).contains("reference         0.000"),
+        "{}",
+        String::from_utf8_lossy(&referenced.stdout)
+    );
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.join("ref/compare.json")).unwrap()).unwrap();
+    assert_eq!(r["reference"].as_f64(), Some(0.0));
+    assert_eq!(r["best_of_all"], table["best_of_all"]);
+    for (row, plain) in r["rows"].as_array().unwrap().iter().zip(rows) {
+        assert_eq!(row["reached_90"], 0, "{row}");
+        assert_eq!(row["final_score"], plain["final_score"]);
+    }
     // Merging an incomplete set names what is missing, and writes nothing.
     let partial = common::nac_sim(d, &["compare", "--merge", "s1", "--out", "partial"]);
     assert_eq!(partial.status.code(), Some(2));
@@ -167,6 +201,10 @@ fn bad_requests_are_named() {
             "twice",
         ),
         (vec!["compare", "--merge", "nowhere"], "nowhere"),
+        (
+            vec!["compare", "--task", "toy", "--reference", "NaN"],
+            "--reference",
+        ),
     ] {
         let out = common::nac_sim(dir.path(), &args);
         assert_eq!(

@@ -302,7 +302,8 @@ fn mutated_comparison_runs_merge_cleanly_or_fail_cleanly() {
                 Err(nac_sim::Error::Invalid { .. }) => Ok(false),
                 Err(e) => refused(&e, path),
                 Ok((spec, runs)) => {
-                    let table = nac_sim::compare::summarize(&spec, &runs, spec.task.score_label());
+                    let table =
+                        nac_sim::compare::summarize(&spec, &runs, spec.task.score_label(), None);
                     assert!(!table.markdown().is_empty());
                     Ok(true)
                 }
