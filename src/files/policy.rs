@@ -78,6 +78,15 @@ impl VersionedFile for PolicyFile {
                 p.config.basis_count
             ));
         }
+        let layout = expected + self.policy.sigma_dim() + self.policy.episodic_dim();
+        if self.policy.theta.len() != layout {
+            return Err(format!(
+                "its policy has {} parameters, but its layout needs {layout}: {expected} weights, {} of the exploration's σ and {} episodic",
+                self.policy.theta.len(),
+                self.policy.sigma_dim(),
+                self.policy.episodic_dim()
+            ));
+        }
         if !self.policy.theta.iter().all(|v| v.is_finite()) {
             return Err("its parameters are not all finite".into());
         }

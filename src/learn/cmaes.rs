@@ -81,8 +81,20 @@ impl Learner for Cmaes {
                 message: "adapts parameter exploration: use parameter exploration".into(),
             });
         };
+        // The initial covariance is the policy's own exploration: σ on each weight (one value for
+        // all, or one each) and each episodic parameter's own σ (a log-duration's 0.1, not the
+        // weights' 3: sharing theirs sent a learned duration to its bound in one generation).
         let n = policy.dim();
-        let s = |i: usize| if sigma.len() == 1 { sigma[0] } else { sigma[i] };
+        let gains = policy.gain_dim();
+        let s = |i: usize| {
+            if i >= gains && sigma.len() < n {
+                policy.episodic_sigma[i - gains]
+            } else if sigma.len() == 1 {
+                sigma[0]
+            } else {
+                sigma[i]
+            }
+        };
         self.state = Some(CmaState {
             sigma: 1.0,
             c: DVector::from_iterator(n, (0..n).map(|i| s(i) * s(i))),
@@ -182,5 +194,39 @@ impl Learner for Cmaes {
             step: Some(step),
             exploration: Some(exploration),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search distribution starts as the policy's exploration: the weights' σ on the weights
+    /// and each episodic parameter's own σ on it, whether the weights' σ is one value or one each.
+    #[test]
+    fn the_initial_covariance_is_the_policys_exploration_episodic_parameters_included() {
+        for sigma in [vec![3.0], vec![3.0, 2.0, 1.0, 4.0]] {
+            let policy = Policy::new(
+                2,
+                2,
+                vec![0.0; 4],
+                Exploration::Parameter {
+                    sigma: sigma.clone(),
+                },
+                3.0,
+            )
+            .unwrap()
+            .with_episodic(vec![0.0, 0.0], vec![0.1, 0.02])
+            .unwrap();
+            let mut cmaes = Cmaes::new();
+            cmaes.start(&policy).unwrap();
+            let c = &cmaes.state.as_ref().unwrap().c;
+            let weights: Vec<f64> = (0..4).map(|i| sigma[i % sigma.len()].powi(2)).collect();
+            assert_eq!(c.as_slice()[..4], weights[..], "{sigma:?}");
+            assert!(
+                (c[4] - 0.01).abs() < 1e-15 && (c[5] - 0.0004).abs() < 1e-15,
+                "{c}"
+            );
+        }
     }
 }
