@@ -62,7 +62,8 @@ pub struct BaseballExperiment {
     /// forcing term's units (rad) for a primitive as long as the shipped demonstration
     /// ([`REFERENCE_DURATION_S`]); a primitive of duration τ explores with σ·√(τ / 0.736 s), so
     /// that the noise integrated over a swing, and the natural step an update takes, mean the same
-    /// whatever its duration. Default 10 for action, 3 for parameter exploration.
+    /// whatever its duration. Default for action exploration 20 (eNAC) or 10 (the vanilla
+    /// gradients), 3 for parameter exploration.
     pub sigma: f64,
     /// Learn the exploration's σ, one per joint, as the paper's Gaussian policy can: log σ in θ,
     /// stepped by the natural gradient with its Fisher block, within [`LEARNED_SIGMA_RANGE`] of
@@ -72,15 +73,17 @@ pub struct BaseballExperiment {
     /// by about 1 % (README, "eNAC on the baseball task").
     pub learn_sigma: bool,
     /// Learn the primitive's duration too, as an episodic parameter (its logarithm, explored by
-    /// `duration_sigma` per swing, within a quarter to twice the demonstration's): a slow arm's
-    /// generated demonstration is slowed to half its joints' speed limits, and the learner can
-    /// take that back. Default (null): for a generated demonstration.
-    pub learn_duration: Option<bool>,
+    /// `duration_sigma` per swing, within a quarter to twice the demonstration's), for every
+    /// learner alike: a slow arm's generated demonstration is slowed to half its joints' speed
+    /// limits, and the learner can take that back; the shipped arm's learned swings are 10–20 %
+    /// faster than its demonstration. Default true (issue 20: on the shipped arm it raised every
+    /// learner's 600-episode distance, PoWER's from 19.82 to 20.31 m, README "Why eNAC stalls").
+    pub learn_duration: bool,
     /// Search along each step with [`ARM_LINE_SEARCH`] when `train.line_search` is left empty and
     /// step halving is on: on ten arms from example-robot-data with generated demonstrations,
     /// seed 1, 300 episodes, it raised all ten carries by at least half (README, "Bring your own
-    /// arm"). Default (null): for a generated demonstration; the shipped arm's run is unchanged.
-    pub arm_line_search: Option<bool>,
+    /// arm"), and on the shipped arm it is part of eNAC's defaults (issue 20). Default true.
+    pub arm_line_search: bool,
     /// Standard deviation of the log-duration's draw per swing. Default 0.1.
     pub duration_sigma: f64,
     /// Learn the primitive's goal too: an offset per joint from the imitation's goal (rad), an
@@ -95,8 +98,8 @@ pub struct BaseballExperiment {
     pub goal_sigma: f64,
     /// The learner.
     pub learner: LearnerConfig,
-    /// The run. Default 600 episodes in updates of 10 rollouts (eNAC; 20 for the others), seed 1,
-    /// with step halving for the gradient learners.
+    /// The run. Default 600 episodes in updates of 4 rollouts (eNAC; 20 for the others), seed 1,
+    /// with step halving and the line search for the gradient learners.
     pub train: TrainConfig,
     /// Record the mean policy's swing every this many updates (and always the first and the
     /// last). Default 10.
@@ -122,21 +125,23 @@ impl BaseballExperiment {
         // than 2), σ = 10 on the forcing terms (of 10, 25, 50, 100) or 3 on the weights (of 3, 5,
         // 10), each by the mean swing's distance after 500 episodes over seeds 1 and 2.
         let step = StepRule::Normalized { epsilon: 1.0 };
-        // eNAC carries its regression across updates of 10 rollouts with forgetting β = 0.9
-        // (≈ 100 rollouts in memory; of β 0.8, 0.9, 0.95 and batches of 10 and 20, by the mean
-        // swing after 600 episodes over seeds 1–3); the other learners update every 20 rollouts
-        // (vanilla gradients: better than 100 at 600 episodes, seeds 1 and 2; CMA-ES: λ = 20 ≈
-        // its default 4 + 3 ln 56). Every gradient learner backs off by step halving.
-        let (rollouts, forgetting) = match algorithm {
-            Algorithm::Enac => (10, 0.9),
-            _ => (20, 0.0),
+        // eNAC carries its ridge-regularised regression across updates of 4 rollouts with
+        // forgetting β = 0.9, exploring with σ = 20 (issue 20, with the duration learned and the
+        // line search, seeds 1–30, 600 episodes: final distance median 20.71 m against 20.49,
+        // 20.35, 20.14 and 20.18 for batches of 3, 6, 8 and 10; σ 10, 25: 20.16, 20.53; β 0.8,
+        // 0.95: 20.51 (seeds 1–10), 20.48); the other learners update every 20 rollouts (vanilla
+        // gradients: better than 100 at 600 episodes, seeds 1 and 2; CMA-ES: λ = 20 ≈ its
+        // default 4 + 3 ln 56). Every gradient learner backs off by step halving.
+        let (rollouts, forgetting, action_sigma) = match algorithm {
+            Algorithm::Enac => (4, 0.9, 20.0),
+            _ => (20, 0.0, 10.0),
         };
         Self {
             swing: SwingConfig::default(),
             exploration,
             sigma: match exploration {
                 ExplorationKind::Parameter => 3.0,
-                ExplorationKind::Action => 10.0,
+                ExplorationKind::Action => action_sigma,
             },
             learner: LearnerConfig {
                 algorithm,
@@ -161,44 +166,12 @@ impl BaseballExperiment {
             },
             record_every: 10,
             learn_sigma: false,
-            learn_duration: None,
-            arm_line_search: None,
+            learn_duration: true,
+            arm_line_search: true,
             duration_sigma: 0.1,
             learn_goal: false,
             goal_sigma: 0.02,
         }
-    }
-
-    /// The run's settings for `setup`: [`Self::train`], with the line search of
-    /// [`Self::arm_line_search`] filled in where it applies.
-    pub fn train_for_setup(&self, setup: &SwingSetup) -> TrainConfig {
-        let mut train = self.train.clone();
-        if self.arm_line_search.unwrap_or(setup.generated_demo)
-            && train.step_halving
-            && train.line_search.is_empty()
-        {
-            // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
-            // limits were read as a motor's) left the human body at 1.33× instead of 2.20×.
-            train.line_search = ARM_LINE_SEARCH.to_vec();
-        }
-        train
-    }
-
-    /// The learner's settings for `setup`: [`Self::learner`], with eNAC's `ridge` (left null)
-    /// on for a generated demonstration. A long chain's primitive has more unknowns than the
-    /// plain regression can afford to wait for: the human body's 105 took 106 swings per
-    /// estimate, all lost at a rejected step, and reached 1.12× and 1.46× at seeds 2 and 3.
-    pub fn learner_for_setup(&self, setup: &SwingSetup) -> LearnerConfig {
-        let mut learner = self.learner.clone();
-        if learner.ridge.is_none() && learner.algorithm == Algorithm::Enac {
-            learner.ridge = Some(setup.generated_demo);
-        }
-        learner
-    }
-
-    /// Whether the run learns the duration for `setup` (see [`Self::learn_duration`]).
-    pub fn learns_duration(&self, setup: &SwingSetup) -> bool {
-        self.learn_duration.unwrap_or(setup.generated_demo)
     }
 
     /// The exploration σ the policy of `setup` acts with (see [`Self::sigma`]).
@@ -231,13 +204,13 @@ impl BaseballExperiment {
                 _ => self.swing.demonstration.display().to_string(),
             },
         );
-        let ridge = setup.map_or(self.learner.ridge, |s| self.learner_for_setup(s).ridge);
+        let ridge = self.effective_learner().ridge;
         if ridge == Some(true) {
             text.push_str(
                 "\n- eNAC's regression: ridge, its penalty by generalized cross-validation",
             );
         }
-        let train = setup.map_or_else(|| self.train.clone(), |s| self.train_for_setup(s));
+        let train = self.effective_train();
         if !train.line_search.is_empty() {
             text.push_str(&format!(
                 "\n- line search along each step: factors {:?}",
@@ -277,7 +250,7 @@ impl BaseballExperiment {
         )?;
         let mut initial = Vec::new();
         let mut sigmas = Vec::new();
-        if self.learns_duration(setup) {
+        if self.learn_duration {
             initial.push(0.0);
             sigmas.push(self.duration_sigma);
         }
@@ -392,12 +365,29 @@ impl Experiment for BaseballExperiment {
         check_range("goal_sigma", self.goal_sigma, 1e-4, 1.0)
     }
 
-    fn train_for(&self, task: &Baseball) -> TrainConfig {
-        self.train_for_setup(task.setup())
+    /// The run's settings: [`Self::train`], with the line search of [`Self::arm_line_search`]
+    /// filled in where it applies.
+    fn effective_train(&self) -> TrainConfig {
+        let mut train = self.train.clone();
+        if self.arm_line_search && train.step_halving && train.line_search.is_empty() {
+            // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
+            // limits were read as a motor's) left the human body at 1.33× instead of 2.20×.
+            train.line_search = ARM_LINE_SEARCH.to_vec();
+        }
+        train
     }
 
-    fn learner_for(&self, task: &Baseball) -> LearnerConfig {
-        self.learner_for_setup(task.setup())
+    /// The learner's settings: [`Self::learner`], with eNAC's `ridge` (left null) on. A long
+    /// chain's primitive has more unknowns than the plain regression can afford to wait for: the
+    /// human body's 105 took 106 swings per estimate, all lost at a rejected step, and reached
+    /// 1.12× and 1.46× at seeds 2 and 3; on the shipped arm the ridge lets eNAC update every 4
+    /// swings (issue 20).
+    fn effective_learner(&self) -> LearnerConfig {
+        let mut learner = self.learner.clone();
+        if learner.ridge.is_none() && learner.algorithm == Algorithm::Enac {
+            learner.ridge = Some(true);
+        }
+        learner
     }
 
     fn build(&self) -> Result<(Baseball, Policy)> {
@@ -434,8 +424,8 @@ impl Experiment for BaseballExperiment {
                     .unwrap_or(1.0),
             goal_offset_rad: finished.task.learned_goal_offset(&finished.run.policy),
             updates: finished.run.update,
-            line_search: self.train_for_setup(setup).line_search,
-            ridge: self.learner_for_setup(setup).ridge.unwrap_or(false),
+            line_search: self.effective_train().line_search,
+            ridge: self.effective_learner().ridge.unwrap_or(false),
             rollouts: self.train.rollouts,
             episodes: finished.run.episodes,
             initial_distance_m: first,
@@ -540,7 +530,7 @@ pub struct BaseballSummary {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub line_search: Vec<f64>,
     /// Whether eNAC's regression was ridge-regularised (`learner.ridge`, or on by
-    /// [`BaseballExperiment::learner_for_setup`]); absent when not.
+    /// [`Experiment::effective_learner`]); absent when not.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub ridge: bool,
     /// Exploring rollouts per update.

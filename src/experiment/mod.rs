@@ -63,16 +63,15 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     fn train_mut(&mut self) -> &mut TrainConfig;
     /// Builds the task and the initial policy (deterministic in the configuration and seed).
     fn build(&self) -> Result<(Self::Task, Policy)>;
-    /// The run's settings for `task` as built: [`Self::train`] unless the experiment fills in
-    /// what the configuration left to the task (the baseball swing of an arm with a generated
-    /// demonstration searches along its steps, [`baseball::BaseballExperiment::arm_line_search`]).
-    fn train_for(&self, _task: &Self::Task) -> TrainConfig {
+    /// The run's settings: [`Self::train`] unless the experiment fills in
+    /// what the configuration left to the task (the baseball swing searches along its steps,
+    /// [`baseball::BaseballExperiment::arm_line_search`]).
+    fn effective_train(&self) -> TrainConfig {
         self.train().clone()
     }
-    /// The learner's settings for `task` as built: [`Self::learner`] unless the experiment fills
-    /// in what the configuration left to the task (eNAC's ridge for a baseball arm with a
-    /// generated demonstration, [`baseball::BaseballExperiment::learner_for_setup`]).
-    fn learner_for(&self, _task: &Self::Task) -> LearnerConfig {
+    /// The learner's settings: [`Self::learner`] unless the experiment fills
+    /// in what the configuration left to the task (eNAC's ridge on the baseball task).
+    fn effective_learner(&self) -> LearnerConfig {
         self.learner().clone()
     }
     /// `algorithm` if this experiment runs it, else an error naming `field` and listing those it
@@ -246,7 +245,7 @@ pub fn run_built<'a, E: Experiment>(
     observers: Observers<'a, E::Task>,
 ) -> Result<Finished<E>> {
     let Built { task, initial } = built;
-    let learner = experiment.learner_for(&task).build()?;
+    let learner = experiment.effective_learner().build()?;
     let (mut run, wall_before) = match options.resume {
         Some(c) => (Run::resume(c.run, learner)?, c.wall_s),
         None => (Run::new(initial.clone(), learner), 0.0),
@@ -267,7 +266,7 @@ pub fn run_built<'a, E: Experiment>(
             all.push(c);
         }
         all.extend(observers);
-        run.train(&task, &experiment.train_for(&task), pool, &mut all)?
+        run.train(&task, &experiment.effective_train(), pool, &mut all)?
     };
     Ok(Finished {
         task,

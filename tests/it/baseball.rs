@@ -7,10 +7,11 @@ use crate::common;
 use std::fs;
 use std::path::Path;
 
-/// A short run: 20 updates of the default 10 rollouts, seed 1.
+/// A short run: 200 swings of the defaults (updates of 4 exploring swings and a line search of 4
+/// along each step, the searched swings counted in the budget), seed 1.
 const SHORT_RUN: [&str; 4] = ["--episodes", "200", "--seed", "1"];
-/// Its updates.
-const SHORT_UPDATES: usize = 20;
+/// Its swings.
+const SHORT_EPISODES: u64 = 200;
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
@@ -31,32 +32,36 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
     let out = common::nac_sim(dir, &args);
     assert!(out.status.success(), "{}", common::stderr(&out));
     // Not a terminal: plain progress lines, one per update and the final evaluation.
+    let summary = json(&dir.join(summary));
     assert_eq!(
         common::stderr(&out)
             .lines()
             .filter(|l| l.starts_with("update "))
             .count(),
-        SHORT_UPDATES + 1
+        summary["curve"].as_array().unwrap().len()
     );
-    json(&dir.join(summary))
+    summary
 }
 
 /// Final distance of the short run (m), measured when the test was written (default
-/// configuration, 20 updates × 10 rollouts, seed 1; eNAC carrying its statistics with β = 0.9,
-/// step halving; 18.0144 m under the motor-row drive before issue 21; 17.3989 m before eNAC
-/// left the tee strikes' penalty out of its regression, issue 20). Change it only deliberately,
-/// saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 17.8656;
+/// configuration, 200 swings in 27 updates, seed 1; eNAC's ridge regression carried with
+/// β = 0.9 over updates of 4, σ 20, the line search, the learned duration: issue 20's defaults;
+/// 17.8656 m before them, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
+/// under the motor-row drive before issue 21; 17.3989 m before eNAC left the tee strikes'
+/// penalty out of its regression). Change it only deliberately, saying why.
+const GOLDEN_FINAL_DISTANCE_M: f64 = 19.7059;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
 /// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
 /// must get there within 600, as the paper's few hundred episodes.
 const OLD_DEFAULT_AT_3000_M: f64 = 16.73;
 /// Tolerance (m). A learning run chains contact physics in f32, regressions and steps, and a
-/// strike is a cliff in an exploring swing's return (−10 m instead of its distance): perturbing
-/// the demonstration by 1e-14 or 1e-11 (relative) flips single swings of a batch and moved this
-/// result by 0.02–0.33 m in eight of eight trials. 0.7 m is twice that, while a change of the
-/// learner, the noise or the physics moves the result by metres (σ = 100 instead of 10: 9.9 m).
-const TOLERANCE_M: f64 = 0.7;
+/// strike is a cliff in an exploring swing's return (−10 m instead of its distance): under the
+/// defaults before issue 20, perturbing the demonstration by 1e-14 or 1e-11 (relative) flipped
+/// single swings of a batch and moved this result by 0.02–0.33 m in eight of eight trials; under
+/// today's, scaling it by 1 ± 1e-14 … 1e-8 moved it by at most 0.002 m in eight trials (the
+/// line search keeps only better swings). 0.5 m stays above the older spread, while a change of
+/// the learner, the noise or the physics moves the result by metres.
+const TOLERANCE_M: f64 = 0.5;
 /// The short run must reach at least this far (m), and this many times the imitation's distance.
 const FLOOR_M: f64 = 13.0;
 const RATIO: f64 = 2.0;
@@ -94,9 +99,14 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     ] {
         assert!(one.get(key).is_some(), "summary lacks {key}");
     }
-    assert_eq!(one["episodes"], SHORT_UPDATES * 10);
+    // The budget, spent in whole updates: at most one update's 8 swings beyond it.
+    let episodes = one["episodes"].as_u64().unwrap();
+    assert!(
+        (SHORT_EPISODES..SHORT_EPISODES + 8).contains(&episodes),
+        "{episodes} swings"
+    );
     let curve = one["curve"].as_array().unwrap();
-    assert_eq!(curve.len(), SHORT_UPDATES + 1);
+    let updates = curve.len() - 1;
     for key in ["update", "episodes", "distance_m", "return"] {
         assert!(curve[0].get(key).is_some(), "curve point lacks {key}");
     }
@@ -108,7 +118,7 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     );
     assert!(
         last > FLOOR_M && last > RATIO * initial,
-        "{SHORT_UPDATES} updates improve the distance: {initial} → {last} m"
+        "{updates} updates improve the distance: {initial} → {last} m"
     );
     assert!(
         (last - GOLDEN_FINAL_DISTANCE_M).abs() < TOLERANCE_M,
@@ -122,11 +132,10 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
         .find(|p| p["distance_m"].as_f64().unwrap() >= OLD_DEFAULT_AT_3000_M)
         .map(|p| p["episodes"].as_u64().unwrap());
     assert!(reached.is_some_and(|e| e <= 600), "reached at {reached:?}");
-    // Step halving, as it claims: the curve holds the best policy (its return never falls); a
-    // step taken and rejected shows as the held policy evaluated again (the same return, bit for
-    // bit, since the swing is deterministic) while every accepted step moved the return (eNAC takes
-    // no step until its regression holds dim θ + 1 rollouts); the summary counts the rejections.
-    // It acted in this run, and not on every step.
+    // The line search, as it claims: the curve holds the best policy (its return never falls); a
+    // step no factor made better shows as the held policy evaluated again (the same return, bit
+    // for bit, since the swing is deterministic) while every accepted step moved the return; the
+    // summary counts the rejections. It acted in this run, and not on every step.
     let returns: Vec<f64> = curve
         .iter()
         .map(|p| p["return"].as_f64().unwrap())
@@ -149,8 +158,8 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     let rejected = one["rejected_policies"].as_u64().unwrap() as usize;
     assert_eq!(held_again, rejected, "returns {returns:?}");
     assert!(
-        rejected > 0 && rejected < SHORT_UPDATES,
-        "{rejected} of {SHORT_UPDATES} steps rejected"
+        rejected > 0 && rejected < updates,
+        "{rejected} of {updates} steps rejected"
     );
 
     // The saved policy replays the final distance exactly.
@@ -180,7 +189,11 @@ fn bad_options_get_clear_errors_and_leave_outputs_alone() {
     fs::write(p.join("baseball.rrd"), b"old recording").unwrap();
     fs::write(p.join("baseball_policy.json"), b"old policy").unwrap();
     fs::write(p.join("neg.json"), r#"{"sigma": -3}"#).unwrap();
-    fs::write(p.join("fresh.json"), r#"{"learner": {"forgetting": 0}}"#).unwrap();
+    fs::write(
+        p.join("fresh.json"),
+        r#"{"learner": {"forgetting": 0, "ridge": false}}"#,
+    )
+    .unwrap();
     fs::write(
         p.join("goal0.json"),
         r#"{"learn_goal": true, "goal_sigma": 0}"#,
@@ -190,7 +203,7 @@ fn bad_options_get_clear_errors_and_leave_outputs_alone() {
         (vec!["baseball", "--rollouts", "0"], "--rollouts"),
         (
             vec!["baseball", "--rollouts", "20", "--config", "fresh.json"],
-            "at least 57",
+            "at least 58",
         ),
         (
             vec!["baseball", "--algo", "cmaes", "--exploration", "action"],

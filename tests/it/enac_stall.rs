@@ -191,7 +191,10 @@ fn exploration_backoff_narrows_sigma_at_each_rejection() {
     let p = dir.path();
     std::fs::write(
         p.join("backoff.json"),
-        r#"{"train": {"exploration_backoff": 0.5}}"#,
+        // Step halving alone (no line search), as before the defaults of issue 20, which a
+        // rejection narrows: σ 10, updates of 10, the weights only, the plain regression.
+        r#"{"sigma": 10, "arm_line_search": false, "learn_duration": false,
+            "learner": {"ridge": false}, "train": {"rollouts": 10, "exploration_backoff": 0.5}}"#,
     )
     .unwrap();
     let out = crate::common::nac_sim(
@@ -235,7 +238,9 @@ fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
     let p = dir.path();
     std::fs::write(
         p.join("search.json"),
-        r#"{"train": {"line_search": [4, 1, 0.25], "exploration_backoff": 0.5}}"#,
+        // Updates of 10 (the count below), the weights only, the plain regression.
+        r#"{"sigma": 10, "learn_duration": false, "learner": {"ridge": false},
+            "train": {"rollouts": 10, "line_search": [4, 1, 0.25], "exploration_backoff": 0.5}}"#,
     )
     .unwrap();
     let run = |summary: &str| {
@@ -284,9 +289,8 @@ fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
 
 /// `arm_line_search`: an arm whose demonstration is generated (here the shipped arm under other
 /// joint names, so that the shipped demonstration does not fit) searches along its steps by
-/// default, with the factors the summary reports, and spends its searched swings from the
-/// budget; `"arm_line_search": false` gives the plain step back. The shipped arm's default run,
-/// with its own demonstration, does not search (its goldens in `baseball.rs` hold).
+/// default, as every arm does since issue 20, with the factors the summary reports, and spends
+/// its searched swings from the budget; `"arm_line_search": false` gives the plain step back.
 #[test]
 fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
     let dir = tempfile::tempdir().unwrap();
@@ -333,13 +337,17 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
         searched["updates"].as_u64().unwrap(),
     );
     assert!(
-        episodes >= 150 && episodes > 10 * updates,
+        episodes >= 150 && episodes > 4 * updates,
         "{episodes} swings in {updates} updates"
     );
     let (plain, stdout) = run("plain.json.summary", &["--config", "plain.json"]);
     assert!(plain.get("line_search").is_none(), "{plain}");
     assert!(stdout.contains("step halving"), "{stdout}");
-    assert_eq!(plain["episodes"].as_u64(), Some(150));
+    assert_eq!(
+        plain["episodes"].as_u64(),
+        Some(152),
+        "150 rounded up to updates of 4"
+    );
     std::fs::write(p.join("plain_lsq.json"), r#"{"learner": {"ridge": false}}"#).unwrap();
     let (lsq, stdout) = run("lsq.json", &["--config", "plain_lsq.json"]);
     assert!(lsq.get("ridge").is_none(), "{lsq}");

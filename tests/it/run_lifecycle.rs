@@ -104,12 +104,16 @@ fn resumes_exactly<E: Experiment>(e: &E, after: usize) {
     )
     .unwrap();
     assert!(resumed.complete);
-    let updates = e.train().updates();
     assert_eq!(script.calls.first().unwrap(), &format!("start {after}"));
-    assert_eq!(
-        script.calls.last().unwrap(),
-        &format!("finish {updates} true")
-    );
+    // A run that searches along its steps ends when its swings reach the budget, which may be
+    // before `train.updates()`; the summaries below say whether it ended where the full run did.
+    let last = script.calls.last().unwrap();
+    let finished_at: usize = last
+        .strip_prefix("finish ")
+        .and_then(|rest| rest.strip_suffix(" true"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{}: last call {last}", E::NAME));
+    assert!(finished_at > after && finished_at <= e.train().updates());
     let resumed = e.summarize(&resumed).unwrap();
     assert_eq!(
         without_wall_time(&resumed),
@@ -144,9 +148,14 @@ fn every_experiment_checkpoints_and_resumes_bit_identically() {
     let mut halving = BaseballExperiment::default();
     halving.train.episodes = 80;
     halving.train.rollouts = 10;
-    halving.learner.forgetting = 0.9;
-    assert!(halving.train.step_halving);
+    halving.arm_line_search = false;
+    assert!(halving.train.step_halving && halving.learner.forgetting == 0.9);
     resumes_exactly(&halving, 7);
+    // The default run: eNAC's ridge regression carried over updates of 4 swings, the line
+    // search along each step (4 more swings), the learned duration.
+    let mut searched = BaseballExperiment::default();
+    searched.train.episodes = 64;
+    resumes_exactly(&searched, 3);
 }
 
 fn json(path: &Path) -> serde_json::Value {
