@@ -102,7 +102,7 @@ pub struct BaseballExperiment {
     /// with step halving and the line search for the gradient learners.
     pub train: TrainConfig,
     /// Record the mean policy's swing every this many updates (and always the first and the
-    /// last). Default 10.
+    /// last). Default 20 (the default run's 84 updates of 8 swings each: 6 swings side by side).
     pub record_every: usize,
 }
 
@@ -164,7 +164,7 @@ impl BaseballExperiment {
                 exploration_backoff: None,
                 line_search: Vec::new(),
             },
-            record_every: 10,
+            record_every: 20,
             learn_sigma: false,
             learn_duration: true,
             arm_line_search: true,

@@ -244,6 +244,19 @@ impl Enac {
     /// it still gives an estimate, which tends to the baseline-corrected vanilla gradient
     /// Σ cᵢ ψᵢ (Rᵢ − J̄) as λ grows. Needs two rows.
     pub fn solve_ridge(s: &EnacStatistics) -> Result<RidgeSolution> {
+        Self::solve_ridge_if_scorable(s)?.ok_or_else(|| Error::Learner {
+            learner: "enac",
+            message: format!(
+                "no ridge penalty leaves degrees of freedom to score ({} rows)",
+                s.rows
+            ),
+        })
+    }
+
+    /// [`Self::solve_ridge`], or `None` when generalized cross-validation has no penalty to score
+    /// because the rows' weight, Σ cᵢ, leaves no degree of freedom beyond the fit's (two rows
+    /// forgotten by β a few times: the learner then waits for new rows).
+    fn solve_ridge_if_scorable(s: &EnacStatistics) -> Result<Option<RidgeSolution>> {
         let d = s.phi.nrows().saturating_sub(1);
         let n = if d == 0 { 0.0 } else { s.phi[(d, d)] };
         if s.rows < 2 || d == 0 || n <= 0.0 {
@@ -290,18 +303,14 @@ impl Enac {
             (left > 0.5).then(|| n * rss.max(0.0) / (left * left))
         };
         let (lo, hi, steps) = RIDGE_GRID;
-        let lambda = std::iter::once(0.0)
+        let Some(lambda) = std::iter::once(0.0)
             .chain((0..steps).map(|k| 10f64.powf(lo + (hi - lo) * k as f64 / (steps - 1) as f64)))
             .filter_map(|l| score(l).filter(|g| g.is_finite()).map(|g| (l, g)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(l, _)| l)
-            .ok_or_else(|| Error::Learner {
-                learner: "enac",
-                message: format!(
-                    "no ridge penalty leaves degrees of freedom to score ({} rows)",
-                    s.rows
-                ),
-            })?;
+        else {
+            return Ok(None);
+        };
         let l = lambda * mean_value;
         let coefficients = DVector::from_iterator(
             d,
@@ -321,10 +330,10 @@ impl Enac {
                 message: "the ridge regression gave a non-finite solution".into(),
             });
         }
-        Ok(RidgeSolution {
+        Ok(Some(RidgeSolution {
             solution: EnacSolution { w, j },
             lambda,
-        })
+        }))
     }
 }
 
@@ -379,20 +388,25 @@ impl Learner for Enac {
         }
         let d = batch[0].dim;
         let needed = if self.ridge { 2 } else { d + 1 };
+        // Still collecting rows for a first estimate: too few, or (ridge) too little weight left
+        // after forgetting for cross-validation to score a penalty.
+        let collecting = Update {
+            step: None,
+            gradient: DVector::zeros(d),
+            exploration: None,
+            diagnostics: Diagnostics {
+                trajectories: self.statistics.rows,
+                ..Diagnostics::default()
+            },
+        };
         if self.statistics.rows < needed {
-            // Still collecting rows for a first estimate.
-            return Ok(Update {
-                step: None,
-                gradient: DVector::zeros(d),
-                exploration: None,
-                diagnostics: Diagnostics {
-                    trajectories: self.statistics.rows,
-                    ..Diagnostics::default()
-                },
-            });
+            return Ok(collecting);
         }
         let solution = if self.ridge {
-            Self::solve_ridge(&self.statistics)?.solution
+            match Self::solve_ridge_if_scorable(&self.statistics)? {
+                Some(ridge) => ridge.solution,
+                None => return Ok(collecting),
+            }
         } else {
             Self::solve_statistics(&self.statistics)?
         };

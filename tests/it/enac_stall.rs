@@ -171,12 +171,18 @@ fn probe(
 #[test]
 #[ignore = "the issue-20 diagnosis: about 2 minutes; run with --ignored --nocapture"]
 fn enac_stall() {
-    // The defaults before issue 20: σ fixed, every row in the regression.
+    // The defaults before issue 20: σ 10 fixed, updates of 10, the weights alone, every row in
+    // the plain regression, step halving without a search.
     let mut exp = BaseballExperiment {
         learn_sigma: false,
+        sigma: 10.0,
+        learn_duration: false,
+        arm_line_search: false,
         ..BaseballExperiment::default()
     };
+    exp.train.rollouts = 10;
     exp.learner.exclude_penalised = false;
+    exp.learner.ridge = Some(false);
     let built = nac_sim::experiment::build(&exp).unwrap();
     let task = Arc::new(built.task);
     diagnose("default eNAC", &exp, &task);

@@ -162,6 +162,60 @@ fn enac_with_ridge_steps_before_it_has_dim_theta_plus_one_rows() {
     assert!(err.contains("ridge"), "{err}");
 }
 
+/// eNAC with the ridge and penalised rows left out: two rows, then batches whose every rollout is
+/// penalised. Each step forgets the two rows by β; once their weight leaves cross-validation no
+/// degree of freedom, eNAC waits for new rows (no step) instead of failing the run (a 3000-swing
+/// baseball run did, with updates of 4), and steps again once they come.
+#[test]
+fn enac_with_ridge_waits_for_rows_when_forgetting_has_left_too_little_weight() {
+    use nac_sim::learn::LearnerConfig;
+    let mut rng = stream(22, Purpose::Fixture, &[]);
+    let d = 12;
+    let mut trajectory = |penalised: bool| {
+        let score = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
+        Trajectory {
+            dim: d,
+            features: Vec::new(),
+            actions: Vec::new(),
+            rewards: vec![score[0] + 1.0],
+            step_scores: score.as_slice().to_vec(),
+            episode_score: DVector::zeros(d),
+            perturbation: DVector::zeros(d),
+            critic_features: Vec::new(),
+            critic_dim: 0,
+            terminated: false,
+            penalised,
+        }
+    };
+    let fresh: Vec<Trajectory> = (0..2).map(|_| trajectory(false)).collect();
+    let struck: Vec<Trajectory> = (0..4).map(|_| trajectory(true)).collect();
+    let mut enac = LearnerConfig {
+        step: StepRule::Normalized { epsilon: 1.0 },
+        forgetting: 0.5,
+        ridge: Some(true),
+        exclude_penalised: true,
+        ..LearnerConfig::default()
+    }
+    .build()
+    .unwrap();
+    fn refs(b: &[Trajectory]) -> Vec<&Trajectory> {
+        b.iter().collect()
+    }
+    assert!(enac.update(&refs(&fresh), 1.0).unwrap().step.is_some());
+    let mut waited = 0;
+    for _ in 0..6 {
+        let update = enac.update(&refs(&struck), 1.0).unwrap();
+        if update.step.is_none() {
+            waited += 1;
+        } else {
+            assert_eq!(waited, 0, "it stepped again without new rows");
+        }
+    }
+    assert!(waited > 0, "still stepping on rows of weight 2·0.5⁶");
+    let more: Vec<Trajectory> = (0..2).map(|_| trajectory(false)).collect();
+    assert!(enac.update(&refs(&more), 1.0).unwrap().step.is_some());
+}
+
 #[test]
 fn enac_rejects_too_few_rollouts_and_rank_deficiency() {
     let rows: Vec<(DVector<f64>, f64, f64)> = (0..3)
