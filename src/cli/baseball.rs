@@ -144,12 +144,11 @@ fn print_header(prepared: &Prepared<BaseballExperiment>) {
     let cfg = &prepared.config;
     let start = prepared.start_update();
     println!(
-        "baseball: {} with {} exploration (σ = {}), {} updates × {} rollouts, seed {}, {} threads{}",
+        "baseball: {} with {} exploration (σ = {}), {}, seed {}, {} threads{}",
         cfg.learner.algorithm.name(),
         cfg.exploration.name(),
         cfg.sigma,
-        cfg.train.updates(),
-        cfg.train.rollouts,
+        cfg.run_size(),
         cfg.train.seed,
         prepared.pool.current_num_threads(),
         if start > 0 {

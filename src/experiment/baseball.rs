@@ -183,6 +183,23 @@ impl BaseballExperiment {
         }
     }
 
+    /// The run's size in words: `N updates × R rollouts`, or with a line search, whose swings
+    /// count in the budget and end the run before its updates are all taken, `E swings in
+    /// updates of R rollouts and a line search of K`.
+    pub fn run_size(&self) -> String {
+        let train = self.effective_train();
+        if train.line_search.is_empty() {
+            format!("{} updates × {} rollouts", train.updates(), train.rollouts)
+        } else {
+            format!(
+                "{} swings in updates of {} rollouts and a line search of {}",
+                train.episodes,
+                train.rollouts,
+                train.line_search.len() * train.evaluation_rollouts
+            )
+        }
+    }
+
     /// The run's settings as a Markdown list, for the recording's text panel; with the `setup`
     /// built, as the run applies them (a generated demonstration, the arm's line search).
     pub fn settings_markdown(&self, setup: Option<&SwingSetup>) -> String {
@@ -191,12 +208,11 @@ impl BaseballExperiment {
             StepRule::Normalized { epsilon } => format!("ε = {epsilon} in the Fisher metric"),
         };
         let mut text = format!(
-            "- learner: {} ({step})\n- exploration: {}, σ = {}\n- {} updates × {} rollouts, seed {}\n- arm: {}\n- demonstration: {}",
+            "- learner: {} ({step})\n- exploration: {}, σ = {}\n- {}, seed {}\n- arm: {}\n- demonstration: {}",
             self.learner.algorithm.name(),
             self.exploration.name(),
             self.sigma,
-            self.train.updates(),
-            self.train.rollouts,
+            self.run_size(),
             self.train.seed,
             self.swing.scene.urdf.display(),
             match setup {
