@@ -89,8 +89,8 @@ pub struct BaseballExperiment {
     /// Learn the primitive's goal too: an offset per joint from the imitation's goal (rad), an
     /// episodic parameter explored by `goal_sigma` per swing, within
     /// ±[`GOAL_OFFSET_MAX_RAD`](crate::tasks::baseball::GOAL_OFFSET_MAX_RAD); for every learner
-    /// alike. Default false: the shipped arm's comparison keeps the paper's weights-only
-    /// primitive (README, "Why eNAC stalls", measures what the goal adds).
+    /// alike. Default false: on the shipped arm it did not lift eNAC (20.90 m against 20.87,
+    /// seeds 1–10) and sent PoWER's seed 8 onto the tee (README, "Why eNAC stalls").
     pub learn_goal: bool,
     /// Standard deviation of each goal offset's draw per swing (rad). Default 0.02 (of 0.02,
     /// 0.05 and 0.1 on the shipped arm: at 0.05 a third of PoWER's exploring swings strike the
@@ -200,8 +200,9 @@ impl BaseballExperiment {
         }
     }
 
-    /// The run's settings as a Markdown list, for the recording's text panel; with the `setup`
-    /// built, as the run applies them (a generated demonstration, the arm's line search).
+    /// The run's settings as a Markdown list, for the recording's text panel, as the run applies
+    /// them (the line search, the ridge); with the `setup` built, whether its demonstration was
+    /// generated.
     pub fn settings_markdown(&self, setup: Option<&SwingSetup>) -> String {
         let step = match self.learner.step {
             StepRule::Fixed { alpha } => format!("fixed, α = {alpha}"),

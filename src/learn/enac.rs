@@ -390,22 +390,23 @@ impl Learner for Enac {
         let needed = if self.ridge { 2 } else { d + 1 };
         // Still collecting rows for a first estimate: too few, or (ridge) too little weight left
         // after forgetting for cross-validation to score a penalty.
-        let collecting = Update {
+        let rows = self.statistics.rows;
+        let collecting = || Update {
             step: None,
             gradient: DVector::zeros(d),
             exploration: None,
             diagnostics: Diagnostics {
-                trajectories: self.statistics.rows,
+                trajectories: rows,
                 ..Diagnostics::default()
             },
         };
         if self.statistics.rows < needed {
-            return Ok(collecting);
+            return Ok(collecting());
         }
         let solution = if self.ridge {
             match Self::solve_ridge_if_scorable(&self.statistics)? {
                 Some(ridge) => ridge.solution,
-                None => return Ok(collecting),
+                None => return Ok(collecting()),
             }
         } else {
             Self::solve_statistics(&self.statistics)?

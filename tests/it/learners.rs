@@ -108,6 +108,24 @@ fn enac_ridge_keeps_an_exact_fit_and_estimates_from_fewer_rows_than_unknowns() {
     assert!(err.contains("two rollouts"), "{err}");
 }
 
+/// A one-step trajectory of dim `score.len()` whose step score is `score` and return `reward`.
+fn one_step(score: &DVector<f64>, reward: f64, penalised: bool) -> Trajectory {
+    let d = score.len();
+    Trajectory {
+        dim: d,
+        features: Vec::new(),
+        actions: Vec::new(),
+        rewards: vec![reward],
+        step_scores: score.as_slice().to_vec(),
+        episode_score: DVector::zeros(d),
+        perturbation: DVector::zeros(d),
+        critic_features: Vec::new(),
+        critic_dim: 0,
+        terminated: false,
+        penalised,
+    }
+}
+
 /// `learner.ridge`: eNAC steps from its first batch instead of waiting for dim θ + 1 rows, its
 /// step uphill; the other learners refuse the option, naming it.
 #[test]
@@ -119,19 +137,7 @@ fn enac_with_ridge_steps_before_it_has_dim_theta_plus_one_rows() {
     let batch: Vec<Trajectory> = (0..10)
         .map(|_| {
             let score = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
-            Trajectory {
-                dim: d,
-                features: Vec::new(),
-                actions: Vec::new(),
-                rewards: vec![score.dot(&w_true)],
-                step_scores: score.as_slice().to_vec(),
-                episode_score: DVector::zeros(d),
-                perturbation: DVector::zeros(d),
-                critic_features: Vec::new(),
-                critic_dim: 0,
-                terminated: false,
-                penalised: false,
-            }
+            one_step(&score, score.dot(&w_true), false)
         })
         .collect();
     let refs: Vec<&Trajectory> = batch.iter().collect();
@@ -173,19 +179,7 @@ fn enac_with_ridge_waits_for_rows_when_forgetting_has_left_too_little_weight() {
     let d = 12;
     let mut trajectory = |penalised: bool| {
         let score = DVector::from_fn(d, |_, _| standard_normal(&mut rng));
-        Trajectory {
-            dim: d,
-            features: Vec::new(),
-            actions: Vec::new(),
-            rewards: vec![score[0] + 1.0],
-            step_scores: score.as_slice().to_vec(),
-            episode_score: DVector::zeros(d),
-            perturbation: DVector::zeros(d),
-            critic_features: Vec::new(),
-            critic_dim: 0,
-            terminated: false,
-            penalised,
-        }
+        one_step(&score, score[0] + 1.0, penalised)
     };
     let fresh: Vec<Trajectory> = (0..2).map(|_| trajectory(false)).collect();
     let struck: Vec<Trajectory> = (0..4).map(|_| trajectory(true)).collect();
