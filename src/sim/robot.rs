@@ -261,6 +261,14 @@ impl Robot {
         }
     }
 
+    /// Sets how many physics steps the arm's multibody reuses its semi-implicit Coriolis matrix
+    /// ([`crate::sim::scene::SceneConfig::coriolis_refresh`]; 1: every step, as Rapier does).
+    pub fn set_coriolis_refresh(&self, world: &mut PhysicsWorld, steps: usize) {
+        if let Some(mb) = world.multibody_joints.get_multibody_mut(self.multibody) {
+            mb.set_coriolis_refresh(u32::try_from(steps).unwrap_or(u32::MAX));
+        }
+    }
+
     /// Clamps every joint's velocity to its URDF speed limit (an inelastic velocity stop, applied
     /// after a physics step); the next step starts from the clamped velocities.
     pub fn clamp_joint_speeds(&self, world: &mut PhysicsWorld) {

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::assets::resolve_asset;
 use crate::error::{Error, Result, Within, check_range};
-use crate::sim::actuator::ActuatorConfig;
+use crate::sim::actuator::{ActuatorConfig, Drive};
 use crate::sim::bat::{BatChoice, BatModel};
 use crate::sim::flight::{Aerodynamics, Field, GRAVITY, Projectile};
 use crate::sim::impact::ImpactConfig;
@@ -29,6 +29,12 @@ use crate::sim::model::BodyGroups;
 use crate::sim::model::RobotModel;
 use crate::sim::robot::Robot;
 use crate::sim::strikes::{Obstacle, Strike, StrikeDetector, StrikeKind};
+
+/// [`SceneConfig::coriolis_refresh`] under the implicit PD drive (physics steps). Over the eight
+/// swings of `bench accuracy` the joint angles and bat speed stay as close to the converged swing
+/// as when the matrix is formed every step, exit speed, launch, spin and distance within 3 % of
+/// that error, for 17 % fewer instructions per swing (README, "Speed and accuracy").
+pub const DEFAULT_CORIOLIS_REFRESH: usize = 4;
 
 /// Everything physical about the scene. Lengths in m, masses in kg, times in s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -88,6 +94,13 @@ pub struct SceneConfig {
     pub solver_iterations: usize,
     /// Projected Gauss–Seidel sweeps within each solver iteration. Default 1.
     pub pgs_iterations: usize,
+    /// Physics steps the arm reuses its semi-implicit Coriolis matrix (`dt` times the velocity
+    /// derivative of the Coriolis, centrifugal and gyroscopic forces, which Rapier adds to the
+    /// mass matrix the free accelerations are solved with) before forming it again (at once
+    /// when the step length changed). 1 forms it every step, as Rapier does. Default null: 4
+    /// under the `implicit_pd` drive, 1 under `motor_rows` (so the 64-substep reference of
+    /// `bench accuracy` stays Rapier's own integration).
+    pub coriolis_refresh: Option<usize>,
     /// The joints' actuator model (torque–velocity relation, braking).
     pub actuators: ActuatorConfig,
     /// The bat–ball collision model.
@@ -116,6 +129,7 @@ impl Default for SceneConfig {
             dt: 0.001,
             solver_iterations: 1,
             pgs_iterations: 1,
+            coriolis_refresh: None,
             actuators: ActuatorConfig::default(),
             impact: ImpactConfig::default(),
             air: Aerodynamics::default(),
@@ -145,6 +159,9 @@ impl SceneConfig {
         check_range("dt", self.dt, 1e-5, 0.01)?;
         check_count("solver_iterations", self.solver_iterations, 1, 100)?;
         check_count("pgs_iterations", self.pgs_iterations, 1, 100)?;
+        if let Some(steps) = self.coriolis_refresh {
+            check_count("coriolis_refresh", steps, 1, 1000)?;
+        }
         if self.end_link.is_empty() {
             return Err(Error::invalid("end_link", "must name a link"));
         }
@@ -152,6 +169,14 @@ impl SceneConfig {
         self.actuators.validate().within("actuators")?;
         self.impact.validate().within("impact")?;
         self.air.validate().within("air")
+    }
+
+    /// [`Self::coriolis_refresh`] as it applies: the setting, or its default for the drive.
+    pub fn effective_coriolis_refresh(&self) -> usize {
+        self.coriolis_refresh.unwrap_or(match self.actuators.drive {
+            Drive::ImplicitPd => DEFAULT_CORIOLIS_REFRESH,
+            Drive::MotorRows => 1,
+        })
     }
 
     /// Where the robot comes from and how it is compiled.
@@ -292,6 +317,7 @@ impl Scene {
             q0,
             robot.end_link,
         )?;
+        robot_in_world.set_coriolis_refresh(&mut world, config.effective_coriolis_refresh());
         let strikes = StrikeDetector::new(
             &robot.model,
             &robot_in_world.shapes,

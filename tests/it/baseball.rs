@@ -46,10 +46,11 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 /// Final distance of the short run (m), measured when the test was written (default
 /// configuration, 200 swings in 27 updates, seed 1; eNAC's ridge regression carried with
 /// β = 0.9 over updates of 4, σ 20, the line search, the learned duration: issue 20's defaults;
-/// 17.8656 m before them, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
+/// 19.7059 m before the implicit PD drive reused its Coriolis matrix over 4 steps (issue 21);
+/// 17.8656 m before issue 20's defaults, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
 /// under the motor-row drive before issue 21; 17.3989 m before eNAC left the tee strikes'
 /// penalty out of its regression). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 19.7059;
+const GOLDEN_FINAL_DISTANCE_M: f64 = 19.9076;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
 /// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
 /// must get there within 600, as the paper's few hundred episodes.
@@ -113,7 +114,7 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     let initial = one["initial_distance_m"].as_f64().unwrap();
     let last = one["final_distance_m"].as_f64().unwrap();
     assert!(
-        (initial - 6.8180).abs() < 1e-2,
+        (initial - 6.8273).abs() < 1e-2,
         "starts from the imitation swing: {initial}"
     );
     assert!(

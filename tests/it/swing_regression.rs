@@ -7,9 +7,10 @@ use nac_sim::tasks::baseball::run_swing;
 /// The imitation-initialised swing's flight distance (m), measured when this test was written
 /// (arm7.urdf with the standard bat, assets/demo_swing.json, default configuration; 6.5329 m
 /// under the motor-row drive at 4 substeps, before issue 21's implicit PD drive became the
-/// default; the converged swing scores 6.52 m). Change it only deliberately, saying why in the
+/// default; 6.8180 m before the implicit PD drive reused its Coriolis matrix over 4 steps; the
+/// converged swing scores 6.52 m). Change it only deliberately, saying why in the
 /// commit.
-const GOLDEN_DISTANCE_M: f64 = 6.8180;
+const GOLDEN_DISTANCE_M: f64 = 6.8273;
 /// Tolerance (m). Rapier works in f32: perturbing the primitive's weights by 1e-11 … 1e-8
 /// (relative) flips the rounding of some f32 motor target and moves the distance by up to 1.4 mm,
 /// whatever the size of the perturbation (see `tolerance_is_five_times_the_rounding_sensitivity`);
