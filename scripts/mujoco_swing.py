@@ -15,6 +15,10 @@ with Hill's hyperbola and enforces the speed limits), and its contacts are soft.
 
 Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7_bat.urdf] [--steps 451]
        [--repeats 30] [--integrator euler|implicitfast|rk4] [--horizon-ms 400] [--json OUT.json]
+       [--no-accuracy] [--serve]
+With --serve it writes "ready", then for every line N read from standard input times N rollouts
+and writes their times (s) as one JSON list, until its input ends: `bench mujoco` interleaves
+those batches with its own, so that both engines are timed under the same load of the machine.
 Needs `pip install mujoco==4.1.0`.
 """
 
@@ -150,6 +154,8 @@ def main():
     p.add_argument("--integrator", default="euler", choices=["euler", "implicitfast", "rk4"])
     p.add_argument("--horizon-ms", type=int, default=400, help="span of the accuracy check")
     p.add_argument("--json")
+    p.add_argument("--no-accuracy", action="store_true", help="time only (no 40x finer run)")
+    p.add_argument("--serve", action="store_true", help="time batches asked for on stdin")
     a = p.parse_args()
     names, q_des = load_targets(a.joints_csv)
     model = build(a.urdf, names, 0.001, a.integrator)
@@ -157,17 +163,31 @@ def main():
     ctrl = controls(names, q_des, a.steps)[None]
     data, state0 = initial_state(model, names, q_des[0])
     mj_rollout.rollout(model, data, state0[None], ctrl)
+    if a.serve:
+        print("ready", flush=True)
+        for line in sys.stdin:
+            batch = []
+            for _ in range(int(line)):
+                t0 = time.perf_counter()
+                mj_rollout.rollout(model, data, state0[None], ctrl)
+                batch.append(time.perf_counter() - t0)
+            print(json.dumps(batch), flush=True)
+        return 0
     times = []
     for _ in range(a.repeats):
         t0 = time.perf_counter()
         mj_rollout.rollout(model, data, state0[None], ctrl)
         times.append(time.perf_counter() - t0)
     step_only = statistics.median(times) / a.steps
-    fine = build(a.urdf, names, 0.001 / 40, a.integrator)
-    coarse_q = rollout(model, names, q_des, a.steps)
-    fine_q = rollout(fine, names, q_des, a.steps)
     horizon = min(a.horizon_ms, a.steps)
-    error = max(abs(x - y) for r, s in zip(coarse_q[:horizon], fine_q[:horizon]) for x, y in zip(r, s))
+    error = 0.0
+    if not a.no_accuracy:
+        fine = build(a.urdf, names, 0.001 / 40, a.integrator)
+        coarse_q = rollout(model, names, q_des, a.steps)
+        fine_q = rollout(fine, names, q_des, a.steps)
+        error = max(
+            abs(x - y) for r, s in zip(coarse_q[:horizon], fine_q[:horizon]) for x, y in zip(r, s)
+        )
     result = {
         "mujoco": mujoco.__version__,
         "integrator": a.integrator,

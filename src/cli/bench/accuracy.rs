@@ -1,15 +1,16 @@
 //! `bench accuracy` and `bench mujoco`: what each setting of Rapier's substeps costs and how far
 //! it is from a converged swing, and the same swing in MuJoCo side by side.
 
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
 use nac_sim::sim::actuator::Drive;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 use nac_sim::{Error, Result};
 
-use super::figures::{Figures, timed};
+use super::figures::{Figures, median, timed};
 
 /// Solver substeps per 1 ms physics step of the reference swing.
 pub const REFERENCE_SUBSTEPS: usize = 64;
@@ -97,26 +98,63 @@ pub fn accuracy(repeats: usize, figures: &mut Figures) -> Result<()> {
     Ok(())
 }
 
+/// Rollouts per engine in each round of `bench mujoco`: a round times this many nac-sim
+/// rollouts, then as many MuJoCo rollouts in the script's serving process, so that the two are
+/// timed within some 50 ms of each other, under the same load of the machine.
+const ROLLOUTS_PER_ROUND: usize = 5;
+
 /// The imitation swing in nac-sim and in MuJoCo (`scripts/mujoco_swing.py`, run with `python`),
-/// on the same arm, targets, step and rollout length: cost per rollout and per step, and each
-/// engine's joint error against its own much finer step.
-pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()> {
+/// on the same arm, targets, step and rollout length: cost per rollout and per step over
+/// `rounds` interleaved rounds of [`ROLLOUTS_PER_ROUND`] rollouts each (each engine's median over
+/// all its rollouts; the ratio of the two engines' medians within each round, its median and
+/// range over the rounds), and each engine's joint error against its own much finer step.
+pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> {
     let setup = SwingSetup::load(SwingConfig::default())?;
     let params = setup.dmp.param_vector();
     let result = run_swing(&setup, &params, true)?;
     // A recorded swing runs on to the landing; an unrecorded one stops once the ball is hit.
     let steps = run_swing(&setup, &params, false)?.outcome.physics_steps;
-    let mut ms = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let (s, r) = timed(|| run_swing(&setup, &params, false));
-        r?;
-        ms.push(s * 1e3);
+    let horizon_ms = result
+        .outcome
+        .contact_time_s
+        .map_or(steps, |t| (t * 1e3) as usize);
+    let trace = result
+        .trace
+        .as_ref()
+        .ok_or_else(|| Error::Internal("a recorded swing has no trace".into()))?;
+    let run = MujocoRun {
+        python,
+        urdf: setup.urdf_path(),
+        joints_csv: trace.joints_csv(&setup.joint_names),
+        steps,
+        repeats: ROLLOUTS_PER_ROUND,
+        horizon_ms,
+    };
+    // MuJoCo's version and accuracy from one plain run of the script.
+    let mj = run.measure()?;
+    let mut server = run.serve()?;
+    let rounds = rounds.max(1);
+    let mut ours = Vec::with_capacity(rounds * ROLLOUTS_PER_ROUND);
+    let mut theirs = Vec::with_capacity(rounds * ROLLOUTS_PER_ROUND);
+    let mut ratios = Vec::with_capacity(rounds);
+    for _ in 0..rounds {
+        let mut ms = Vec::with_capacity(ROLLOUTS_PER_ROUND);
+        for _ in 0..ROLLOUTS_PER_ROUND {
+            let (s, r) = timed(|| run_swing(&setup, &params, false));
+            r?;
+            ms.push(s * 1e3);
+        }
+        let mut mj_ms = server.batch(ROLLOUTS_PER_ROUND)?;
+        ratios.push(median(&mut ms) / median(&mut mj_ms));
+        ours.extend(ms);
+        theirs.extend(mj_ms);
     }
+    server.finish()?;
     let rollout = figures.samples(
         "mujoco.nac_sim_rollout_ms",
         "nac-sim (Rapier, the default drive and substeps): one rollout",
         "ms",
-        ms,
+        ours,
     );
     figures.single(
         "mujoco.nac_sim_step_us",
@@ -132,50 +170,33 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
         "rad",
         e.joint_rad,
     );
-    let horizon_ms = result
-        .outcome
-        .contact_time_s
-        .map_or(steps, |t| (t * 1e3) as usize);
-    let trace = result
-        .trace
-        .as_ref()
-        .ok_or_else(|| Error::Internal("a recorded swing has no trace".into()))?;
-    let run = MujocoRun {
-        python,
-        urdf: setup.urdf_path(),
-        joints_csv: trace.joints_csv(&setup.joint_names),
-        steps,
-        repeats,
-        horizon_ms,
-    };
-    let m = run.measure()?;
     println!(
         "  MuJoCo {}, implicitfast integrator, 1 ms steps:",
-        m.mujoco
+        mj.mujoco
     );
-    let mj = figures.single(
+    let mujoco_rollout = figures.samples(
         "mujoco.rollout_ms",
         "  MuJoCo: one rollout (its C++ rollout, one thread)",
         "ms",
-        m.rollout_ms_median,
+        theirs,
     );
     figures.single(
         "mujoco.step_us",
         "  MuJoCo: per physics step",
         "µs",
-        m.step_us,
+        mujoco_rollout * 1e3 / steps as f64,
     );
     figures.single(
         "mujoco.joint_error_rad",
         "  MuJoCo: joint error vs a 40× finer step, to the impact",
         "rad",
-        m.joint_error_rad_vs_fine,
+        mj.joint_error_rad_vs_fine,
     );
-    figures.single(
+    figures.samples(
         "mujoco.rollout_ratio",
-        "nac-sim / MuJoCo, per rollout",
+        "nac-sim / MuJoCo, per rollout, by round",
         "×",
-        rollout / mj,
+        ratios,
     );
     Ok(())
 }
@@ -185,11 +206,8 @@ pub fn mujoco(repeats: usize, python: &str, figures: &mut Figures) -> Result<()>
 struct MujocoFigures {
     /// MuJoCo's version.
     mujoco: String,
-    /// Median time of one rollout (ms).
-    rollout_ms_median: f64,
-    /// Time per physics step (µs).
-    step_us: f64,
-    /// Largest joint error against a 40× finer step, to the impact (rad).
+    /// Largest joint error against a 40× finer step, to the impact (rad); 0 when the script
+    /// was asked to skip it.
     joint_error_rad_vs_fine: f64,
 }
 
@@ -245,6 +263,114 @@ impl MujocoRun<'_> {
         let text = std::fs::read_to_string(&json).map_err(|e| Error::io(&json, e))?;
         serde_json::from_str(&text)
             .map_err(|e| Error::Internal(format!("MuJoCo script's JSON: {e}")))
+    }
+}
+
+impl MujocoRun<'_> {
+    /// Starts the script in its serving mode (`--serve`), with the targets in `dir`, and waits
+    /// until it is ready to time batches.
+    fn serve(&self) -> Result<MujocoServer> {
+        let dir = std::env::temp_dir().join(format!("nac-sim-mujoco-serve-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let csv = dir.join("joints.csv");
+        std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        let script = script_path();
+        let what = format!("{} {} --serve", self.python, script.display());
+        let mut child = Command::new(self.python)
+            .arg(&script)
+            .arg(&csv)
+            .args(["--urdf", &self.urdf.to_string_lossy()])
+            .args(["--steps", &self.steps.to_string()])
+            .args(["--integrator", "implicitfast", "--no-accuracy", "--serve"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .map_err(|e| Error::environment(&what, e))?;
+        let stdin = child.stdin.take();
+        let stdout = child.stdout.take().map(BufReader::new);
+        let (Some(stdin), Some(stdout)) = (stdin, stdout) else {
+            return Err(Error::environment(&what, "no pipe to the script"));
+        };
+        let mut server = MujocoServer {
+            child,
+            stdin: Some(stdin),
+            stdout,
+            what,
+            dir,
+        };
+        let line = server.line()?;
+        if line.trim() != "ready" {
+            return Err(Error::environment(&server.what, format!("said {line:?}")));
+        }
+        Ok(server)
+    }
+}
+
+/// The MuJoCo script serving timed batches of rollouts over its standard input and output.
+struct MujocoServer {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    stdout: BufReader<ChildStdout>,
+    what: String,
+    dir: PathBuf,
+}
+
+impl MujocoServer {
+    /// The next line the script writes (an error once it has ended).
+    fn line(&mut self) -> Result<String> {
+        let mut line = String::new();
+        let n = self
+            .stdout
+            .read_line(&mut line)
+            .map_err(|e| Error::environment(&self.what, e))?;
+        if n == 0 {
+            return Err(Error::environment(
+                &self.what,
+                "ended early (is MuJoCo installed? pip install mujoco==4.1.0)",
+            ));
+        }
+        Ok(line)
+    }
+
+    /// Times `n` MuJoCo rollouts; their times (ms).
+    fn batch(&mut self, n: usize) -> Result<Vec<f64>> {
+        let stdin = self
+            .stdin
+            .as_mut()
+            .ok_or_else(|| Error::Internal("the MuJoCo server was finished".into()))?;
+        writeln!(stdin, "{n}")
+            .and_then(|()| stdin.flush())
+            .map_err(|e| Error::environment(&self.what, e))?;
+        let line = self.line()?;
+        let seconds: Vec<f64> = serde_json::from_str(&line)
+            .map_err(|e| Error::environment(&self.what, format!("wrote {line:?}: {e}")))?;
+        Ok(seconds.into_iter().map(|s| s * 1e3).collect())
+    }
+
+    /// Ends the script (its input closes) and checks that it exited cleanly.
+    fn finish(mut self) -> Result<()> {
+        drop(self.stdin.take());
+        let status = self
+            .child
+            .wait()
+            .map_err(|e| Error::environment(&self.what, e))?;
+        if status.success() {
+            Ok(())
+        } else {
+            Err(Error::environment(
+                &self.what,
+                format!("exited with {status}"),
+            ))
+        }
+    }
+}
+
+impl Drop for MujocoServer {
+    fn drop(&mut self) {
+        drop(self.stdin.take());
+        let _ = self.child.wait();
+        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 
