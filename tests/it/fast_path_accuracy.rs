@@ -65,9 +65,10 @@ fn assert_converging(
     }
 }
 
-/// The default, the implicit PD drive at one substep (measured: joint 0.009 rad, bat speed
-/// 0.057 m/s, exit speed 0.26 m/s, launch 1.1°, backspin 53 rpm, distance 0.30 m; tolerances
-/// about twice that), and four substeps halve its error.
+/// The default, the implicit PD drive at one substep with its Coriolis matrix re-formed every
+/// 4th step (measured: joint 0.009 rad, bat speed 0.057 m/s, exit speed 0.27 m/s, launch 1.1°,
+/// backspin 54 rpm, distance 0.31 m; tolerances about twice that), and four substeps halve its
+/// error.
 #[test]
 fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
     let default = common::default_setup();
@@ -119,4 +120,44 @@ fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {
         ours <= theirs,
         "implicit PD {ours} rad, motor rows at 4 substeps {theirs} rad"
     );
+}
+
+/// Reusing the semi-implicit Coriolis matrix over 4 steps (the implicit PD drive's default)
+/// keeps the swing as close to the converged one as forming it every step, within 5 % on every
+/// figure (measured, every step / every 4th: joint 0.00916 / 0.00913 rad, bat speed 0.0572 /
+/// 0.0566 m/s, exit speed 0.264 / 0.271 m/s, launch 1.109 / 1.122°, backspin 53.3 / 53.8 rpm,
+/// distance 0.302 / 0.312 m); the motor-row drive keeps Rapier's every-step forming.
+#[test]
+fn reusing_the_coriolis_matrix_keeps_the_default_accuracy() {
+    let default = common::default_setup();
+    assert_eq!(default.config.scene.coriolis_refresh, None);
+    assert_eq!(default.config.scene.effective_coriolis_refresh(), 4);
+    assert_eq!(reference().config.scene.effective_coriolis_refresh(), 1);
+    let mut config = SwingConfig::default();
+    config.scene.coriolis_refresh = Some(1);
+    let every_step = SwingSetup::load(config).unwrap();
+    let reference = reference();
+    let swings = swing_set(&reference, 8, 10.0, 7);
+    let reused = swing_errors(&default, &reference, &swings).unwrap();
+    let formed = swing_errors(&every_step, &reference, &swings).unwrap();
+    assert_eq!(reused.contact_mismatches, 0, "{reused:?}");
+    for (name, a, b) in [
+        ("joint angle", reused.joint_rad, formed.joint_rad),
+        ("bat speed", reused.bat_speed_mps, formed.bat_speed_mps),
+        ("exit speed", reused.exit_speed_mps, formed.exit_speed_mps),
+        ("launch", reused.launch_angle_deg, formed.launch_angle_deg),
+        ("backspin", reused.backspin_rpm, formed.backspin_rpm),
+        ("distance", reused.distance_m, formed.distance_m),
+    ] {
+        assert!(a <= 1.05 * b, "{name}: reused {a}, every step {b}");
+    }
+    // It is a different integration, not the same one relabelled.
+    let params = default.dmp.param_vector();
+    let d = |s: &std::sync::Arc<SwingSetup>| {
+        run_swing(s, &params, false)
+            .unwrap()
+            .outcome
+            .flight_distance_m
+    };
+    assert_ne!(d(&default).to_bits(), d(&every_step).to_bits());
 }

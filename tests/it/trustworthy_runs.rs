@@ -277,6 +277,10 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
             r#"{"swing": {"scene": {"tee_hieght": 0.8}}}"#,
         ),
         ("range.json", r#"{"swing": {"scene": {"tee_height": 30}}}"#),
+        (
+            "coriolis.json",
+            r#"{"swing": {"scene": {"coriolis_refresh": 0}}}"#,
+        ),
         ("backoff.json", r#"{"train": {"exploration_backoff": 1.5}}"#),
         (
             "backoff_without_halving.json",
@@ -328,6 +332,10 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             vec!["baseball", "--config", "range.json"],
             "invalid swing.scene.tee_height",
+        ),
+        (
+            vec!["baseball", "--config", "coriolis.json"],
+            "invalid swing.scene.coriolis_refresh",
         ),
         (
             vec!["baseball", "--config", "backoff.json"],
