@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The same swing in MuJoCo, for `bench`'s side-by-side comparison (see README, "Speed").
 
-Loads nac-sim's arm URDF into MuJoCo, mounts it beside a tee with a free ball on flat ground as
+Loads nac-sim's arm URDF into MuJoCo with the bat nac-sim puts in its hand (--bat), mounts it
+beside a tee with a free ball on flat ground as
 nac-sim's scene does, and drives every joint with nac-sim's PD law (kp = 40 · effort per rad,
 kd = 0.01 s · kp, torque capped at the effort) towards the desired angles nac-sim recorded for
 a swing (`nac-sim swing --joints-csv PATH`). It reports MuJoCo's cost per physics step and per
@@ -13,7 +14,7 @@ What differs from nac-sim's model (so the comparison is of cost, at equal step a
 accuracy, not of outcomes): MuJoCo caps torque at the effort at any speed (nac-sim derates it
 with Hill's hyperbola and enforces the speed limits), and its contacts are soft.
 
-Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7_bat.urdf] [--steps 451]
+Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7.urdf] [--bat BAT.json] [--steps 451]
        [--repeats 30] [--integrator euler|implicitfast|rk4] [--horizon-ms 400] [--json OUT.json]
        [--no-accuracy] [--serve]
 With --serve it writes "ready", then for every line N read from standard input times N rollouts
@@ -48,8 +49,35 @@ def load_targets(path):
     return names, q_des
 
 
-def build(urdf, names, dt, integrator):
+def add_bat(spec, bat):
+    """Welds nac-sim's held bat to its end link: a body at the grip frame with the bat's mass
+    properties and collision capsules. The capsules touch the ball, the tee and the ground but
+    not the arm (nac-sim does not check a held bat against its own arm either)."""
+    parent = spec.body(bat["parent"])
+    body = parent.add_body(
+        name="bat",
+        pos=bat["pos"],
+        quat=bat["quat"],
+        mass=bat["mass"],
+        ipos=bat["com"],
+        inertia=bat["inertia"],
+        explicitinertial=True,
+    )
+    for capsule in bat["capsules"]:
+        body.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            fromto=capsule["fromto"],
+            size=[capsule["radius"], 0, 0],
+            contype=2,
+            conaffinity=2,
+            density=0,
+        )
+
+
+def build(urdf, names, dt, integrator, bat=None):
     spec = mujoco.MjSpec.from_file(urdf)
+    if bat is not None:
+        add_bat(spec, bat)
     spec.option.timestep = dt
     spec.option.integrator = {
         "euler": mujoco.mjtIntegrator.mjINT_EULER,
@@ -63,11 +91,15 @@ def build(urdf, names, dt, integrator):
     half = math.radians(-90.0) / 2
     root.quat = [math.cos(half), 0, 0, math.sin(half)]
     world = spec.worldbody
-    world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[100, 100, 0.1])
-    world.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.02, 0.35, 0], pos=[0, 0, 0.35])
+    # The ground, the tee and the ball touch the arm (contype 1) and the bat (contype 2).
+    scene = {"contype": 3, "conaffinity": 3}
+    world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[100, 100, 0.1], **scene)
+    world.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.02, 0.35, 0], pos=[0, 0, 0.35], **scene
+    )
     ball = world.add_body(pos=[0, 0, 0.70 + 0.0366])
     ball.add_freejoint()
-    ball.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.0366, 0, 0], mass=0.145)
+    ball.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.0366, 0, 0], mass=0.145, **scene)
     model0 = spec.compile()
     for name in names:
         j = model0.joint(name)
@@ -90,7 +122,7 @@ def build(urdf, names, dt, integrator):
     return spec.compile()
 
 
-# The efforts of urdf/arm7_bat.urdf (N·m), used when MuJoCo's importer keeps no force range.
+# The efforts of urdf/arm7.urdf (N·m), used when MuJoCo's importer keeps no force range.
 EFFORT = {
     "shoulder_yaw": 90.0,
     "shoulder_pitch": 90.0,
@@ -148,7 +180,7 @@ def initial_state(model, names, q0):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("joints_csv")
-    p.add_argument("--urdf", default="urdf/arm7_bat.urdf")
+    p.add_argument("--urdf", default="urdf/arm7.urdf")
     p.add_argument("--steps", type=int, default=451)
     p.add_argument("--repeats", type=int, default=30)
     p.add_argument("--integrator", default="euler", choices=["euler", "implicitfast", "rk4"])
@@ -156,9 +188,14 @@ def main():
     p.add_argument("--json")
     p.add_argument("--no-accuracy", action="store_true", help="time only (no 40x finer run)")
     p.add_argument("--serve", action="store_true", help="time batches asked for on stdin")
+    p.add_argument("--bat", help="JSON of the bat nac-sim holds in the end link (bench mujoco)")
     a = p.parse_args()
     names, q_des = load_targets(a.joints_csv)
-    model = build(a.urdf, names, 0.001, a.integrator)
+    bat = None
+    if a.bat:
+        with open(a.bat) as f:
+            bat = json.load(f)
+    model = build(a.urdf, names, 0.001, a.integrator, bat)
     # Timing: MuJoCo's own C++ rollout of the control sequence, one thread, no Python per step.
     ctrl = controls(names, q_des, a.steps)[None]
     data, state0 = initial_state(model, names, q_des[0])
@@ -182,7 +219,7 @@ def main():
     horizon = min(a.horizon_ms, a.steps)
     error = 0.0
     if not a.no_accuracy:
-        fine = build(a.urdf, names, 0.001 / 40, a.integrator)
+        fine = build(a.urdf, names, 0.001 / 40, a.integrator, bat)
         coarse_q = rollout(model, names, q_des, a.steps)
         fine_q = rollout(fine, names, q_des, a.steps)
         error = max(

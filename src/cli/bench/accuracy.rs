@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
 use nac_sim::sim::actuator::Drive;
+use nac_sim::sim::urdf::Geometry;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 use nac_sim::{Error, Result};
@@ -126,6 +127,7 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
         python,
         urdf: setup.urdf_path(),
         joints_csv: trace.joints_csv(&setup.joint_names),
+        bat_json: held_bat_json(&setup)?,
         steps,
         repeats: ROLLOUTS_PER_ROUND,
         horizon_ms,
@@ -211,11 +213,61 @@ struct MujocoFigures {
     joint_error_rad_vs_fine: f64,
 }
 
+/// The bat nac-sim attaches to the arm's end link, for the MuJoCo script (`--bat`): the end
+/// link's name, the grip frame in it (position m, quaternion w, x, y, z), the bat's mass (kg),
+/// centre of mass and principal moments (kg·m², about its axis first) in the grip frame, and
+/// its collision capsules (end points in the grip frame, radius, m). `None` when the end link is
+/// the bat itself (the URDF then carries it).
+fn held_bat_json(setup: &SwingSetup) -> Result<Option<String>> {
+    let Some(held) = &setup.robot.held else {
+        return Ok(None);
+    };
+    let link = held.spec.link("bat");
+    let inertial = link
+        .inertial
+        .ok_or_else(|| Error::Internal("a made bat has no inertial".into()))?;
+    let capsules: Vec<serde_json::Value> = link
+        .collisions
+        .iter()
+        .filter_map(|shape| match shape.geometry {
+            Geometry::Capsule { radius, length } => {
+                let half = shape.origin.rotation * nalgebra::Vector3::z() * (length / 2.0);
+                let (a, b) = (
+                    shape.origin.translation.vector - half,
+                    shape.origin.translation.vector + half,
+                );
+                Some(serde_json::json!({
+                    "fromto": [a.x, a.y, a.z, b.x, b.y, b.z],
+                    "radius": radius,
+                }))
+            }
+            _ => None,
+        })
+        .collect();
+    let q = held.grip.rotation;
+    let c = inertial.origin.translation.vector;
+    let d = inertial.inertia.diagonal();
+    Ok(Some(
+        serde_json::json!({
+            "parent": setup.config.scene.end_link,
+            "pos": [held.grip.translation.x, held.grip.translation.y, held.grip.translation.z],
+            "quat": [q.w, q.i, q.j, q.k],
+            "mass": inertial.mass,
+            "com": [c.x, c.y, c.z],
+            "inertia": [d.x, d.y, d.z],
+            "capsules": capsules,
+        })
+        .to_string(),
+    ))
+}
+
 /// One run of the MuJoCo script on the same swing.
 struct MujocoRun<'a> {
     python: &'a str,
     urdf: &'a Path,
     joints_csv: String,
+    /// The held bat (see [`held_bat_json`]).
+    bat_json: Option<String>,
     steps: usize,
     repeats: usize,
     horizon_ms: usize,
@@ -234,6 +286,7 @@ impl MujocoRun<'_> {
     fn measure_in(&self, dir: &Path) -> Result<MujocoFigures> {
         let csv = dir.join("joints.csv");
         std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        let bat = self.bat_args(dir)?;
         let json = dir.join("mujoco.json");
         let script = script_path();
         let what = || format!("{} {}", self.python, script.display());
@@ -246,6 +299,7 @@ impl MujocoRun<'_> {
             .args(["--integrator", "implicitfast"])
             .args(["--horizon-ms", &self.horizon_ms.to_string()])
             .args(["--json", &json.to_string_lossy()])
+            .args(&bat)
             .output()
             .map_err(|e| Error::environment(what(), e))?;
         if !out.status.success() {
@@ -267,6 +321,16 @@ impl MujocoRun<'_> {
 }
 
 impl MujocoRun<'_> {
+    /// `--bat PATH` with the held bat written to `dir`, or nothing when the URDF carries it.
+    fn bat_args(&self, dir: &Path) -> Result<Vec<String>> {
+        let Some(json) = &self.bat_json else {
+            return Ok(Vec::new());
+        };
+        let path = dir.join("bat.json");
+        std::fs::write(&path, json).map_err(|e| Error::io(&path, e))?;
+        Ok(vec!["--bat".into(), path.to_string_lossy().into_owned()])
+    }
+
     /// Starts the script in its serving mode (`--serve`), with the targets in `dir`, and waits
     /// until it is ready to time batches.
     fn serve(&self) -> Result<MujocoServer> {
@@ -274,6 +338,7 @@ impl MujocoRun<'_> {
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
         let csv = dir.join("joints.csv");
         std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        let bat = self.bat_args(&dir)?;
         let script = script_path();
         let what = format!("{} {} --serve", self.python, script.display());
         let mut child = Command::new(self.python)
@@ -282,6 +347,7 @@ impl MujocoRun<'_> {
             .args(["--urdf", &self.urdf.to_string_lossy()])
             .args(["--steps", &self.steps.to_string()])
             .args(["--integrator", "implicitfast", "--no-accuracy", "--serve"])
+            .args(&bat)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
