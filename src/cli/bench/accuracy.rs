@@ -208,8 +208,7 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
 struct MujocoFigures {
     /// MuJoCo's version.
     mujoco: String,
-    /// Largest joint error against a 40× finer step, to the impact (rad); 0 when the script
-    /// was asked to skip it.
+    /// Largest joint error against a 40× finer step, to the impact (rad).
     joint_error_rad_vs_fine: f64,
 }
 
@@ -284,22 +283,13 @@ impl MujocoRun<'_> {
     }
 
     fn measure_in(&self, dir: &Path) -> Result<MujocoFigures> {
-        let csv = dir.join("joints.csv");
-        std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
-        let bat = self.bat_args(dir)?;
         let json = dir.join("mujoco.json");
-        let script = script_path();
-        let what = || format!("{} {}", self.python, script.display());
-        let out = Command::new(self.python)
-            .arg(&script)
-            .arg(&csv)
-            .args(["--urdf", &self.urdf.to_string_lossy()])
-            .args(["--steps", &self.steps.to_string()])
+        let mut command = self.command(dir)?;
+        let what = || format!("{} {}", self.python, script_path().display());
+        let out = command
             .args(["--repeats", &self.repeats.to_string()])
-            .args(["--integrator", "implicitfast"])
             .args(["--horizon-ms", &self.horizon_ms.to_string()])
             .args(["--json", &json.to_string_lossy()])
-            .args(&bat)
             .output()
             .map_err(|e| Error::environment(what(), e))?;
         if !out.status.success() {
@@ -321,14 +311,24 @@ impl MujocoRun<'_> {
 }
 
 impl MujocoRun<'_> {
-    /// `--bat PATH` with the held bat written to `dir`, or nothing when the URDF carries it.
-    fn bat_args(&self, dir: &Path) -> Result<Vec<String>> {
-        let Some(json) = &self.bat_json else {
-            return Ok(Vec::new());
-        };
-        let path = dir.join("bat.json");
-        std::fs::write(&path, json).map_err(|e| Error::io(&path, e))?;
-        Ok(vec!["--bat".into(), path.to_string_lossy().into_owned()])
+    /// The script's command on this swing, with what every run of it takes: the targets and
+    /// the held bat written to `dir`, the URDF, the rollout's length and the integrator.
+    fn command(&self, dir: &Path) -> Result<Command> {
+        let csv = dir.join("joints.csv");
+        std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        let mut command = Command::new(self.python);
+        command
+            .arg(script_path())
+            .arg(&csv)
+            .args(["--urdf", &self.urdf.to_string_lossy()])
+            .args(["--steps", &self.steps.to_string()])
+            .args(["--integrator", "implicitfast"]);
+        if let Some(json) = &self.bat_json {
+            let path = dir.join("bat.json");
+            std::fs::write(&path, json).map_err(|e| Error::io(&path, e))?;
+            command.arg("--bat").arg(&path);
+        }
+        Ok(command)
     }
 
     /// Starts the script in its serving mode (`--serve`), with the targets in `dir`, and waits
@@ -336,18 +336,10 @@ impl MujocoRun<'_> {
     fn serve(&self) -> Result<MujocoServer> {
         let dir = std::env::temp_dir().join(format!("nac-sim-mujoco-serve-{}", std::process::id()));
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        let csv = dir.join("joints.csv");
-        std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
-        let bat = self.bat_args(&dir)?;
-        let script = script_path();
-        let what = format!("{} {} --serve", self.python, script.display());
-        let mut child = Command::new(self.python)
-            .arg(&script)
-            .arg(&csv)
-            .args(["--urdf", &self.urdf.to_string_lossy()])
-            .args(["--steps", &self.steps.to_string()])
-            .args(["--integrator", "implicitfast", "--no-accuracy", "--serve"])
-            .args(&bat)
+        let what = format!("{} {} --serve", self.python, script_path().display());
+        let mut child = self
+            .command(&dir)?
+            .args(["--no-accuracy", "--serve"])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())
