@@ -24,6 +24,27 @@ impl Interpolated {
         (c0, c0 + self.linvel * dt)
     }
 
+    /// The path of the body point `point` (body frame) over the motion, as the straight segment
+    /// from its start to its end position (m, world) and a bound on how far the true path, an arc
+    /// about the centre's path, strays from that segment (m); `None` when the motion turns by more
+    /// than a radian, where the bound is not kept.
+    pub fn point_path(
+        &self,
+        point: &Vector3<f64>,
+        dt: f64,
+    ) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
+        let turn = self.angvel.norm() * dt;
+        if !(turn <= 1.0) {
+            return None;
+        }
+        let (c0, c1) = self.center_path(dt);
+        let arm = self.start.rotation * (point - self.center);
+        let end_arm = UnitQuaternion::from_scaled_axis(self.angvel * dt) * arm;
+        // An arc of angle θ ≤ 1 rad and radius r strays from its chord by at most r·θ²/8 at equal
+        // fractions of the motion; twice that is kept for rounding.
+        Some((c0 + arm, c1 + end_arm, arm.norm() * turn * turn / 4.0))
+    }
+
     /// The motion from `p0` to `p1` over `dt` seconds about the body point `center`.
     pub fn between(
         p0: &Isometry3<f64>,
@@ -102,5 +123,46 @@ mod tests {
             assert!(segment_distance(&x.coords, &c0, &c1) <= reach + 1e-9);
         }
         assert!((m.at(0.001).translation.vector - p1.translation.vector).norm() < 1e-9);
+    }
+
+    #[test]
+    fn a_body_point_strays_from_its_chord_by_less_than_the_bound() {
+        let p0 = Isometry3::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.2, -0.4, 0.9));
+        let centre = Vector3::new(0.05, 0.0, 0.4);
+        let point = Vector3::new(0.3, -0.2, 0.9);
+        // Turns of 0.02 rad (a bat at 20 rad/s over 1 ms) to a full radian, and a larger one.
+        for turn in [0.02, 0.3, 1.0] {
+            let rotation =
+                UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.5, 0.8).normalize() * turn);
+            let p1 =
+                Isometry3::from_parts(Vector3::new(0.2, 0.1, 0.35).into(), rotation * p0.rotation);
+            let m = Interpolated::between(&p0, &p1, centre, 0.001);
+            let (a, b, stray) = m.point_path(&point, 0.001).expect("turn within a radian");
+            assert!((a - (p0 * Point3::from(point)).coords).norm() < 1e-12);
+            assert!((b - (p1 * Point3::from(point)).coords).norm() < 1e-12);
+            let worst = (0..=200)
+                .map(|k| {
+                    let x = m.at(0.001 * k as f64 / 200.0) * Point3::from(point);
+                    segment_distance(&x.coords, &a, &b)
+                })
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= stray,
+                "turn {turn}: strays {worst} > bound {stray}"
+            );
+            assert!(
+                worst > 0.3 * stray,
+                "turn {turn}: bound {stray} far above {worst}"
+            );
+        }
+        let spin = Isometry3::from_parts(
+            p0.translation,
+            UnitQuaternion::from_scaled_axis(Vector3::z() * 1.5) * p0.rotation,
+        );
+        assert!(
+            Interpolated::between(&p0, &spin, centre, 0.001)
+                .point_path(&point, 0.001)
+                .is_none()
+        );
     }
 }

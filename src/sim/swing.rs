@@ -355,6 +355,9 @@ const DIVERGENCE_SPEED: f64 = 1000.0;
 /// The free flight's step with fixed-step RK4 ([`crate::sim::flight::fly_to_ground`], the check
 /// on the adaptive integration) (s).
 pub const FLIGHT_DT: f64 = 1e-3;
+/// How far (m) a bat shape's swept bounding sphere must stay clear of the ball for the step's
+/// exact-time cast against it to be skipped: far above parry3d's f32 rounding at these sizes.
+const CAST_SKIP_MARGIN: f64 = 1e-3;
 /// Longest free flight integrated (s).
 pub const MAX_FLIGHT_TIME: f64 = 30.0;
 /// Every how many RK4 steps the fixed-step free flight's path is sampled for recordings.
@@ -392,6 +395,9 @@ pub struct SwingSim {
     closest_gap: f64,
     /// The farthest bat point from the bat's centre of mass (m).
     bat_reach: f64,
+    /// Per shape of [`Robot::end_shapes`]: its bounding sphere's centre (end body's frame, m)
+    /// and radius (m).
+    bat_spheres: Vec<(Vector3<f64>, f64)>,
     before: Vec<Isometry3<f64>>,
     after: Vec<Isometry3<f64>>,
     /// The bat's velocity (of its centre of mass) and angular velocity at the step's start.
@@ -442,6 +448,7 @@ impl SwingSim {
             ball: Ball::OnTee,
             closest_gap: f64::INFINITY,
             bat_reach: 0.0,
+            bat_spheres: Vec::new(),
             before: Vec::new(),
             after: Vec::new(),
             bat_velocity_before: (Vector3::zeros(), Vector3::zeros()),
@@ -454,16 +461,20 @@ impl SwingSim {
             .joint_state(&sim.scene.world, &mut sim.q, &mut sim.qd);
         sim.scene.robot.body_poses(&sim.scene.world, &mut sim.after);
         sim.bat_velocity_after = sim.bat_velocity();
-        sim.bat_reach = sim.bat_reach();
+        sim.bat_spheres = sim.bat_spheres();
+        sim.bat_reach = sim
+            .bat_spheres
+            .iter()
+            .map(|(centre, radius)| (centre - sim.scene.bat.com).norm() + radius)
+            .fold(0.0, f64::max);
         let unset = vec![f64::NAN; dof];
         sim.snapshot(&unset, &unset);
         sim
     }
 
-    /// The farthest any point of the bat's shapes lies from its centre of mass (m).
-    fn bat_reach(&self) -> f64 {
+    /// Each bat shape's bounding sphere: centre (end body's frame, m) and radius (m).
+    fn bat_spheres(&self) -> Vec<(Vector3<f64>, f64)> {
         let robot = &self.scene.robot;
-        let com = self.scene.bat.com;
         robot
             .end_shapes
             .iter()
@@ -472,9 +483,9 @@ impl SwingSim {
                 let sphere = s.shape.compute_local_bounding_sphere();
                 let c = sphere.center;
                 let centre = s.in_body * Point3::new(c.x as f64, c.y as f64, c.z as f64);
-                (centre.coords - com).norm() + sphere.radius as f64
+                (centre.coords, sphere.radius as f64)
             })
-            .fold(0.0, f64::max)
+            .collect()
     }
 
     /// The bat's centre-of-mass velocity and angular velocity now (m/s, rad/s).
@@ -784,7 +795,18 @@ impl SwingSim {
         );
         let ball_motion = NonlinearRigidMotion::constant_position(to_pose(&ball_pose));
         let mut first: Option<(f64, usize)> = None;
-        for &i in &robot.end_shapes {
+        for (&i, (centre, radius)) in robot.end_shapes.iter().zip(&self.bat_spheres) {
+            // The shape's bounding sphere stays within `stray` of the segment its centre's ends
+            // span: when that keeps it clear of the ball, the cast cannot meet it.
+            if let Some((a, b, stray)) = bat_motion.point_path(centre, self.dt) {
+                let clearance = segment_distance(&self.scene.ball_rest, &a, &b)
+                    - stray
+                    - radius
+                    - self.projectile.radius;
+                if clearance > CAST_SKIP_MARGIN {
+                    continue;
+                }
+            }
             let shape = &robot.shapes[i];
             let hit = query::cast_shapes_nonlinear(
                 &bat_motion.parry(&shape.in_body),
