@@ -11,8 +11,11 @@ largest joint-angle difference over the first 0.4 s (or the rollout) against the
 40 times finer step.
 
 What differs from nac-sim's model (so the comparison is of cost, at equal step and equal
-accuracy, not of outcomes): MuJoCo caps torque at the effort at any speed (nac-sim derates it
-with Hill's hyperbola and enforces the speed limits), and its contacts are soft.
+accuracy, not of outcomes): MuJoCo's actuators here cap torque at the effort at any speed, so
+that its C++ rollout runs without Python per step (nac-sim derates it with Hill's hyperbola and
+enforces the speed limits), and its contacts are soft. The swing in MuJoCo under nac-sim's whole
+law, Hill cap, braking and speed limit included, is scripts/mujoco_driven_reference.py, the
+accuracy reference of tests/it/driven_dynamics.rs.
 
 Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7.urdf] [--bat BAT.json] [--steps 451]
        [--repeats 30] [--integrator euler|implicitfast|rk4] [--horizon-ms 400] [--json OUT.json]

@@ -75,6 +75,31 @@ pub fn robot_data() -> Option<PathBuf> {
     None
 }
 
+/// The Python interpreter with MuJoCo (`NAC_SIM_MUJOCO_PYTHON`, else Pinocchio's), or `None`
+/// (with a note); `NAC_SIM_REQUIRE_MUJOCO` turns the note into a failure.
+pub fn mujoco() -> Option<String> {
+    let python = std::env::var("NAC_SIM_MUJOCO_PYTHON")
+        .or_else(|_| std::env::var("NAC_SIM_PINOCCHIO_PYTHON"))
+        .ok();
+    let works = python.as_ref().is_some_and(|p| {
+        std::process::Command::new(p)
+            .args(["-c", "import mujoco"])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    });
+    if works {
+        return python;
+    }
+    assert!(
+        std::env::var_os("NAC_SIM_REQUIRE_MUJOCO").is_none(),
+        "NAC_SIM_REQUIRE_MUJOCO is set but {python:?} cannot import mujoco"
+    );
+    eprintln!(
+        "note: no Python with MuJoCo (NAC_SIM_MUJOCO_PYTHON); the MuJoCo reference test skips"
+    );
+    None
+}
+
 /// The Python interpreter with Pinocchio, or `None` (with a note).
 pub fn pinocchio() -> Option<String> {
     let python = std::env::var("NAC_SIM_PINOCCHIO_PYTHON").ok();

@@ -1,14 +1,16 @@
-//! The driven swing against an independent reference: Pinocchio's articulated-body dynamics with
-//! nac-sim's control law evaluated continuously, RK4 at a 40× finer step
-//! (`scripts/driven_reference.py`), on the same URDF, the bat's mass properties and the same
-//! desired trajectories. Each drive model at its default substeps must follow it to the impact
-//! within the stated tolerances; `--nocapture` prints the table.
+//! The driven swing against two independent references with nac-sim's whole control law (the
+//! PD law, the Hill cap, braking and the speed limit) at a 40× finer step, on the same URDF, the
+//! bat's mass properties and the same desired trajectories: Pinocchio's articulated-body
+//! dynamics, the law evaluated continuously, RK4 (`scripts/driven_reference.py`), and MuJoCo's
+//! own URDF import and dynamics, semi-implicit Euler (`scripts/mujoco_driven_reference.py`).
+//! Each drive model at its default substeps must follow them to the impact within the stated
+//! tolerances; `--nocapture` prints the tables.
 
 use std::io::Write;
 use std::process::{Command, Stdio};
 use std::sync::Arc;
 
-use crate::common::{self, pinocchio};
+use crate::common::{self, mujoco, pinocchio};
 
 use nac_sim::sim::actuator::Drive;
 use nac_sim::sim::model::BodyGroups;
@@ -16,10 +18,29 @@ use nac_sim::tasks::baseball::accuracy::swing_set;
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
 use serde_json::json;
 
-/// How far a swing of `setup` with weights `params` is from the reference: the largest joint
-/// angle difference (rad) up to the impact (or 0.45 s for a miss), and the largest joint speed
-/// difference (rad/s) there.
-fn against_reference(setup: &Arc<SwingSetup>, params: &[f64], python: &str) -> (f64, f64) {
+/// A reference's joint angles and speeds (rad, rad/s) at every physics step of a swing.
+struct Reference {
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+}
+
+/// The largest entry-wise difference between two runs of rows.
+fn worst(ours: &[Vec<f64>], theirs: &[Vec<f64>]) -> f64 {
+    ours.iter()
+        .zip(theirs)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f64, f64::max)
+}
+
+/// A swing of `setup` with weights `params`, its trace's joint angles and speeds up to the impact
+/// (or 0.45 s for a miss), and what the reference `script` (run by `python`) makes of the same
+/// law and desired trajectories.
+fn with_reference(
+    setup: &Arc<SwingSetup>,
+    params: &[f64],
+    python: &str,
+    script: &str,
+) -> (Reference, Reference) {
     let swing = run_swing(setup, params, true).unwrap();
     let trace = swing.trace.unwrap();
     let model = &setup.robot.model;
@@ -57,7 +78,7 @@ fn against_reference(setup: &Arc<SwingSetup>, params: &[f64], python: &str) -> (
         },
     });
     let mut child = Command::new(python)
-        .arg(common::root().join("scripts/driven_reference.py"))
+        .arg(common::root().join(script))
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -73,22 +94,42 @@ fn against_reference(setup: &Arc<SwingSetup>, params: &[f64], python: &str) -> (
     // (urdfdom's complaints about the capsule visuals, which it does not know, are not failures.)
     assert!(
         out.status.success(),
-        "reference failed: {}",
+        "{script} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     let reference: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows_of =
         |key: &str| -> Vec<Vec<f64>> { serde_json::from_value(reference[key].clone()).unwrap() };
-    let (q_ref, qd_ref) = (rows_of("q"), rows_of("qd"));
-    let worst = |ours: &[Vec<f64>], theirs: &[Vec<f64>]| {
-        ours.iter()
-            .zip(theirs)
-            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
-            .fold(0.0f64, f64::max)
+    let theirs = Reference {
+        q: rows_of("q"),
+        qd: rows_of("qd"),
     };
+    assert_eq!(
+        theirs.q.len(),
+        rows + 1,
+        "{script}: one row per physics step"
+    );
+    let ours = Reference {
+        q: trace.q[..=rows].to_vec(),
+        qd: trace.qd[..=rows].to_vec(),
+    };
+    (ours, theirs)
+}
+
+/// How far a swing of `setup` with weights `params` is from the reference `script`: the largest
+/// joint angle difference (rad) up to the impact (or 0.45 s for a miss), and the largest joint
+/// speed difference (rad/s) there.
+fn against_reference(
+    setup: &Arc<SwingSetup>,
+    params: &[f64],
+    python: &str,
+    script: &str,
+) -> (f64, f64) {
+    let (ours, theirs) = with_reference(setup, params, python, script);
+    let last = ours.q.len() - 1;
     (
-        worst(&trace.q[..=rows], &q_ref),
-        worst(&trace.qd[rows..=rows], &qd_ref[rows..=rows]),
+        worst(&ours.q, &theirs.q),
+        worst(&ours.qd[last..], &theirs.qd[last..]),
     )
 }
 
@@ -115,7 +156,7 @@ fn the_drive_models_follow_a_pinocchio_reference_to_the_impact() {
         let setup = setup_with(drive, substeps);
         let errors: Vec<(f64, f64)> = swings
             .iter()
-            .map(|p| against_reference(&setup, p, &python))
+            .map(|p| against_reference(&setup, p, &python, "scripts/driven_reference.py"))
             .collect();
         let q = errors.iter().map(|e| e.0).fold(0.0, f64::max);
         let qd = errors.iter().map(|e| e.1).fold(0.0, f64::max);
@@ -126,4 +167,43 @@ fn the_drive_models_follow_a_pinocchio_reference_to_the_impact() {
             "{label}: joint speed {qd} > {speed_tol} rad/s"
         );
     }
+}
+
+#[test]
+fn the_implicit_pd_follows_a_mujoco_reference_that_agrees_with_pinocchio() {
+    let Some(python) = pinocchio() else { return };
+    let Some(python_mj) = mujoco() else { return };
+    let base = common::default_setup();
+    let swings = swing_set(&base, 4, 10.0, 7);
+    let setup = setup_with(Drive::ImplicitPd, 1);
+    let (mut ours_q, mut ours_qd, mut refs_q, mut refs_qd) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for p in &swings {
+        let (ours, mj) =
+            with_reference(&setup, p, &python_mj, "scripts/mujoco_driven_reference.py");
+        let (_, pin) = with_reference(&setup, p, &python, "scripts/driven_reference.py");
+        let last = ours.q.len() - 1;
+        ours_q = ours_q.max(worst(&ours.q, &mj.q));
+        ours_qd = ours_qd.max(worst(&ours.qd[last..], &mj.qd[last..]));
+        refs_q = refs_q.max(worst(&pin.q, &mj.q));
+        refs_qd = refs_qd.max(worst(&pin.qd[last..], &mj.qd[last..]));
+    }
+    println!(
+        "implicit PD, 1 substep, against MuJoCo: joint angle ≤ {ours_q:.4} rad, joint speed at impact ≤ {ours_qd:.3} rad/s"
+    );
+    println!(
+        "MuJoCo against Pinocchio:                joint angle ≤ {refs_q:.5} rad, joint speed at impact ≤ {refs_qd:.4} rad/s"
+    );
+    // Tolerances: the Pinocchio test's for the implicit PD; the two references, each at 25 µs
+    // with its own URDF import, integrator and dynamics code, must agree ten times closer than
+    // nac-sim's 1 ms step follows either.
+    assert!(ours_q <= 0.015, "joint angle {ours_q} > 0.015 rad");
+    assert!(ours_qd <= 1.0, "joint speed {ours_qd} > 1 rad/s");
+    assert!(
+        refs_q <= 0.1 * ours_q,
+        "the references differ by {refs_q} rad"
+    );
+    assert!(
+        refs_qd <= 0.1 * ours_qd,
+        "the references differ by {refs_qd} rad/s"
+    );
 }
