@@ -310,6 +310,10 @@ impl Scene {
         world.integration_parameters.dt = config.dt as f32;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
         world.integration_parameters.num_internal_pgs_iterations = config.pgs_iterations;
+        // No collider is in Rapier's world (strikes and the impact are nac-sim's own exact-time
+        // queries), so its continuous collision detection has nothing to sweep: off, it no longer
+        // walks the bodies for fast movers every step.
+        world.integration_parameters.max_ccd_substeps = 0;
         let robot_in_world = Robot::insert(
             &mut world,
             &robot.model,
