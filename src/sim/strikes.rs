@@ -17,14 +17,14 @@
 //! The robot's shapes take no part in Rapier's contact solver: a strike ends the swing as a
 //! failure (the ball is not hit), so what would happen after it is never simulated.
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Point3};
 use parry3d::bounding_volume::{Aabb, BoundingSphere, BoundingVolume};
 use parry3d::math::Vector;
 use parry3d::query;
 use parry3d::shape::SharedShape;
 use serde::{Deserialize, Serialize};
 
-use crate::sim::convert::to_pose;
+use crate::sim::convert::{to_pose, to_vec};
 use crate::sim::model::BodyGroups;
 use crate::sim::model::RobotModel;
 use crate::sim::robot::RobotShape;
@@ -158,8 +158,9 @@ pub const SPHERE_PADDING_M: f32 = 1e-3;
 /// Tests a robot's shapes against each other and the scene's obstacles.
 #[derive(Clone)]
 pub struct StrikeDetector {
-    /// Each shape's bounding sphere in its own frame, padded by [`SPHERE_PADDING_M`].
-    spheres: Vec<BoundingSphere>,
+    /// Each shape's bounding sphere: its centre in the frame of the shape's body (m) and its
+    /// radius padded by [`SPHERE_PADDING_M`].
+    spheres: Vec<(Point3<f64>, f32)>,
     /// Pairs of indices into the robot's shapes that must not touch.
     self_pairs: Vec<(usize, usize)>,
     /// Indices of the shapes of moving links (tested against the obstacles).
@@ -213,7 +214,9 @@ impl StrikeDetector {
             .iter()
             .map(|s| {
                 let local = s.shape.compute_local_bounding_sphere();
-                BoundingSphere::new(local.center(), local.radius() + SPHERE_PADDING_M)
+                let c = local.center();
+                let centre = s.in_body * Point3::new(c.x as f64, c.y as f64, c.z as f64);
+                (centre, local.radius() + SPHERE_PADDING_M)
             })
             .collect();
         Self {
@@ -238,22 +241,25 @@ impl StrikeDetector {
         shapes: &[RobotShape],
         body_poses: &[Isometry3<f64>],
     ) -> Option<Strike> {
-        let placed: Vec<_> = shapes
-            .iter()
-            .map(|s| to_pose(&(body_poses[s.body] * s.in_body)))
-            .collect();
         // The detector's spheres belong to the shapes it was built for; any others are bounded
-        // by an unbounded sphere (every pair goes on to the boxes).
+        // by an unbounded sphere (every pair goes on to the boxes). A shape's pose is formed
+        // only for the pairs its sphere does not clear.
         let own_shapes = self.spheres.len() == shapes.len();
-        let spheres: Vec<BoundingSphere> = placed
+        let spheres: Vec<BoundingSphere> = shapes
             .iter()
             .enumerate()
-            .map(|(i, p)| match self.spheres.get(i) {
-                Some(s) if own_shapes => s.transform_by(p),
-                _ => BoundingSphere::new(p.translation, f32::INFINITY),
+            .map(|(i, s)| match self.spheres.get(i) {
+                Some((centre, radius)) if own_shapes => {
+                    BoundingSphere::new(to_vec(&(body_poses[s.body] * centre).coords), *radius)
+                }
+                _ => BoundingSphere::new(
+                    to_vec(&(body_poses[s.body] * s.in_body).translation.vector),
+                    f32::INFINITY,
+                ),
             })
             .collect();
-        let aabb = |i: usize| shapes[i].shape.compute_aabb(&placed[i]);
+        let placed = |i: usize| to_pose(&(body_poses[shapes[i].body] * shapes[i].in_body));
+        let aabb = |i: usize| shapes[i].shape.compute_aabb(&placed(i));
         let touching = |p1, s1: &SharedShape, p2, s2: &SharedShape| {
             query::intersection_test(&p1, s1.as_ref(), &p2, s2.as_ref())
                 .map(|i| i.intersecting)
@@ -271,7 +277,7 @@ impl StrikeDetector {
         for &(i, k) in &self.self_pairs {
             if spheres[i].intersects(&spheres[k])
                 && aabb(i).intersects(&aabb(k))
-                && overlapping(placed[i], &shapes[i].shape, placed[k], &shapes[k].shape)
+                && overlapping(placed(i), &shapes[i].shape, placed(k), &shapes[k].shape)
             {
                 return Some(Strike {
                     kind: StrikeKind::SelfCollision,
@@ -296,7 +302,7 @@ impl StrikeDetector {
                 if !clear_of_plane
                     && sphere_box.intersects(bounds)
                     && aabb(i).intersects(bounds)
-                    && touching(placed[i], &shapes[i].shape, pose, &obstacle.shape)
+                    && touching(placed(i), &shapes[i].shape, pose, &obstacle.shape)
                 {
                     return Some(Strike {
                         kind: obstacle.kind,
