@@ -79,7 +79,8 @@ pub struct BaseballExperiment {
     /// faster than its demonstration. Default true (issue 20: on the shipped arm it raised every
     /// learner's 600-episode distance, PoWER's from 19.82 to 20.31 m, README "Why eNAC stalls").
     pub learn_duration: bool,
-    /// Search along each step with [`ARM_LINE_SEARCH`] when `train.line_search` is left empty and
+    /// Search along each step with [`ENAC_LINE_SEARCH`] (eNAC) or [`ARM_LINE_SEARCH`] (the
+    /// others) when `train.line_search` is left empty and
     /// step halving is on: on ten arms from example-robot-data with generated demonstrations,
     /// seed 1, 300 episodes, it raised all ten carries by at least half (README, "Bring your own
     /// arm"), and on the shipped arm it is part of eNAC's defaults (issue 20). Default true.
@@ -106,10 +107,18 @@ pub struct BaseballExperiment {
     pub record_every: usize,
 }
 
-/// The step factors an arm with a generated demonstration searches along each step by default
+/// The step factors the vanilla gradients (GPOMDP, REINFORCE) search along each step by default
 /// ([`BaseballExperiment::arm_line_search`]): the set measured on the ten test arms (README,
 /// "Bring your own arm"); four factors cost four swings a step.
 pub const ARM_LINE_SEARCH: [f64; 4] = [8.0, 2.0, 1.0, 0.25];
+
+/// The step factors eNAC searches along each step by default: of the fourteen sets measured on
+/// the shipped arm (issue 20, 600 episodes; README "Why eNAC stalls"), the one with the best
+/// median over seeds 1–30 at σ 20 (20.83 m against 20.35 with [`ARM_LINE_SEARCH`], no seed below
+/// 19.5 m) and the farthest at 200 episodes; three factors cost three swings a step. GPOMDP loses
+/// with longer steps (16.99 m against 17.91 at factors 16, 4 and 1), so the vanilla gradients
+/// keep [`ARM_LINE_SEARCH`].
+pub const ENAC_LINE_SEARCH: [f64; 3] = [32.0, 8.0, 2.0];
 
 impl Default for BaseballExperiment {
     fn default() -> Self {
@@ -389,7 +398,10 @@ impl Experiment for BaseballExperiment {
         if self.arm_line_search && train.step_halving && train.line_search.is_empty() {
             // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
             // limits were read as a motor's) left the human body at 1.33× instead of 2.20×.
-            train.line_search = ARM_LINE_SEARCH.to_vec();
+            train.line_search = match self.learner.algorithm {
+                Algorithm::Enac => ENAC_LINE_SEARCH.to_vec(),
+                _ => ARM_LINE_SEARCH.to_vec(),
+            };
         }
         train
     }
@@ -543,7 +555,8 @@ pub struct BaseballSummary {
     /// Updates applied.
     pub updates: usize,
     /// The step factors the run searched along each step (`train.line_search`, or
-    /// [`ARM_LINE_SEARCH`] by [`BaseballExperiment::arm_line_search`]); absent without a search.
+    /// [`ENAC_LINE_SEARCH`] or [`ARM_LINE_SEARCH`] by [`BaseballExperiment::arm_line_search`]);
+    /// absent without a search.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub line_search: Vec<f64>,
     /// Whether eNAC's regression was ridge-regularised (`learner.ridge`, or on by

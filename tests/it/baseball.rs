@@ -44,13 +44,14 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 }
 
 /// Final distance of the short run (m), measured when the test was written (default
-/// configuration, 200 swings in 27 updates, seed 1; eNAC's ridge regression carried with
-/// β = 0.9 over updates of 4, σ 20, the line search, the learned duration: issue 20's defaults;
+/// configuration, 205 swings in 31 updates, seed 1; eNAC's ridge regression carried with
+/// β = 0.9 over updates of 4, σ 20, the line search at factors 32, 8 and 2, the learned
+/// duration: issue 20's defaults; 19.9076 m with the vanilla gradients' factors 8, 2, 1 and ¼;
 /// 19.7059 m before the implicit PD drive reused its Coriolis matrix over 4 steps (issue 21);
 /// 17.8656 m before issue 20's defaults, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
 /// under the motor-row drive before issue 21; 17.3989 m before eNAC left the tee strikes'
 /// penalty out of its regression). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 19.9076;
+const GOLDEN_FINAL_DISTANCE_M: f64 = 20.0568;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
 /// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
 /// must get there within 600, as the paper's few hundred episodes.
