@@ -34,7 +34,8 @@ impl Interpolated {
         dt: f64,
     ) -> Option<(Vector3<f64>, Vector3<f64>, f64)> {
         let turn = self.angvel.norm() * dt;
-        if !(turn <= 1.0) {
+        // (A NaN turn is not within a radian either.)
+        if turn.is_nan() || turn > 1.0 {
             return None;
         }
         let (c0, c1) = self.center_path(dt);

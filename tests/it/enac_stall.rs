@@ -330,10 +330,7 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
         )
     };
     let (searched, stdout) = run("searched.json", &[]);
-    assert_eq!(
-        searched["line_search"],
-        serde_json::json!([32.0, 8.0, 2.0])
-    );
+    assert_eq!(searched["line_search"], serde_json::json!([32.0, 8.0, 2.0]));
     assert!(stdout.contains("line search"), "{stdout}");
     // And its eNAC regression is ridge-regularised (`learner.ridge` left null).
     assert_eq!(searched["ridge"], serde_json::json!(true));
