@@ -7,7 +7,7 @@ use crate::common;
 use std::fs;
 use std::path::Path;
 
-/// A short run: 200 swings of the defaults (updates of 4 exploring swings and a line search of 4
+/// A short run: 200 swings of the defaults (updates of 4 exploring swings and a line search of 3
 /// along each step, the searched swings counted in the budget), seed 1.
 const SHORT_RUN: [&str; 4] = ["--episodes", "200", "--seed", "1"];
 /// Its swings.
@@ -101,10 +101,10 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     ] {
         assert!(one.get(key).is_some(), "summary lacks {key}");
     }
-    // The budget, spent in whole updates: at most one update's 8 swings beyond it.
+    // The budget, spent in whole updates: at most one update's 7 swings beyond it.
     let episodes = one["episodes"].as_u64().unwrap();
     assert!(
-        (SHORT_EPISODES..SHORT_EPISODES + 8).contains(&episodes),
+        (SHORT_EPISODES..SHORT_EPISODES + 7).contains(&episodes),
         "{episodes} swings"
     );
     let curve = one["curve"].as_array().unwrap();
