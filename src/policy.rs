@@ -231,6 +231,18 @@ impl Policy {
         }
     }
 
+    /// Whether `other` has this policy's shape: the same actions and features, the same number
+    /// of parameters and of episodic parameters, the same kind of exploration (a checkpoint's
+    /// policy must have its run's shape to resume it).
+    pub fn same_shape(&self, other: &Policy) -> bool {
+        self.action_dim == other.action_dim
+            && self.feature_dim == other.feature_dim
+            && self.theta.len() == other.theta.len()
+            && self.episodic_sigma.len() == other.episodic_sigma.len()
+            && std::mem::discriminant(&self.exploration)
+                == std::mem::discriminant(&other.exploration)
+    }
+
     /// Number of parameters, dim θ.
     pub fn dim(&self) -> usize {
         self.theta.len()

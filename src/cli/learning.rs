@@ -144,6 +144,13 @@ pub fn prepare<E: Experiment>(
         let path = flag.clone().unwrap_or_else(|| default.into());
         outputs.policy = Some(absolute(&path)?);
     }
+    // Outputs are written at the run's end: a missing directory is refused now, not then.
+    for path in [&outputs.policy, &outputs.summary, &outputs.recording]
+        .into_iter()
+        .flatten()
+    {
+        nac_sim::files::check_output_dir(path)?;
+    }
     let recording = match (&outputs.viewer, &outputs.recording, &resume) {
         (Some(address), _, _) => Some(RecordingTarget::Viewer(address.clone())),
         (None, Some(rrd), Some(c)) => {

@@ -247,7 +247,27 @@ pub fn run_built<'a, E: Experiment>(
     let Built { task, initial } = built;
     let learner = experiment.effective_learner().build()?;
     let (mut run, wall_before) = match options.resume {
-        Some(c) => (Run::resume(c.run, learner)?, c.wall_s),
+        Some(c) => {
+            let held = std::iter::once(&c.run.policy).chain(c.run.best.as_ref().map(|(p, _)| p));
+            for policy in held {
+                if !initial.same_shape(policy) {
+                    return Err(Error::invalid(
+                        "checkpoint",
+                        format!(
+                            "holds a policy of {} parameters ({} × {} gains) where this run's \
+                             configuration makes one of {} ({} × {})",
+                            policy.dim(),
+                            policy.action_dim,
+                            policy.feature_dim,
+                            initial.dim(),
+                            initial.action_dim,
+                            initial.feature_dim
+                        ),
+                    ));
+                }
+            }
+            (Run::resume(c.run, learner)?, c.wall_s)
+        }
         None => (Run::new(initial.clone(), learner), 0.0),
     };
     let start = Instant::now();

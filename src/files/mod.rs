@@ -137,6 +137,30 @@ pub fn peek_str(path: &Path, pointer: &str) -> Result<Option<String>> {
         .map(str::to_string))
 }
 
+/// Checks that an output file can be created at `path`: its directory exists and is a directory.
+/// A run writes its outputs at its end, so a mistyped directory is refused before the run
+/// instead of after it (a `NotFound` error, exit code 2).
+pub fn check_output_dir(path: &Path) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match std::fs::metadata(dir) {
+        Ok(m) if m.is_dir() => Ok(()),
+        Ok(_) => Err(Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("{} is not a directory", dir.display()),
+            ),
+        )),
+        Err(e) => Err(Error::io(
+            path,
+            std::io::Error::new(e.kind(), format!("no directory {}", dir.display())),
+        )),
+    }
+}
+
 /// Writes `contents` to `path` atomically: to `<path>.tmp`, synced, then renamed onto `path`. A
 /// `path` that exists and is not a regular file (a device such as `/dev/null` or `/dev/full`, a
 /// pipe) is written in place instead, never replaced.

@@ -527,3 +527,28 @@ fn files_over_the_size_limits_are_refused_with_the_limit_named() {
     assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
     assert!(common::stderr(&out).contains(&limit));
 }
+
+/// A checkpoint whose policy lost a parameter (found by the fuzzer above: it used to panic on
+/// resume) is refused with one error line before the run.
+#[test]
+fn a_checkpoint_whose_policy_has_another_shape_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, run) = learned_run(dir.path());
+    let path = files::checkpoint_path(&run);
+    let mut checkpoint: Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let theta = checkpoint
+        .pointer_mut("/run/policy/theta")
+        .and_then(Value::as_array_mut)
+        .expect("a checkpoint holds its policy's θ");
+    theta.pop();
+    std::fs::write(&path, checkpoint.to_string()).unwrap();
+    let out = common::nac_sim(dir.path(), &["baseball", "--resume", "run", "--no-rrd"]);
+    let err = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with("error: invalid checkpoint: holds a policy of"),
+        "{err}"
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+}

@@ -358,6 +358,15 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
             "invalid learn_sigma",
         ),
         (vec!["baseball", "--resume", "no_such_run"], "no_such_run"),
+        // An output in a directory that does not exist is refused before the run, not after.
+        (
+            vec!["baseball", "--policy-out", "no_such_dir/policy.json"],
+            "no directory",
+        ),
+        (
+            vec!["baseball", "--summary", "no_such_dir/summary.json"],
+            "no_such_dir/summary.json",
+        ),
         (
             vec!["swing", "--policy", "no_such_policy.json"],
             "no_such_policy.json",
