@@ -11,7 +11,7 @@ hand with its bat, which the URDF does not contain).
 
 Simulates the arm with Pinocchio's articulated-body algorithm (ABA), the other joints locked at
 0, gravity (0, 0, -9.81) in the root's frame (nac-sim mounts the root with a yaw only), each
-joint's URDF viscous damping, and the control law evaluated continuously:
+joint's URDF viscous damping, and the control law (scripts/control_law.py) evaluated continuously:
     tau = kp (q_des - q) + kd (clamp(qd_des, +-w_max) - qd),
     clamped to braking * tau0 where tau opposes the motion, else to the concentric limit at |qd|
     (tau0 (w_max - |qd|) / (w_max + |qd| / kappa) for Hill; 0 at or beyond w_max),
@@ -29,6 +29,8 @@ import sys
 
 import numpy as np
 import pinocchio as pin
+
+from control_law import capped_torque
 
 
 def main():
@@ -58,27 +60,12 @@ def main():
     iq = np.array([model.idx_qs[j] for j in ids])
     iv = np.array([model.idx_vs[j] for j in ids])
     damping = np.array(model.damping)
-    kp, kd = np.array(spec["kp"]), np.array(spec["kd"])
-    tau0, w_max = np.array(spec["tau0"]), np.array(spec["w_max"])
-    braking = spec["braking_factor"] * tau0
-    law = spec["torque_velocity"]
-
-    def concentric(w):
-        w = np.abs(w)
-        if law["kind"] == "hill":
-            limit = tau0 * (w_max - w) / (w_max + w / law["curvature"])
-        elif law["kind"] == "linear":
-            limit = tau0 * (1.0 - w / w_max)
-        else:
-            limit = tau0.copy()
-        return np.where(w >= w_max, 0.0, limit)
+    w_max = np.array(spec["w_max"])
+    law = capped_torque(spec)
 
     def torques(q, v, q_des, qd_des):
-        qj, vj = q[iq], v[iv]
-        tau = kp * (q_des - qj) + kd * (np.clip(qd_des, -w_max, w_max) - vj)
-        cap = np.where(tau * vj < 0.0, braking, concentric(vj))
         out = np.zeros(model.nv)
-        out[iv] = np.clip(tau, -cap, cap)
+        out[iv] = law(q[iq], v[iv], q_des, qd_des)
         return out
 
     def accel(q, v, q_des, qd_des):

@@ -14,7 +14,7 @@ joints that are not driven (as Pinocchio's reduced model locks them at 0), turns
 constraint off (no contacts, no joint limits: the reference is the free arm under the law, as
 Pinocchio's), and steps MuJoCo's semi-implicit Euler (the URDF's joint damping implicit) at dt/40
 (25 us at nac-sim's 1 ms). At every such step the law is evaluated on the step's start state and
-applied as generalized forces:
+applied as generalized forces (scripts/control_law.py):
     tau = kp (q_des - q) + kd (clamp(qd_des, +-w_max) - qd),
     clamped to braking * tau0 where tau opposes the motion, else to the concentric limit at |qd|
     (Hill's hyperbola tau0 (w_max - |qd|) / (w_max + |qd| / kappa), linear or constant; 0 at or
@@ -31,6 +31,8 @@ import sys
 
 import mujoco
 import numpy as np
+
+from control_law import capped_torque
 
 
 def build(spec_json):
@@ -71,32 +73,16 @@ def main():
     names = spec["joints"]
     qadr = np.array([model.joint(n).qposadr[0] for n in names])
     vadr = np.array([model.joint(n).dofadr[0] for n in names])
-    kp, kd = np.array(spec["kp"]), np.array(spec["kd"])
-    tau0, w_max = np.array(spec["tau0"]), np.array(spec["w_max"])
-    braking = spec["braking_factor"] * tau0
-    law = spec["torque_velocity"]
-
-    def concentric(w):
-        w = np.abs(w)
-        if law["kind"] == "hill":
-            limit = tau0 * (w_max - w) / (w_max + w / law["curvature"])
-        elif law["kind"] == "linear":
-            limit = tau0 * (1.0 - w / w_max)
-        else:
-            limit = tau0.copy()
-        return np.where(w >= w_max, 0.0, limit)
+    w_max = np.array(spec["w_max"])
+    law = capped_torque(spec)
 
     data.qpos[qadr] = spec["q0"]
     mujoco.mj_forward(model, data)
     out_q, out_v = [data.qpos[qadr].tolist()], [data.qvel[vadr].tolist()]
     for q_des, qd_des in zip(spec["q_des"], spec["qd_des"]):
-        q_des = np.array(q_des)
-        qd_des = np.clip(np.array(qd_des), -w_max, w_max)
+        q_des, qd_des = np.array(q_des), np.array(qd_des)
         for _ in range(40):
-            q, v = data.qpos[qadr], data.qvel[vadr]
-            tau = kp * (q_des - q) + kd * (qd_des - v)
-            cap = np.where(tau * v < 0.0, braking, concentric(v))
-            data.qfrc_applied[vadr] = np.clip(tau, -cap, cap)
+            data.qfrc_applied[vadr] = law(data.qpos[qadr], data.qvel[vadr], q_des, qd_des)
             mujoco.mj_step(model, data)
             data.qvel[vadr] = np.clip(data.qvel[vadr], -w_max, w_max)
         out_q.append(data.qpos[qadr].tolist())

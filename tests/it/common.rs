@@ -75,15 +75,13 @@ pub fn robot_data() -> Option<PathBuf> {
     None
 }
 
-/// The Python interpreter with MuJoCo (`NAC_SIM_MUJOCO_PYTHON`, else Pinocchio's), or `None`
-/// (with a note); `NAC_SIM_REQUIRE_MUJOCO` turns the note into a failure.
-pub fn mujoco() -> Option<String> {
-    let python = std::env::var("NAC_SIM_MUJOCO_PYTHON")
-        .or_else(|_| std::env::var("NAC_SIM_PINOCCHIO_PYTHON"))
-        .ok();
+/// The first interpreter named by the environment variables `vars` that imports `module`, or
+/// `None` with a note naming `what` skips; the variable `require` set turns the note into a failure.
+fn python_with(module: &str, vars: &[&str], require: &str, what: &str) -> Option<String> {
+    let python = vars.iter().find_map(|v| std::env::var(v).ok());
     let works = python.as_ref().is_some_and(|p| {
         std::process::Command::new(p)
-            .args(["-c", "import mujoco"])
+            .args(["-c", &format!("import {module}")])
             .output()
             .is_ok_and(|o| o.status.success())
     });
@@ -91,33 +89,30 @@ pub fn mujoco() -> Option<String> {
         return python;
     }
     assert!(
-        std::env::var_os("NAC_SIM_REQUIRE_MUJOCO").is_none(),
-        "NAC_SIM_REQUIRE_MUJOCO is set but {python:?} cannot import mujoco"
+        std::env::var_os(require).is_none(),
+        "{require} is set but {python:?} cannot import {module}"
     );
-    eprintln!(
-        "note: no Python with MuJoCo (NAC_SIM_MUJOCO_PYTHON); the MuJoCo reference test skips"
-    );
+    eprintln!("note: no Python with {module} ({}); {what} skip", vars[0]);
     None
+}
+
+/// The Python interpreter with MuJoCo (`NAC_SIM_MUJOCO_PYTHON`, else Pinocchio's), or `None`
+/// (with a note); `NAC_SIM_REQUIRE_MUJOCO` turns the note into a failure.
+pub fn mujoco() -> Option<String> {
+    python_with(
+        "mujoco",
+        &["NAC_SIM_MUJOCO_PYTHON", "NAC_SIM_PINOCCHIO_PYTHON"],
+        "NAC_SIM_REQUIRE_MUJOCO",
+        "the MuJoCo reference tests",
+    )
 }
 
 /// The Python interpreter with Pinocchio, or `None` (with a note).
 pub fn pinocchio() -> Option<String> {
-    let python = std::env::var("NAC_SIM_PINOCCHIO_PYTHON").ok();
-    let works = python.as_ref().is_some_and(|p| {
-        std::process::Command::new(p)
-            .args(["-c", "import pinocchio"])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    });
-    if works {
-        return python;
-    }
-    assert!(
-        std::env::var_os("NAC_SIM_REQUIRE_PINOCCHIO").is_none(),
-        "NAC_SIM_REQUIRE_PINOCCHIO is set but {python:?} cannot import pinocchio"
-    );
-    eprintln!(
-        "note: no Python with Pinocchio (NAC_SIM_PINOCCHIO_PYTHON); the Pinocchio reference tests skip"
-    );
-    None
+    python_with(
+        "pinocchio",
+        &["NAC_SIM_PINOCCHIO_PYTHON"],
+        "NAC_SIM_REQUIRE_PINOCCHIO",
+        "the Pinocchio reference tests",
+    )
 }

@@ -32,6 +32,18 @@ fn worst(ours: &[Vec<f64>], theirs: &[Vec<f64>]) -> f64 {
         .fold(0.0f64, f64::max)
 }
 
+impl Reference {
+    /// How far `other` is from this run: the largest joint angle difference (rad) over the whole
+    /// run, and the largest joint speed difference (rad/s) at its last step.
+    fn distance(&self, other: &Reference) -> (f64, f64) {
+        let last = self.q.len() - 1;
+        (
+            worst(&self.q, &other.q),
+            worst(&self.qd[last..], &other.qd[last..]),
+        )
+    }
+}
+
 /// A swing of `setup` with weights `params`, its trace's joint angles and speeds up to the impact
 /// (or 0.45 s for a miss), and what the reference `script` (run by `python`) makes of the same
 /// law and desired trajectories.
@@ -126,11 +138,7 @@ fn against_reference(
     script: &str,
 ) -> (f64, f64) {
     let (ours, theirs) = with_reference(setup, params, python, script);
-    let last = ours.q.len() - 1;
-    (
-        worst(&ours.q, &theirs.q),
-        worst(&ours.qd[last..], &theirs.qd[last..]),
-    )
+    ours.distance(&theirs)
 }
 
 fn setup_with(drive: Drive, substeps: usize) -> Arc<SwingSetup> {
@@ -181,11 +189,12 @@ fn the_implicit_pd_follows_a_mujoco_reference_that_agrees_with_pinocchio() {
         let (ours, mj) =
             with_reference(&setup, p, &python_mj, "scripts/mujoco_driven_reference.py");
         let (_, pin) = with_reference(&setup, p, &python, "scripts/driven_reference.py");
-        let last = ours.q.len() - 1;
-        ours_q = ours_q.max(worst(&ours.q, &mj.q));
-        ours_qd = ours_qd.max(worst(&ours.qd[last..], &mj.qd[last..]));
-        refs_q = refs_q.max(worst(&pin.q, &mj.q));
-        refs_qd = refs_qd.max(worst(&pin.qd[last..], &mj.qd[last..]));
+        let (q, qd) = ours.distance(&mj);
+        let (ref_q, ref_qd) = pin.distance(&mj);
+        ours_q = ours_q.max(q);
+        ours_qd = ours_qd.max(qd);
+        refs_q = refs_q.max(ref_q);
+        refs_qd = refs_qd.max(ref_qd);
     }
     println!(
         "implicit PD, 1 substep, against MuJoCo: joint angle ≤ {ours_q:.4} rad, joint speed at impact ≤ {ours_qd:.3} rad/s"
