@@ -4,7 +4,8 @@
 # BSD-3; each robot under its own upstream licence), and unpacks the arms nac-sim is tested on:
 # Universal Robots UR5, Franka Emika Panda, UFACTORY xArm7, Kinova Jaco2 (j2s6s200), Unitree Z1,
 # the SO-100 and SO-101 hobby arms, PAL Talos' left arm, the human-body model, PAL Tiago, and
-# two full robots that used to be refused at load: Willow Garage's PR2 and IIT's Centauro.
+# three full robots that used to be refused at load: Willow Garage's PR2, IIT's Centauro and
+# IIT's iCub.
 #
 #   scripts/fetch-robot-data.sh DIR
 #
@@ -13,10 +14,10 @@
 # Nothing is fetched if DIR already holds them.
 set -euo pipefail
 VERSION=6.0.0
-SET=3
+SET=4
 dir=${1:?usage: fetch-robot-data.sh DIR}
 share="$dir/example-robot-data"
-robots="ur_description panda_description xarm_description kinova_description z1_description so_arm_description talos_data human_description tiago_description pr2_description centauro_description"
+robots="ur_description panda_description xarm_description kinova_description z1_description so_arm_description talos_data human_description tiago_description pr2_description centauro_description icub_description"
 if [ -f "$share/.complete-$VERSION-$SET" ]; then
   echo "$share"
   exit 0

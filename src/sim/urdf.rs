@@ -203,7 +203,7 @@ impl RobotSpec {
             path: source.to_path_buf(),
             message,
         };
-        let robot = urdf_rs::read_from_string(text)
+        let robot = urdf_rs::read_from_string(&without_textures(text))
             .map_err(|e| fail(format!("malformed URDF: {}", first_line(&e.to_string()))))?;
         let meshes = MeshContext {
             dir: source.parent().unwrap_or(Path::new(".")).to_path_buf(),
@@ -247,8 +247,53 @@ const SIZE_RANGE: [f64; 2] = [1e-6, 1e3];
 const MAX_MASS: f64 = 1e6;
 /// Largest principal moment of inertia (kg·m²).
 const MAX_INERTIA: f64 = 1e6;
+/// Principal moments this far below 0 (kg·m²) are an exporter's rounding noise, not a claim:
+/// a millionth of a 1 g sensor's moments a millimetre across.
+const INERTIA_NOISE: f64 = 1e-15;
 /// Largest joint limit, effort, velocity, damping or friction magnitude accepted.
 const MAX_JOINT_VALUE: f64 = 1e7;
+
+/// `text` without its `<texture>` elements. Links are drawn in their URDF colours, so textures
+/// are never read; urdfdom (ROS, Pinocchio) accepts a `<texture />` without a filename, as
+/// example-robot-data's iCub ships every material, where urdf-rs refuses the whole file.
+fn without_textures(text: &str) -> std::borrow::Cow<'_, str> {
+    const OPEN: &str = "<texture";
+    const CLOSE: &str = "</texture>";
+    let starts_element = |rest: &str| {
+        rest.strip_prefix(OPEN)
+            .and_then(|after| after.chars().next())
+            .is_some_and(|c| c.is_whitespace() || c == '/' || c == '>')
+    };
+    let mut kept = String::new();
+    let mut rest = text;
+    let mut changed = false;
+    while let Some(at) = rest.find(OPEN) {
+        if !starts_element(&rest[at..]) {
+            kept.push_str(&rest[..at + OPEN.len()]);
+            rest = &rest[at + OPEN.len()..];
+            continue;
+        }
+        let Some(tag_len) = rest[at..].find('>') else {
+            break; // Unterminated: left for the XML parser to report.
+        };
+        let tag = &rest[at..at + tag_len + 1];
+        let end = if tag.ends_with("/>") {
+            at + tag.len()
+        } else if let Some(close) = rest[at..].find(CLOSE) {
+            at + close + CLOSE.len()
+        } else {
+            break;
+        };
+        kept.push_str(&rest[..at]);
+        rest = &rest[end..];
+        changed = true;
+    }
+    if !changed {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    kept.push_str(rest);
+    std::borrow::Cow::Owned(kept)
+}
 
 fn first_line(s: &str) -> &str {
     s.lines().next().unwrap_or(s)
@@ -377,8 +422,9 @@ fn inertial_of(
     eig.sort_by(f64::total_cmp);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
     // Rounding in the file (moments written to a few digits) may leave a principal moment a hair
-    // below 0, or a triangle inequality a hair short.
-    let slack = 1e-6 * (a.abs() + b.abs() + c.abs());
+    // below 0, or a triangle inequality a hair short; and an exporter's noise on a zero tensor
+    // (iCub's head: one product of inertia 2.4e-35 kg·m²) has no scale of its own.
+    let slack = (1e-6 * (a.abs() + b.abs() + c.abs())).max(INERTIA_NOISE);
     if c > MAX_INERTIA {
         return Err(format!(
             "link '{name}' has a principal moment {c:.3e} kg·m², beyond {MAX_INERTIA:e} kg·m²"
@@ -857,6 +903,33 @@ mod tests {
     }
 
     #[test]
+    fn textures_are_dropped_whether_or_not_they_name_a_file() {
+        let material = |texture: &str| {
+            TWO_LINK.replace(
+                "<link name=\"a\"/>",
+                &format!(
+                    "<link name=\"a\"><visual><geometry><box size=\"1 1 1\"/></geometry>\
+                     <material name=\"m\"><color rgba=\"0.5 0.5 0.5 1\"/>{texture}</material>\
+                     </visual></link><!-- <textured/> -->"
+                ),
+            )
+        };
+        let plain = parse(&material("")).unwrap();
+        // iCub's materials, as example-robot-data ships them: urdfdom accepts, urdf-rs did not.
+        for texture in [
+            "<texture />",
+            "<texture/>",
+            "<texture filename=\"t.png\"/>",
+            "<texture filename=\"t.png\"></texture>",
+        ] {
+            assert_eq!(parse(&material(texture)).unwrap(), plain, "{texture}");
+        }
+        assert_eq!(without_textures("<texturex/>"), "<texturex/>");
+        // An unterminated element is left for the parser, which names it.
+        assert!(parse(&material("<texture filename=\"t.png\">")).is_err());
+    }
+
+    #[test]
     fn reads_limits_and_normalises_axis() {
         let m = parse(TWO_LINK).unwrap();
         let j = &m.joints()[0];
@@ -908,6 +981,15 @@ mod tests {
         );
         let i = parse(&point).unwrap().links()[1].inertial.clone().unwrap();
         assert_eq!((i.mass, i.inertia.norm()), (0.1, 0.0));
+        // iCub's head as example-robot-data ships it: a zero tensor with exporter noise, whose
+        // eigenvalues are ±2.4e-35; a tensor whose moment is really negative stays refused.
+        for (ixz, accepted) in [("2.40741e-35", true), ("1e-9", false)] {
+            let noisy = point.replacen(r#"ixz="0""#, &format!(r#"ixz="{ixz}""#), 1);
+            let spec = parse(&noisy).unwrap();
+            let model =
+                crate::sim::model::RobotModel::compile(&spec, crate::sim::model::Drive::All, None);
+            assert_eq!(model.is_ok(), accepted, "{ixz}");
+        }
         // A frame link of 1e-9 kg, and a rod's tensor (one moment 0) as exported.
         let tiny = TWO_LINK.replace(
             r#"<mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>"#,

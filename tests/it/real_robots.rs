@@ -428,6 +428,43 @@ fn pr2_and_centauro_load_as_shipped() {
     );
 }
 
+/// IIT's iCub, both models as example-robot-data ships them, loads as urdfdom (ROS, Pinocchio)
+/// loads it: every material carries a `<texture />` without a filename (urdf-rs refused the
+/// whole file), and the head's tensor is zero but for one product of inertia of 2.4e-35 kg·m²,
+/// which is rounding noise (eigenvalues ±2.4e-35), not a negative moment: the head is a point
+/// mass of the file's 1.33687 kg, its inertia bounded from below as any point mass's. (Its arm
+/// then finds no stance within its joint limits that puts a bat on the ball: README.)
+#[test]
+fn icub_loads_as_shipped() {
+    let Some(data) = robot_data() else { return };
+    for file in ["icub.urdf", "icub_reduced.urdf"] {
+        let path = data.join("robots/icub_description/robots").join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains("<texture />"),
+            "{file} no longer ships the tag"
+        );
+        let model = RobotModel::load(&path, &packages(&data))
+            .unwrap_or_else(|e| panic!("{file} loads as shipped: {e}"));
+        let head = model.link_index("head").unwrap();
+        let inertial = model.links()[head].inertial.as_ref().unwrap();
+        assert!((inertial.mass - 1.33687).abs() < 1e-9, "{file}");
+        // In the full model the head turns on the neck, a body of its own; in the reduced one
+        // the neck is fixed and the head rides the chest's body.
+        let head_is_a_body = file == "icub.urdf";
+        assert_eq!(
+            model
+                .regularized()
+                .iter()
+                .any(|r| r.link == "head"
+                    && r.kind == nac_sim::sim::model::RegularizedKind::PointMass),
+            head_is_a_body,
+            "{file}: {:?}",
+            model.regularized()
+        );
+    }
+}
+
 /// Centauro's right arm, as shipped: at the first stance the search finds, every arc strikes its
 /// pelvis with `arm1_2`; the search goes on to another yaw and height, where the demonstration
 /// hits the ball.
