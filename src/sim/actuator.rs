@@ -89,13 +89,17 @@ pub enum Drive {
     /// the step, as MuJoCo's `implicitfast` integrates a PD actuator); a joint whose PD torque at
     /// the step's start exceeds its cap is driven by the cap as a torque instead. No constraint
     /// row, and limit rows only near a limit ([`crate::sim::robot::Robot::set_implicit_drives`]).
-    /// Whether the step saturates is decided at its predicted midpoint; a step in which a joint
-    /// strikes its stop is driven by motor rows, and one that starts on a stop is solved at 8
-    /// substeps (a strike at 16). At 1 substep it is closer to the converged swing than motor rows at 4, three
+    /// Whether the step saturates is decided at its predicted midpoint, blended over
+    /// [`ActuatorConfig::saturation_band`] so that the step is continuous in the state; a step
+    /// in which a joint strikes its stop is driven by motor rows, and one that starts on a stop
+    /// is solved at 8 substeps (a strike at 16). At 1 substep it is closer to the converged swing than motor rows at 4, three
     /// times faster (`bench accuracy`).
     #[default]
     ImplicitPd,
 }
+
+/// [`ActuatorConfig::saturation_band`]'s default.
+pub const DEFAULT_SATURATION_BAND: f64 = 0.05;
 
 /// The actuator model of every joint.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -108,6 +112,16 @@ pub struct ActuatorConfig {
     pub braking_factor: f64,
     /// How the PD law is integrated. Default `implicit_pd`.
     pub drive: Drive,
+    /// Under [`Drive::ImplicitPd`]: the half-width, as a fraction of the cap, of the band of the
+    /// midpoint PD torque over which a joint's drive is blended from the PD law (within the
+    /// mass matrix) to the capped torque, linearly (see [`MotorCommand::implicit`]). 0: a hard
+    /// switch at the cap (the drive before this setting), under which a step's torque
+    /// jumps by about kp·q̇·dt/2 when the midpoint crosses the cap, and the swing's outcome is
+    /// not a continuous function of the policy. Default 0.05: the narrowest of 0.02, 0.05, 0.1
+    /// and 0.2 whose outcome is continuous over the README's scan of the learned swing's
+    /// duration, at the accuracy of the hard switch (`bench accuracy`: flight distance error
+    /// 0.303 m against 0.312 m). Range [0, 0.5].
+    pub saturation_band: f64,
 }
 
 impl Default for ActuatorConfig {
@@ -116,6 +130,7 @@ impl Default for ActuatorConfig {
             torque_velocity: TorqueVelocity::Auto,
             braking_factor: 1.0,
             drive: Drive::default(),
+            saturation_band: DEFAULT_SATURATION_BAND,
         }
     }
 }
@@ -126,7 +141,8 @@ impl ActuatorConfig {
         if let TorqueVelocity::Hill { curvature } = self.torque_velocity {
             check_range("torque_velocity.curvature", curvature, 0.01, 100.0)?;
         }
-        check_range("braking_factor", self.braking_factor, 0.1, 10.0)
+        check_range("braking_factor", self.braking_factor, 0.1, 10.0)?;
+        check_range("saturation_band", self.saturation_band, 0.0, 0.5)
     }
 
     /// These settings for the arm of `model`, [`TorqueVelocity::Auto`] resolved: Hill's hyperbola
@@ -180,7 +196,9 @@ pub struct MotorCommand {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ImplicitDrive {
     /// The PD law inside the mass matrix: a joint spring of `stiffness` (N·m/rad) about `rest`
-    /// (rad) and `damping` (N·m·s/rad) added to the joint's own.
+    /// (rad) and `damping` (N·m·s/rad) added to the joint's own, plus a constant `torque`
+    /// (N·m): within the saturation band the law's gains are scaled by 1 − w and w times the
+    /// cap is applied as a torque.
     Spring {
         /// kp (N·m/rad).
         stiffness: f64,
@@ -189,6 +207,8 @@ pub enum ImplicitDrive {
         rest: f64,
         /// kd (N·m·s/rad).
         damping: f64,
+        /// The capped torque's share (N·m); 0 below the band.
+        torque: f64,
     },
     /// The cap as a torque (N·m), signed as the PD law asks.
     Torque(f64),
@@ -207,18 +227,34 @@ impl MotorCommand {
     }
 
     /// This command as an [`ImplicitDrive`] for a step whose state half-way through is predicted
-    /// at (`q_mid`, `qd_mid`): the implicit PD while the PD torque there is within the cap, the cap
-    /// as a torque beyond it (the midpoint rule for the step's saturation).
-    pub fn implicit(&self, q_mid: f64, qd_mid: f64) -> ImplicitDrive {
+    /// at (`q_mid`, `qd_mid`) (the midpoint rule for the step's saturation), with PD torque τ
+    /// there: the implicit PD while |τ| ≤ (1 − `band`)·cap, the cap as a torque beyond
+    /// (1 + `band`)·cap, and in between the PD law's gains times 1 − w plus w times the cap, w
+    /// rising linearly from 0 to 1 across the band, so that the step's torque is continuous in
+    /// the state. `band` 0: a hard switch at the cap.
+    pub fn implicit(&self, q_mid: f64, qd_mid: f64, band: f64) -> ImplicitDrive {
         let tau = self.pd_torque(q_mid, qd_mid);
-        if tau.abs() <= self.max_torque && self.stiffness > 0.0 {
+        let (low, high) = (
+            (1.0 - band) * self.max_torque,
+            (1.0 + band) * self.max_torque,
+        );
+        let w = if tau.abs() <= low {
+            0.0
+        } else if tau.abs() >= high {
+            1.0
+        } else {
+            (tau.abs() - low) / (high - low)
+        };
+        let cap = self.max_torque.copysign(tau);
+        if w < 1.0 && self.stiffness > 0.0 {
             ImplicitDrive::Spring {
-                stiffness: self.stiffness,
+                stiffness: (1.0 - w) * self.stiffness,
                 rest: self.target_pos + self.damping / self.stiffness * self.target_vel,
-                damping: self.damping,
+                damping: (1.0 - w) * self.damping,
+                torque: if w > 0.0 { w * cap } else { 0.0 },
             }
         } else {
-            ImplicitDrive::Torque(self.max_torque.copysign(tau))
+            ImplicitDrive::Torque(cap)
         }
     }
 }
@@ -393,5 +429,70 @@ mod tests {
         // A desired speed beyond the limit is clamped.
         let c = a.command(&m, 0.0, 50.0, 0.0, 0.0, 0.0, dt);
         assert_eq!(c.target_vel, 20.0);
+    }
+
+    /// One implicit step of a single joint of inertia `m` (kg·m²) from (`q0`, `v0`) under
+    /// `drive`: the torque it applied (N·m), m·Δv/dt.
+    fn applied_torque(drive: ImplicitDrive, m: f64, q0: f64, v0: f64, dt: f64) -> f64 {
+        let v1 = match drive {
+            ImplicitDrive::Spring {
+                stiffness,
+                rest,
+                damping,
+                torque,
+            } => {
+                (m * v0 + dt * (stiffness * (rest - q0) + torque))
+                    / (m + dt * damping + dt * dt * stiffness)
+            }
+            ImplicitDrive::Torque(torque) => v0 + dt * torque / m,
+        };
+        m * (v1 - v0) / dt
+    }
+
+    #[test]
+    fn the_implicit_drive_is_continuous_across_the_cap_with_a_band_and_jumps_without() {
+        // A wrist-like joint: 0.05 kg·m², cap 10 N·m, kp = 40 per N·m of cap, kd = 0.01 s·kp,
+        // turning at 10 rad/s; the target swept so that the midpoint torque crosses the cap.
+        let (m, dt, v0) = (0.05, 1e-3, 10.0);
+        let command = |target_pos: f64| MotorCommand {
+            target_pos,
+            target_vel: v0,
+            stiffness: 400.0,
+            damping: 4.0,
+            max_torque: 10.0,
+        };
+        let sweep = |band: f64| -> Vec<(f64, f64)> {
+            (0..=4000)
+                .map(|i| {
+                    let c = command(0.02 + 0.02 * f64::from(i) / 4000.0);
+                    let q_mid = 0.5 * dt * v0;
+                    let tau_mid = c.pd_torque(q_mid, v0);
+                    (
+                        tau_mid,
+                        applied_torque(c.implicit(q_mid, v0, band), m, 0.0, v0, dt),
+                    )
+                })
+                .collect()
+        };
+        let largest_jump = |s: &[(f64, f64)]| {
+            s.windows(2)
+                .map(|w| (w[1].1 - w[0].1).abs())
+                .fold(0.0, f64::max)
+        };
+        let switched = sweep(0.0);
+        let blended = sweep(DEFAULT_SATURATION_BAND);
+        assert!(switched.first().unwrap().0 < 8.0 && switched.last().unwrap().0 > 12.0);
+        // A sample moves the midpoint torque by 0.002 N·m: across the band the applied torque
+        // follows in steps under 0.01 N·m (0.0075 measured), while the switch jumps by 2.6 N·m,
+        // a quarter of the cap (kp·q̇·dt/2 = 2 N·m, and the damping's share).
+        assert!(largest_jump(&blended) < 0.01, "{}", largest_jump(&blended));
+        assert!(largest_jump(&switched) > 0.5, "{}", largest_jump(&switched));
+        for ((tau, hard), (_, soft)) in switched.iter().zip(&blended) {
+            if tau.abs() <= 9.5 || tau.abs() >= 10.5 {
+                // Outside the band the two agree: the implicit PD law, or the cap.
+                assert_eq!(hard.to_bits(), soft.to_bits(), "at {tau}");
+            }
+        }
+        assert!((blended.last().unwrap().1 - 10.0).abs() < 1e-9);
     }
 }

@@ -231,7 +231,8 @@ impl Robot {
                     stiffness,
                     rest,
                     damping,
-                } => (stiffness, rest, damping, 0.0),
+                    torque,
+                } => (stiffness, rest, damping, torque),
                 ImplicitDrive::Torque(torque) => (0.0, 0.0, 0.0, torque),
             };
             mb.damping_mut()[a] = (self.damping[k] + damping) as f32;

@@ -615,8 +615,11 @@ impl SwingSim {
             );
             self.torque0[k] = c.capped_torque(self.q[k], self.qd[k]);
             if self.actuation.drive == Drive::ImplicitPd {
-                self.drives
-                    .push(c.implicit(self.q[k] + 0.5 * self.dt * self.qd[k], mid));
+                self.drives.push(c.implicit(
+                    self.q[k] + 0.5 * self.dt * self.qd[k],
+                    mid,
+                    self.actuation.saturation_band,
+                ));
             }
             self.commands.push(c);
         }

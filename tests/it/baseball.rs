@@ -44,14 +44,15 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
 }
 
 /// Final distance of the short run (m), measured when the test was written (default
-/// configuration, 205 swings in 31 updates, seed 1; eNAC's ridge regression carried with
+/// configuration, 202 swings in 31 updates, seed 1; eNAC's ridge regression carried with
 /// β = 0.9 over updates of 4, σ 20, the line search at factors 32, 8 and 2, the learned
-/// duration: issue 20's defaults; 19.9076 m with the vanilla gradients' factors 8, 2, 1 and ¼;
+/// duration: issue 20's defaults; the implicit drive's saturation blended over ±5 % of the cap;
+/// 20.0568 m with the hard switch at the cap; 19.9076 m with the vanilla gradients' factors 8, 2, 1 and ¼;
 /// 19.7059 m before the implicit PD drive reused its Coriolis matrix over 4 steps (issue 21);
 /// 17.8656 m before issue 20's defaults, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
 /// under the motor-row drive before issue 21; 17.3989 m before eNAC left the tee strikes'
 /// penalty out of its regression). Change it only deliberately, saying why.
-const GOLDEN_FINAL_DISTANCE_M: f64 = 20.0568;
+const GOLDEN_FINAL_DISTANCE_M: f64 = 20.5210;
 /// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
 /// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
 /// must get there within 600, as the paper's few hundred episodes.
@@ -115,7 +116,7 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
     let initial = one["initial_distance_m"].as_f64().unwrap();
     let last = one["final_distance_m"].as_f64().unwrap();
     assert!(
-        (initial - 6.8273).abs() < 1e-2,
+        (initial - 6.8191).abs() < 1e-2,
         "starts from the imitation swing: {initial}"
     );
     assert!(

@@ -7,10 +7,11 @@ use nac_sim::tasks::baseball::run_swing;
 /// The imitation-initialised swing's flight distance (m), measured when this test was written
 /// (arm7.urdf with the standard bat, assets/demo_swing.json, default configuration; 6.5329 m
 /// under the motor-row drive at 4 substeps, before issue 21's implicit PD drive became the
-/// default; 6.8180 m before the implicit PD drive reused its Coriolis matrix over 4 steps; the
+/// default; 6.8180 m before the implicit PD drive reused its Coriolis matrix over 4 steps; 6.8273
+/// m before it blended saturation over ±5 % of the cap instead of switching at it; the
 /// converged swing scores 6.52 m). Change it only deliberately, saying why in the
 /// commit.
-const GOLDEN_DISTANCE_M: f64 = 6.8273;
+const GOLDEN_DISTANCE_M: f64 = 6.8191;
 /// Tolerance (m). Rapier works in f32: perturbing the primitive's weights by 1e-11 … 1e-8
 /// (relative) flips the rounding of some f32 motor target and moves the distance by up to 1.4 mm,
 /// whatever the size of the perturbation (see `tolerance_is_five_times_the_rounding_sensitivity`);
@@ -81,4 +82,47 @@ fn the_same_swing_twice_is_bit_identical() {
     let (ta, tb) = (a.trace.unwrap(), b.trace.unwrap());
     assert_eq!(ta.ball, tb.ball);
     assert_eq!(ta.q, tb.q);
+}
+
+/// The swing's flight distance (m) as a function of its duration, scaled by 1 + k/1000 for k in
+/// −30..=30 around the imitation swing (whose wrist joints 6 and 7 run into their torque caps),
+/// under the implicit drive's saturation band `band`: how many of its 59 second differences
+/// exceed 1 cm. A smooth outcome's are a few millimetres at this spacing (its slope is 2.5 cm per
+/// step); a jump of the outcome shows as two of them as large as the jump.
+fn kinks(band: f64) -> usize {
+    let mut config = nac_sim::tasks::baseball::SwingConfig::default();
+    config.scene.actuators.saturation_band = band;
+    let setup = nac_sim::tasks::baseball::SwingSetup::load(config).unwrap();
+    let distances: Vec<f64> = (-30..=30)
+        .map(|k| {
+            let mut scaled = (*setup).clone();
+            scaled.dmp.tau *= 1.0 + f64::from(k) / 1000.0;
+            let scaled = std::sync::Arc::new(scaled);
+            let o = run_swing(&scaled, &scaled.dmp.param_vector(), false)
+                .unwrap()
+                .outcome;
+            assert!(o.contact, "scale {k}: {o:?}");
+            o.flight_distance_m
+        })
+        .collect();
+    distances
+        .windows(3)
+        .filter(|w| (w[2] - 2.0 * w[1] + w[0]).abs() > 0.01)
+        .count()
+}
+
+/// Under the hard switch between the PD law and the capped torque (band 0) the distance is a
+/// staircase in the duration: each time a joint's saturation moves to another step its torque
+/// in that step jumps by about kp·q̇·dt/2, and the distance by 1–4 cm. The default band blends
+/// the two across ±5 % of the cap, and the staircase goes: 27 second differences beyond 1 cm
+/// under the switch, 3 under the band, where one isolated jump of 2.5 cm remains at a scale of
+/// 1.008 (another discrete switch, not found; README "Why eNAC stalls").
+#[test]
+fn the_swing_is_continuous_in_its_duration_where_joints_saturate() {
+    let smooth = kinks(nac_sim::sim::actuator::DEFAULT_SATURATION_BAND);
+    let switched = kinks(0.0);
+    assert!(
+        smooth <= 3 && switched >= 5 * smooth.max(3),
+        "second differences beyond 1 cm: {smooth} with the band, {switched} with the switch"
+    );
 }

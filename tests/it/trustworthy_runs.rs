@@ -281,6 +281,10 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
             "coriolis.json",
             r#"{"swing": {"scene": {"coriolis_refresh": 0}}}"#,
         ),
+        (
+            "saturation.json",
+            r#"{"swing": {"scene": {"actuators": {"saturation_band": 0.9}}}}"#,
+        ),
         ("backoff.json", r#"{"train": {"exploration_backoff": 1.5}}"#),
         (
             "backoff_without_halving.json",
@@ -336,6 +340,10 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             vec!["baseball", "--config", "coriolis.json"],
             "invalid swing.scene.coriolis_refresh",
+        ),
+        (
+            vec!["baseball", "--config", "saturation.json"],
+            "invalid swing.scene.actuators.saturation_band",
         ),
         (
             vec!["baseball", "--config", "backoff.json"],
