@@ -63,15 +63,7 @@ impl Recorder {
         };
         let (stream, memory) = match &target {
             RecordingTarget::File(path) => {
-                if let Some(dir) = path
-                    .parent()
-                    .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
-                {
-                    return Err(Error::Recording {
-                        path: path.display().to_string(),
-                        message: format!("folder {} does not exist", dir.display()),
-                    });
-                }
+                crate::files::check_output_dir(path)?;
                 // A recording is renamed onto its path when it is finished: a device or other
                 // non-regular file there would be replaced, so it is refused up front.
                 if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {

@@ -207,7 +207,7 @@ pub enum ImplicitDrive {
         rest: f64,
         /// kd (N·m·s/rad).
         damping: f64,
-        /// The capped torque's share (N·m); 0 below the band.
+        /// The capped torque's share, w times the cap (N·m); 0 below the band.
         torque: f64,
     },
     /// The cap as a torque (N·m), signed as the PD law asks.
@@ -251,7 +251,7 @@ impl MotorCommand {
                 stiffness: (1.0 - w) * self.stiffness,
                 rest: self.target_pos + self.damping / self.stiffness * self.target_vel,
                 damping: (1.0 - w) * self.damping,
-                torque: if w > 0.0 { w * cap } else { 0.0 },
+                torque: w * cap,
             }
         } else {
             ImplicitDrive::Torque(cap)

@@ -255,43 +255,32 @@ const MAX_JOINT_VALUE: f64 = 1e7;
 
 /// `text` without its `<texture>` elements. Links are drawn in their URDF colours, so textures
 /// are never read; urdfdom (ROS, Pinocchio) accepts a `<texture />` without a filename, as
-/// example-robot-data's iCub ships every material, where urdf-rs refuses the whole file.
+/// example-robot-data's iCub ships every material, where urdf-rs refuses the whole file. Text
+/// that is not XML roxmltree reads is left as it is, for urdf-rs to report.
 fn without_textures(text: &str) -> std::borrow::Cow<'_, str> {
-    const OPEN: &str = "<texture";
-    const CLOSE: &str = "</texture>";
-    let starts_element = |rest: &str| {
-        rest.strip_prefix(OPEN)
-            .and_then(|after| after.chars().next())
-            .is_some_and(|c| c.is_whitespace() || c == '/' || c == '>')
+    let Ok(doc) = roxmltree::Document::parse(text) else {
+        return std::borrow::Cow::Borrowed(text);
     };
-    let mut kept = String::new();
-    let mut rest = text;
-    let mut changed = false;
-    while let Some(at) = rest.find(OPEN) {
-        if !starts_element(&rest[at..]) {
-            kept.push_str(&rest[..at + OPEN.len()]);
-            rest = &rest[at + OPEN.len()..];
-            continue;
+    // Elements in document order; a texture inside another is inside its range.
+    let mut cuts: Vec<std::ops::Range<usize>> = Vec::new();
+    for node in doc.descendants().filter(|n| n.has_tag_name("texture")) {
+        if cuts
+            .last()
+            .is_none_or(|last| node.range().start >= last.end)
+        {
+            cuts.push(node.range());
         }
-        let Some(tag_len) = rest[at..].find('>') else {
-            break; // Unterminated: left for the XML parser to report.
-        };
-        let tag = &rest[at..at + tag_len + 1];
-        let end = if tag.ends_with("/>") {
-            at + tag.len()
-        } else if let Some(close) = rest[at..].find(CLOSE) {
-            at + close + CLOSE.len()
-        } else {
-            break;
-        };
-        kept.push_str(&rest[..at]);
-        rest = &rest[end..];
-        changed = true;
     }
-    if !changed {
+    if cuts.is_empty() {
         return std::borrow::Cow::Borrowed(text);
     }
-    kept.push_str(rest);
+    let mut kept = String::with_capacity(text.len());
+    let mut from = 0;
+    for cut in cuts {
+        kept.push_str(&text[from..cut.start]);
+        from = cut.end;
+    }
+    kept.push_str(&text[from..]);
     std::borrow::Cow::Owned(kept)
 }
 
