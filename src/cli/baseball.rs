@@ -90,7 +90,7 @@ pub fn run(args: BaseballArgs) -> Result<()> {
     if let Some(path) = &prepared.outputs.policy {
         files::save(path, &cfg.policy_file(&finished))?;
         println!(
-            "  policy            {} (replay: cargo run --release -- swing --policy {})",
+            "  policy            {} (replay: nac-sim swing --policy {})",
             path.display(),
             path.display()
         );

@@ -49,7 +49,7 @@ pub fn run(args: DemoArgs) -> Result<()> {
 fn print_demo(config: &SwingConfig, g: &GeneratedDemo) {
     println!(
         "demo for {} ({} joints): arc {:+.2} m from the ball, {:.0}° wind-up, {:.0}° follow-through, IK error at contact {:.1} mm",
-        config.scene.resolved_urdf().display(),
+        config.scene.urdf.display(),
         g.demo.joint_names.len(),
         g.offset_m,
         g.arc_deg.0,

@@ -29,7 +29,7 @@ pub struct Demonstration {
 impl Demonstration {
     /// Reads and checks a demonstration file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = crate::files::read_text(path)?;
+        let text = crate::assets::read_text(path)?;
         let demo: Demonstration = serde_json::from_str(&text).map_err(|e| Error::Json {
             path: path.to_path_buf(),
             message: e.to_string(),

@@ -12,7 +12,6 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, UnitQuaternion};
 
-use crate::assets::resolve_asset;
 use crate::error::{Error, Result};
 use crate::sim::bat::{BatChoice, BatModel, BatSpec};
 use crate::sim::holding::{automatic_grip, choose_bat, grip_pose};
@@ -92,7 +91,7 @@ impl std::fmt::Display for HeldBat {
 /// Loads the robot `source` names: the arm compiled alone first, to choose its bat and grip and
 /// to check that it holds them ([`crate::sim::holding`]), then with its bat.
 pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
-    let path = resolve_asset(source.urdf);
+    let path = source.urdf.to_path_buf();
     let urdf_error = |message: String| Error::Urdf {
         path: path.clone(),
         message,
@@ -166,7 +165,7 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
 /// The SRDF's pairs (if any), then the pairs touching at rest that it does not list.
 fn unchecked_pairs(model: &RobotModel, srdf: Option<&Path>) -> Result<Vec<UncheckedPair>> {
     let mut pairs = match srdf {
-        Some(srdf) => srdf_pairs(&resolve_asset(srdf), model)?,
+        Some(srdf) => srdf_pairs(srdf, model)?,
         None => Vec::new(),
     };
     for pair in touching_at_rest(model) {

@@ -17,7 +17,6 @@ use parry3d::shape::SharedShape;
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::assets::resolve_asset;
 use crate::error::{Error, Result, Within, check_range};
 use crate::sim::actuator::{ActuatorConfig, Drive};
 use crate::sim::bat::{BatChoice, BatModel};
@@ -40,8 +39,9 @@ pub const DEFAULT_CORIOLIS_REFRESH: usize = 4;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SceneConfig {
-    /// The robot's URDF file. Default `urdf/arm7.urdf`, the shipped human arm (relative paths are
-    /// looked up in the working directory, then in the nac-sim source tree).
+    /// The robot's URDF file. Default `urdf/arm7.urdf`, the shipped human arm (compiled into
+    /// nac-sim; a file of that name in the working directory takes precedence, see
+    /// [`crate::assets`]).
     pub urdf: PathBuf,
     /// The link that holds the bat (or is the bat, with `bat: "end_link"`); its chain from the
     /// root is what the swing drives. Default `hand`.
@@ -112,7 +112,7 @@ pub struct SceneConfig {
 impl Default for SceneConfig {
     fn default() -> Self {
         Self {
-            urdf: PathBuf::from("urdf/arm7.urdf"),
+            urdf: PathBuf::from(crate::assets::ARM_URDF),
             end_link: "hand".into(),
             bat: BatChoice::default(),
             joints: Vec::new(),
@@ -197,11 +197,6 @@ impl SceneConfig {
     /// that the arm holds the bat still at rest.
     pub fn load_robot(&self) -> Result<LoadedRobot> {
         loader::load(&self.robot_source())
-    }
-
-    /// The URDF path to open: as given if it exists (or is absolute), else under the source tree.
-    pub fn resolved_urdf(&self) -> PathBuf {
-        resolve_asset(&self.urdf)
     }
 
     /// Pose of the robot's root link in the world.

@@ -41,7 +41,7 @@ pub fn srdf_pairs(path: &Path, model: &RobotModel) -> Result<Vec<UncheckedPair>>
         path: path.to_path_buf(),
         message,
     };
-    let text = match crate::files::read_text(path) {
+    let text = match crate::assets::read_text(path) {
         Ok(text) => text,
         Err(e @ Error::TooLarge { .. }) => return Err(e),
         Err(Error::Io { error, .. }) => return Err(fail(format!("cannot be read: {error}"))),

@@ -192,7 +192,7 @@ impl RobotSpec {
     /// Reads and validates the URDF file at `path`, resolving `package://` mesh URIs through
     /// `packages` (then `ROS_PACKAGE_PATH`).
     pub fn load(path: &Path, packages: &PackagePaths) -> Result<Self> {
-        let text = crate::files::read_text(path)?;
+        let text = crate::assets::read_text(path)?;
         Self::parse(&text, path, packages)
     }
 

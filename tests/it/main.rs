@@ -3,6 +3,7 @@
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
 mod any_arm;
+mod as_dependency;
 mod baseball;
 mod common;
 mod compare;
@@ -20,6 +21,7 @@ mod passive_dynamics;
 mod real_robots;
 mod real_urdfs;
 mod recording;
+mod relocation;
 mod run_lifecycle;
 mod scene_physics;
 mod slurm;

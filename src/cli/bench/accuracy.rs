@@ -5,6 +5,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
+use nac_sim::assets;
 use nac_sim::sim::actuator::Drive;
 use nac_sim::sim::urdf::Geometry;
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
@@ -285,7 +286,7 @@ impl MujocoRun<'_> {
     fn measure_in(&self, dir: &Path) -> Result<MujocoFigures> {
         let json = dir.join("mujoco.json");
         let mut command = self.command(dir)?;
-        let what = || format!("{} {}", self.python, script_path().display());
+        let what = || format!("{} {}", self.python, assets::MUJOCO_SCRIPT);
         let out = command
             .args(["--repeats", &self.repeats.to_string()])
             .args(["--horizon-ms", &self.horizon_ms.to_string()])
@@ -316,11 +317,14 @@ impl MujocoRun<'_> {
     fn command(&self, dir: &Path) -> Result<Command> {
         let csv = dir.join("joints.csv");
         std::fs::write(&csv, &self.joints_csv).map_err(|e| Error::io(&csv, e))?;
+        // The script and the shipped URDF are compiled into nac-sim: written out for Python.
+        let script = assets::on_disk(Path::new(assets::MUJOCO_SCRIPT), dir)?;
+        let urdf = assets::on_disk(self.urdf, dir)?;
         let mut command = Command::new(self.python);
         command
-            .arg(script_path())
+            .arg(script)
             .arg(&csv)
-            .args(["--urdf", &self.urdf.to_string_lossy()])
+            .args(["--urdf", &urdf.to_string_lossy()])
             .args(["--steps", &self.steps.to_string()])
             .args(["--integrator", "implicitfast"]);
         if let Some(json) = &self.bat_json {
@@ -336,7 +340,7 @@ impl MujocoRun<'_> {
     fn serve(&self) -> Result<MujocoServer> {
         let dir = std::env::temp_dir().join(format!("nac-sim-mujoco-serve-{}", std::process::id()));
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        let what = format!("{} {} --serve", self.python, script_path().display());
+        let what = format!("{} {} --serve", self.python, assets::MUJOCO_SCRIPT);
         let mut child = self
             .command(&dir)?
             .args(["--no-accuracy", "--serve"])
@@ -429,15 +433,5 @@ impl Drop for MujocoServer {
         drop(self.stdin.take());
         let _ = self.child.wait();
         let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
-/// `scripts/mujoco_swing.py` beside the working directory or in the source tree.
-fn script_path() -> PathBuf {
-    let local = Path::new("scripts/mujoco_swing.py");
-    if local.exists() {
-        local.to_path_buf()
-    } else {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/mujoco_swing.py")
     }
 }

@@ -12,7 +12,6 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::assets::resolve_asset;
 use crate::dmp::{Demonstration, Dmp, DmpConfig, DmpState, fit_weights};
 use crate::error::{Error, Result, Within, check_range};
 use crate::sim::loader::LoadedRobot;
@@ -30,7 +29,8 @@ pub struct SwingConfig {
     pub control: ControlConfig,
     /// The primitive's constants.
     pub dmp: DmpConfig,
-    /// The demonstration the primitive imitates. Default `assets/demo_swing.json`.
+    /// The demonstration the primitive imitates. Default `assets/demo_swing.json`, the shipped
+    /// arm's (compiled into nac-sim, see [`crate::assets`]).
     pub demonstration: PathBuf,
     /// Episode length as a multiple of the primitive's duration τ. Default 1.25.
     pub episode_length: f64,
@@ -53,7 +53,7 @@ impl Default for SwingConfig {
             scene: SceneConfig::default(),
             control: ControlConfig::default(),
             dmp: DmpConfig::default(),
-            demonstration: PathBuf::from("assets/demo_swing.json"),
+            demonstration: PathBuf::from(crate::assets::DEMONSTRATION),
             episode_length: 1.25,
             effort_cost: 2e-5,
             miss_cost: 10.0,
@@ -329,7 +329,7 @@ fn primitive_for(
     robot: &LoadedRobot,
     joint_names: &[String],
 ) -> Result<(Dmp, bool)> {
-    let demo_path = resolve_asset(&config.demonstration);
+    let demo_path = config.demonstration.clone();
     let demo = Demonstration::load(&demo_path)?;
     match demo.check_joints(joint_names, &demo_path) {
         Ok(()) => {
