@@ -11,8 +11,9 @@ use std::sync::Arc;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 
+use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, paths, send_swing_layout};
 use nac_sim::rollout::Task;
-use nac_sim::tasks::baseball::{Baseball, BaseballState, SwingSetup};
+use nac_sim::tasks::baseball::{Baseball, BaseballState, SwingResult, SwingSetup};
 
 use crate::convert::to_python;
 use crate::swing::{load_setup, number};
@@ -28,6 +29,10 @@ pub struct SwingControl {
     task: Baseball,
     state: Option<BaseballState>,
     features: Vec<f64>,
+    /// Whether swings keep their trace, for [`SwingControl::record_last`].
+    record: bool,
+    /// The last finished swing, when `record` is on.
+    last: Option<SwingResult>,
 }
 
 impl SwingControl {
@@ -51,21 +56,45 @@ impl SwingControl {
 #[pymethods]
 impl SwingControl {
     #[new]
-    #[pyo3(signature = (urdf=None, end_link=None, config=None))]
+    #[pyo3(signature = (urdf=None, end_link=None, config=None, record=false))]
     fn new(
         py: Python<'_>,
         urdf: Option<PathBuf>,
         end_link: Option<String>,
         config: Option<&Bound<'_, PyAny>>,
+        record: bool,
     ) -> PyResult<Self> {
         let setup = load_setup(py, urdf, end_link, config)?;
         let features = vec![0.0; setup.basis_count()];
         Ok(Self {
-            task: Baseball::new(setup.clone(), false),
+            task: Baseball::new(setup.clone(), record),
             setup,
             state: None,
             features,
+            record,
+            last: None,
         })
+    }
+
+    /// Writes the last finished swing's Rerun recording to `path` (what `nac-sim swing --rrd`
+    /// writes); needs `record=True` at construction, so that swings keep their trace.
+    fn record_last(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        if !self.record {
+            return Err(InputError::new_err(
+                "record_last needs SwingControl(record=True): swings keep no trace otherwise",
+            ));
+        }
+        let Some(result) = &self.last else {
+            return Err(InputError::new_err("record_last before any swing ended"));
+        };
+        let setup = &self.setup;
+        py.detach(|| -> nac_sim::Result<()> {
+            let recorder = Recorder::open("nac-sim swing", RecordingTarget::File(path.clone()))?;
+            send_swing_layout(&recorder.stream, paths::SINGLE_SWING, &setup.joint_names)?;
+            log_single_swing(&recorder.stream, setup, result)?;
+            recorder.finish()
+        })
+        .map_err(to_py)
     }
 
     /// Joints driven (the action's length).
@@ -141,8 +170,14 @@ impl SwingControl {
                 map.insert("effort".into(), number(result.effort));
             }
         }
+        let finished = if step.terminal && self.record {
+            state.result().cloned()
+        } else {
+            None
+        };
         let observation = self.observation();
         if step.terminal {
+            self.last = finished;
             self.state = None;
         }
         Ok((

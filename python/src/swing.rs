@@ -8,16 +8,19 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, paths, send_swing_layout};
-use nac_sim::tasks::baseball::{SwingConfig, SwingResult, SwingSetup, scored_swing};
+use nac_sim::tasks::baseball::{SwingConfig, SwingResult, SwingSetup, ThetaLayout, scored_theta};
 
 use crate::convert::{config_file, to_python};
 use crate::{InputError, to_py};
 
 /// A T-ball swing of one arm: its setup (robot, mount, bat, demonstration, primitive) built
-/// once; each evaluation runs the primitive with the given weights in Rapier and flies the ball.
+/// once; each evaluation runs the primitive with the given parameters θ (the learners' θ of
+/// `nac-sim baseball`: the weights, then the log-duration when it is learned, then the goal
+/// offsets when they are) in Rapier and flies the ball.
 #[pyclass(module = "nac_sim", frozen)]
 pub struct Swing {
     setup: Arc<SwingSetup>,
+    layout: ThetaLayout,
 }
 
 /// The swing's setup, loaded with the GIL released from its configuration: the defaults,
@@ -47,21 +50,35 @@ pub fn number(v: f64) -> serde_json::Value {
 }
 
 impl Swing {
-    /// `theta` checked against the swing's dimension.
+    /// `theta` checked against the swing's layout.
     fn check(&self, theta: &[f64]) -> PyResult<()> {
-        let dim = self.setup.dmp.param_vector().len();
-        if theta.len() != dim {
+        if theta.len() != self.layout.dim() {
             return Err(InputError::new_err(format!(
-                "theta has {} values; this swing has dim {dim} ({} joints × {} basis functions)",
+                "theta has {} values; this swing has dim {} ({})",
                 theta.len(),
-                self.setup.dof(),
-                self.setup.basis_count()
+                self.layout.dim(),
+                self.layout_words()
             )));
         }
         if let Some(i) = theta.iter().position(|v| !v.is_finite()) {
             return Err(InputError::new_err(format!("theta[{i}] is not finite")));
         }
         Ok(())
+    }
+
+    /// The layout in words, e.g. `7 joints × 8 basis functions, then the log-duration`.
+    fn layout_words(&self) -> String {
+        let mut words = format!(
+            "{} joints × {} basis functions",
+            self.layout.dof, self.layout.basis
+        );
+        if self.layout.duration {
+            words.push_str(", then the log-duration");
+        }
+        if self.layout.goal {
+            words.push_str(", then a goal offset per joint");
+        }
+        words
     }
 
     /// The summary of a swing: the fields of `nac-sim swing --summary` (urdf, effort, the
@@ -89,22 +106,43 @@ impl Swing {
 #[pymethods]
 impl Swing {
     #[new]
-    #[pyo3(signature = (urdf=None, end_link=None, config=None))]
+    #[pyo3(signature = (urdf=None, end_link=None, config=None, learn_duration=true, learn_goal=false))]
     fn new(
         py: Python<'_>,
         urdf: Option<PathBuf>,
         end_link: Option<String>,
         config: Option<&Bound<'_, PyAny>>,
+        learn_duration: bool,
+        learn_goal: bool,
     ) -> PyResult<Self> {
-        Ok(Self {
-            setup: load_setup(py, urdf, end_link, config)?,
-        })
+        let setup = load_setup(py, urdf, end_link, config)?;
+        let layout = ThetaLayout::new(&setup, learn_duration, learn_goal);
+        Ok(Self { setup, layout })
     }
 
-    /// The number of parameters: joints × basis functions.
+    /// The number of parameters θ: joints × basis functions, plus one for the log-duration
+    /// (default), plus one goal offset per joint (with `learn_goal`).
     #[getter]
     fn dim(&self) -> usize {
-        self.setup.dmp.param_vector().len()
+        self.layout.dim()
+    }
+
+    /// The number of primitive weights at θ's start (joints × basis functions).
+    #[getter]
+    fn weight_dim(&self) -> usize {
+        self.layout.weights().len()
+    }
+
+    /// One name per entry of θ: `weight[JOINT][k]`, `log_duration`, `goal_offset[JOINT]`.
+    #[getter]
+    fn parameter_names(&self) -> Vec<String> {
+        self.layout.names(&self.setup.joint_names)
+    }
+
+    /// The primitive's duration for the log-duration 0 (s): the demonstration's.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.setup.dmp.tau
     }
 
     /// The driven joints' names, in the parameters' (joint-major) order.
@@ -113,18 +151,38 @@ impl Swing {
         self.setup.joint_names.clone()
     }
 
+    /// Where the ball rests on the tee, its centre in the world frame (m; the tee at the origin,
+    /// the field along +X, Z up).
+    #[getter]
+    fn ball_position(&self) -> [f64; 3] {
+        self.setup.config.scene.ball_rest().into()
+    }
+
+    /// The ball's radius (m).
+    #[getter]
+    fn ball_radius(&self) -> f64 {
+        self.setup.config.scene.ball_radius
+    }
+
+    /// Where the robot's root link stands, in the world frame (m).
+    #[getter]
+    fn root_position(&self) -> [f64; 3] {
+        self.setup.config.scene.mount().translation.vector.into()
+    }
+
     /// The URDF the swing's arm was loaded from.
     #[getter]
     fn urdf(&self) -> PathBuf {
         self.setup.urdf_path().to_path_buf()
     }
 
-    /// The imitation-learned weights, where learning starts (joint-major, `dim` values).
+    /// Where learning starts (`dim` values): the imitation-learned weights (joint-major), the
+    /// log-duration 0 and goal offsets 0.
     fn imitation_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(py, self.setup.dmp.param_vector())
+        PyArray1::from_vec(py, self.layout.imitation(&self.setup))
     }
 
-    /// Runs the swing with weights `theta`; returns its summary (dict).
+    /// Runs the swing with parameters `theta`; returns its summary (dict).
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
@@ -133,7 +191,7 @@ impl Swing {
         let theta = theta.as_slice()?.to_vec();
         self.check(&theta)?;
         let (result, ret) = py
-            .detach(|| scored_swing(&self.setup, &theta, false))
+            .detach(|| scored_theta(&self.setup, &self.layout, &theta, false))
             .map_err(to_py)?;
         self.summary(py, &result, ret)
     }
@@ -153,8 +211,8 @@ impl Swing {
         for row in &rows {
             self.check(row)?;
         }
-        let setup = &self.setup;
-        let swing = |theta: &Vec<f64>| scored_swing(setup, theta, false);
+        let (setup, layout) = (&self.setup, &self.layout);
+        let swing = |theta: &Vec<f64>| scored_theta(setup, layout, theta, false);
         let results = if threads == Some(1) {
             // On the calling thread, as `evaluate` runs: a pool's worker is a few per cent
             // slower here (its allocator arena), and one worker gains nothing.
@@ -170,7 +228,7 @@ impl Swing {
             .collect()
     }
 
-    /// Runs the swing with weights `theta` and writes its Rerun recording to `path` (the
+    /// Runs the swing with parameters `theta` and writes its Rerun recording to `path` (the
     /// recording `nac-sim swing --rrd` writes); returns its summary.
     fn record<'py>(
         &self,
@@ -185,7 +243,7 @@ impl Swing {
             .detach(|| -> nac_sim::Result<(SwingResult, f64)> {
                 let recorder =
                     Recorder::open("nac-sim swing", RecordingTarget::File(path.clone()))?;
-                let (result, ret) = scored_swing(setup, &theta, true)?;
+                let (result, ret) = scored_theta(setup, &self.layout, &theta, true)?;
                 send_swing_layout(&recorder.stream, paths::SINGLE_SWING, &setup.joint_names)?;
                 log_single_swing(&recorder.stream, setup, &result)?;
                 recorder.finish()?;

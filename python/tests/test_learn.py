@@ -26,11 +26,17 @@ def test_learning_gives_the_command_lines_summary(nac_sim_binary, tmp_path):
     assert len(ours["episodes"]) == len(ours["score"]) > 1
 
 
-def test_a_baseball_run_improves_the_swing(tmp_path):
+def test_a_baseball_run_improves_the_swing_and_its_theta_is_the_swings(tmp_path):
     run = nac_sim.learn("baseball", episodes=100, seed=1, run_dir=tmp_path / "run")
     assert run["score"][-1] > run["score"][0]
     assert run["summary"]["complete"] is True
     assert (tmp_path / "run" / "checkpoint.json").exists()
+    # The learners' θ (the duration learned with the weights) is Swing's θ.
+    swing = nac_sim.Swing()
+    assert len(run["theta"]) == swing.dim
+    learned = swing.evaluate(np.asarray(run["theta"]))
+    assert learned["flight_distance_m"] == run["summary"]["final_swing"]["flight_distance_m"]
+    assert run["theta"][-1] != 0.0
 
 
 def test_bad_options_raise(tmp_path):

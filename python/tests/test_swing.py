@@ -33,7 +33,9 @@ def test_the_imitation_swing_is_the_command_lines(swing, nac_sim_binary, tmp_pat
 def test_a_batch_is_bit_identical_to_one_by_one_for_any_thread_count(swing):
     rng = np.random.default_rng(7)
     theta = swing.imitation_parameters()
-    thetas = theta + rng.normal(0.0, 5.0, size=(6, swing.dim))
+    thetas = np.tile(theta, (6, 1))
+    thetas[:, : swing.weight_dim] += rng.normal(0.0, 5.0, size=(6, swing.weight_dim))
+    thetas[:, -1] = rng.normal(0.0, 0.05, size=6)  # the log-duration
     one_by_one = [swing.evaluate(t) for t in thetas]
     assert swing.evaluate_batch(thetas, threads=1) == one_by_one
     assert swing.evaluate_batch(thetas, threads=2) == one_by_one
@@ -79,3 +81,22 @@ def test_a_configuration_dict_means_what_the_file_means(tmp_path):
     theta = a.imitation_parameters()
     assert a.evaluate(theta) == b.evaluate(theta)
     assert a.evaluate(theta)["flight_distance_m"] != nac_sim.Swing().evaluate(theta)["flight_distance_m"]
+
+
+def test_theta_is_the_learners_weights_then_the_log_duration(swing):
+    assert swing.dim == swing.weight_dim + 1 == 57
+    names = swing.parameter_names
+    assert len(names) == swing.dim and names[0] == "weight[shoulder_yaw][0]" and names[-1] == "log_duration"
+    theta = swing.imitation_parameters()
+    assert theta[-1] == 0.0
+    weights_only = nac_sim.Swing(learn_duration=False)
+    assert weights_only.dim == swing.weight_dim
+    # The demonstration's duration is the weights-only swing, bit for bit.
+    assert swing.evaluate(theta) == weights_only.evaluate(theta[:-1])
+    slower = theta.copy()
+    slower[-1] = np.log(1.1)
+    assert swing.evaluate(slower)["contact_time_s"] > swing.evaluate(theta)["contact_time_s"]
+    with_goal = nac_sim.Swing(learn_goal=True)
+    assert with_goal.dim == swing.dim + len(swing.joint_names)
+    assert with_goal.parameter_names[-1] == f"goal_offset[{swing.joint_names[-1]}]"
+    assert swing.duration == pytest.approx(0.736)

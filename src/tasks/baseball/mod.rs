@@ -373,6 +373,140 @@ pub fn run_swing(setup: &Arc<SwingSetup>, params: &[f64], record: bool) -> Resul
     Ok(scored_swing(setup, params, record)?.0)
 }
 
+/// How the learners' θ of a swing is laid out: the primitive's weights (joint-major, see
+/// [`crate::dmp::Dmp::param_vector`]), then the episodic parameters: the log-duration relative to
+/// the demonstration's when the duration is learned, then one goal offset per joint (rad) when
+/// the goal is learned. The `baseball` command's default learns the duration and not the goal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ThetaLayout {
+    /// Driven joints.
+    pub dof: usize,
+    /// Basis functions per joint.
+    pub basis: usize,
+    /// Whether θ ends with the log-duration (before any goal offsets).
+    pub duration: bool,
+    /// Whether θ ends with one goal offset per joint.
+    pub goal: bool,
+}
+
+impl ThetaLayout {
+    /// The layout for the primitive of `setup`.
+    pub fn new(setup: &SwingSetup, duration: bool, goal: bool) -> Self {
+        Self {
+            dof: setup.dof(),
+            basis: setup.basis_count(),
+            duration,
+            goal,
+        }
+    }
+
+    /// Entries of θ.
+    pub fn dim(&self) -> usize {
+        self.weights().end + self.episodic_dim()
+    }
+
+    /// Where the weights are in θ.
+    pub fn weights(&self) -> std::ops::Range<usize> {
+        0..self.dof * self.basis
+    }
+
+    /// Episodic parameters at θ's end.
+    pub fn episodic_dim(&self) -> usize {
+        usize::from(self.duration) + if self.goal { self.dof } else { 0 }
+    }
+
+    /// Where the log-duration is in θ, if it is learned.
+    pub fn log_duration(&self) -> Option<usize> {
+        self.duration.then_some(self.weights().end)
+    }
+
+    /// Where the goal offsets are in θ, if they are learned.
+    pub fn goal_offsets(&self) -> Option<std::ops::Range<usize>> {
+        let start = self.weights().end + usize::from(self.duration);
+        self.goal.then_some(start..start + self.dof)
+    }
+
+    /// A name per entry of θ: `weight[JOINT][k]`, `log_duration`, `goal_offset[JOINT]`.
+    pub fn names(&self, joint_names: &[String]) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.dim());
+        for joint in joint_names.iter().take(self.dof) {
+            names.extend((0..self.basis).map(|k| format!("weight[{joint}][{k}]")));
+        }
+        if self.duration {
+            names.push("log_duration".into());
+        }
+        if self.goal {
+            names.extend(joint_names.iter().map(|j| format!("goal_offset[{j}]")));
+        }
+        names
+    }
+
+    /// θ where learning starts: the imitation's weights, the demonstration's duration (0) and
+    /// goal (0).
+    pub fn imitation(&self, setup: &SwingSetup) -> Vec<f64> {
+        let mut theta = setup.dmp.param_vector();
+        theta.resize(self.dim(), 0.0);
+        theta
+    }
+
+    /// The mean policy with parameters `theta` (checked against [`Self::dim`] and for
+    /// finiteness), for [`scored_theta`].
+    fn policy(&self, setup: &SwingSetup, theta: &[f64]) -> Result<Policy> {
+        if theta.len() != self.dim() {
+            return Err(Error::invalid(
+                "theta",
+                format!(
+                    "{} values; this swing has {} ({} joints × {} basis functions{}{})",
+                    theta.len(),
+                    self.dim(),
+                    self.dof,
+                    self.basis,
+                    if self.duration {
+                        ", the log-duration"
+                    } else {
+                        ""
+                    },
+                    if self.goal {
+                        ", a goal offset per joint"
+                    } else {
+                        ""
+                    },
+                ),
+            ));
+        }
+        if let Some(i) = theta.iter().position(|v| !v.is_finite()) {
+            return Err(Error::invalid("theta", format!("theta[{i}] is not finite")));
+        }
+        let weights = weights_policy(setup, &theta[self.weights()])?;
+        let episodic = theta[self.weights().end..].to_vec();
+        if episodic.is_empty() {
+            Ok(weights)
+        } else {
+            let sigmas = vec![1.0; episodic.len()];
+            weights.with_episodic(episodic, sigmas)
+        }
+    }
+}
+
+/// The mean swing of the learners' θ laid out by `layout`, with its return (the learners'
+/// objective, as [`scored_swing`]); `record` keeps its trace. With the log-duration 0 and no goal
+/// offsets it is [`scored_swing`] of the weights, bit for bit.
+pub fn scored_theta(
+    setup: &Arc<SwingSetup>,
+    layout: &ThetaLayout,
+    theta: &[f64],
+    record: bool,
+) -> Result<(SwingResult, f64)> {
+    let policy = layout.policy(setup, theta)?;
+    let mut task = Baseball::new(setup.clone(), record);
+    task.learns_duration = layout.duration;
+    task.learns_goal = layout.goal;
+    let mut rng = stream(0, Purpose::Evaluation, &[0]);
+    let rollout = run_episode(&task, &policy, &mut rng, false)?;
+    let ret = rollout.trajectory.rewards.iter().sum();
+    Ok((rollout.outcome, ret))
+}
+
 /// [`run_swing`] with its return, the learners' objective: the flight distance (m), or the
 /// strike or miss cost, less the effort cost (`SwingConfig::effort_cost` · effort).
 pub fn scored_swing(
