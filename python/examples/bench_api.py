@@ -1,4 +1,4 @@
-"""Speed of the Python API against the swing itself (quoted in the README).
+"""Speed of the Python API against the swing itself (docs/benchmarks.md).
 
     python python/examples/bench_api.py [SWINGS]
 
@@ -28,7 +28,8 @@ def main(swings: int = 200) -> None:
     swing = nac_sim.Swing()
     rng = np.random.default_rng(1)
     imitation = np.tile(swing.imitation_parameters(), (swings, 1))
-    around = imitation + rng.normal(0.0, 10.0, size=imitation.shape)
+    around = imitation.copy()
+    around[:, : swing.weight_dim] += rng.normal(0.0, 10.0, size=(swings, swing.weight_dim))
     for name, thetas in (("the imitation", imitation), ("around it", around)):
         for threads in (1, 2):
             best = max(rollouts_per_second(swing, thetas, threads) for _ in range(3))

@@ -1,0 +1,618 @@
+#!/usr/bin/env python3
+"""The docs' tables of measured results, generated from the JSON that nac-sim's commands write.
+
+    scripts/figures.py run [NAME ...]     run the commands, write docs/figures/NAME.json, render
+    scripts/figures.py render             write every table into the docs from docs/figures/
+    scripts/figures.py check [--fresh]    the docs hold exactly what the JSON renders; with
+                                          --fresh the deterministic figures are run again and
+                                          must match the JSON (distances, goldens, medians)
+    scripts/figures.py list               the figures, their commands and where they appear
+
+Options: --nac-sim BIN (default target/release/nac-sim), --python PY (an interpreter with the
+nac_sim package and pycma, for `pycma`; with mujoco, for `bench_mujoco`), --robot-data DIR
+(example-robot-data's share folder, for `arms`).
+
+A table sits in a Markdown file between `<!-- figure: NAME -->` and `<!-- /figure -->`; its
+last line names the JSON it was made from and the commit, machine and date that JSON was
+measured at. Only the standard library is used.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES_DIR = ROOT / "docs" / "figures"
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+BLOCK = re.compile(r"(<!-- figure: (?P<name>[a-z_0-9]+) -->\n)(?P<body>.*?)(<!-- /figure -->)", re.S)
+
+#: Keys whose values depend on the machine or the clock, left out of the fresh comparison.
+VOLATILE_KEYS = {"wall_s", "threads", "wall_time_s", "elapsed_s"}
+#: Report lines that depend on the machine or the clock.
+VOLATILE_LINES = re.compile(r"^\s*(wall time)\b|, \d+ threads?$")
+
+
+# ---------------------------------------------------------------------------------------------
+# Running commands
+
+
+@dataclass
+class Context:
+    """Where the commands run and with what."""
+
+    nac_sim: Path
+    python: Optional[str]
+    robot_data: Optional[Path]
+    work: Path
+    commands: list = field(default_factory=list)
+
+    def run(self, args: list[str], cwd: Optional[Path] = None, program: Optional[list[str]] = None) -> str:
+        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd`; returns its standard output."""
+        cwd = cwd or self.work
+        cwd.mkdir(parents=True, exist_ok=True)
+        command = (program or [str(self.nac_sim)]) + [str(a) for a in args]
+        shown = " ".join(["nac-sim" if program is None else Path(program[-1]).name] + [str(a) for a in args])
+        self.commands.append(shown.replace(str(self.work) + "/", ""))
+        print(f"  $ {shown}", file=sys.stderr)
+        out = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
+        if out.returncode != 0:
+            raise SystemExit(f"figures: `{shown}` failed ({out.returncode}):\n{out.stderr[-2000:]}")
+        return out.stdout.replace(str(cwd) + "/", "")
+
+    def json(self, path: Path) -> Any:
+        return json.loads(path.read_text(encoding="utf-8"))
+
+
+def stamp() -> dict:
+    """The commit, machine and date a figure is measured at."""
+
+    def git(*args: str) -> str:
+        out = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True)
+        return out.stdout.strip() if out.returncode == 0 else ""
+
+    commit = git("rev-parse", "--short=10", "HEAD") or "unknown"
+    changed = [l for l in git("status", "--porcelain", "--untracked-files=no").splitlines() if "docs/" not in l]
+    cpu = ""
+    try:
+        cpu = next(l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines() if l.startswith("model name"))
+    except (OSError, StopIteration):
+        cpu = platform.processor() or platform.machine()
+    return {
+        "commit": commit + ("+changes" if changed else ""),
+        "machine": f"{os.cpu_count()} × {cpu}",
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d"),
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# Formatting
+
+
+def f(x: Any, digits: int = 2) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    return f"{x:.{digits}f}"
+
+
+def table(header: list[str], rows: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def compare_table(c: dict) -> str:
+    label = c["score"]
+    rows = []
+    for r in c["rows"]:
+        q = r["final_score"]
+        b = r["best_score"]
+
+        def reached(ep, n):
+            return f"{'—' if ep is None else int(round(ep))} ({n}/{r['runs'] - r['failed']})"
+
+        rows.append([
+            r["algorithm"], str(r["rollouts"]), f"{r['failed']}/{r['runs']}",
+            f"{f(q[1])} [{f(q[0])}, {f(q[2])}]", f"{f(b[1])} [{f(b[0])}, {f(b[2])}]",
+            reached(r["episodes_to_50"], r["reached_50"]), reached(r["episodes_to_90"], r["reached_90"]),
+        ])
+    return table(["algorithm", "rollouts/update", "failed", f"final {label}: median [IQR]", f"best {label}: median [IQR]",
+                  "episodes to 50 %", "episodes to 90 %"], rows)
+
+
+def figure_value(bench: dict, name: str) -> dict:
+    for fig in bench["figures"]:
+        if fig["name"] == name:
+            return fig
+    raise KeyError(name)
+
+
+# ---------------------------------------------------------------------------------------------
+# The figures
+
+
+@dataclass
+class Figure:
+    name: str
+    what: str
+    make: Callable[[Context], dict]
+    render: Callable[[dict], str]
+    #: Re-run by `check --fresh` (deterministic, and quick enough for CI).
+    fresh: bool = False
+    #: Needs --python, --robot-data or MuJoCo.
+    needs: tuple = ()
+    #: The parts of `data` that are deterministic (compared by `check --fresh`).
+    stable: Callable[[dict], Any] = lambda data: data
+
+
+FIGURES: dict[str, Figure] = {}
+
+
+def figure(name: str, what: str, fresh: bool = False, needs: tuple = (), stable=None):
+    def register(render):
+        def wrap(make):
+            FIGURES[name] = Figure(name, what, make, render, fresh, needs, stable or (lambda d: strip_volatile(d)))
+            return make
+        return wrap
+    return register
+
+
+def strip_volatile(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: strip_volatile(v) for k, v in value.items() if k not in VOLATILE_KEYS}
+    if isinstance(value, list):
+        return [strip_volatile(v) for v in value]
+    if isinstance(value, str) and "\n" in value:
+        return "\n".join(l for l in value.splitlines() if not VOLATILE_LINES.search(l))
+    return value
+
+
+# --- the default run (README) ---------------------------------------------------------------
+
+def render_baseball_run(d: dict) -> str:
+    lines = [l for l in d["stdout"].splitlines() if not l.lstrip().startswith("summary ")]
+    return "```\n$ nac-sim baseball\n" + "\n".join(lines) + "\n```"
+
+
+@figure("baseball_run", "the default `baseball` run's report", fresh=True)(render_baseball_run)
+def make_baseball_run(ctx: Context) -> dict:
+    out = ctx.run(["baseball", "--summary", "summary.json"], cwd=ctx.work / "baseball")
+    summary = ctx.json(ctx.work / "baseball" / "summary.json")
+    summary.pop("curve", None)
+    return {"stdout": out, "summary": summary}
+
+
+# --- the imitation swing ---------------------------------------------------------------------
+
+def render_swing(d: dict) -> str:
+    s = d["summary"]
+    rows = [
+        ["flight distance", f"{f(s['flight_distance_m'])} m ({'fair' if s['fair'] else 'foul'})"],
+        ["exit speed", f"{f(s['exit_speed_mps'])} m/s"],
+        ["launch angle, spray", f"{f(s['launch_angle_deg'], 1)}°, {f(s['spray_angle_deg'], 1)}°"],
+        ["spin", f"{f(-s['backspin_rpm'], 0)} rpm topspin, {f(s['sidespin_rpm'], 0)} rpm sidespin" if s["backspin_rpm"] < 0
+         else f"{f(s['backspin_rpm'], 0)} rpm backspin, {f(s['sidespin_rpm'], 0)} rpm sidespin"],
+        ["bat speed at impact", f"{f(s['bat_speed_mps'])} m/s, {f(s['impact_from_knob_m'], 3)} m from the knob"],
+        ["contact", f"at {f(s['contact_time_s'], 3)} s, collision efficiency {f(s['collision_efficiency'], 3)}, COR {f(s['cor'], 3)}"],
+        ["hang time, apex", f"{f(s['hang_time_s'])} s, {f(s['apex_m'])} m"],
+        ["joints", f"≤ {f(s['max_joint_speed_ratio'])} of their speed limits, {s['joint_limit_hits']} limit hits"],
+        ["physics steps", str(s["physics_steps"])],
+    ]
+    return table(["figure", "value"], rows)
+
+
+@figure("swing_imitation", "the imitation swing's figures", fresh=True)(render_swing)
+def make_swing(ctx: Context) -> dict:
+    ctx.run(["swing", "--no-rrd", "--summary", "swing.json"])
+    return {"summary": ctx.json(ctx.work / "swing.json")}
+
+
+# --- the flight model against measured balls -------------------------------------------------
+
+MPH = 0.44704
+#: Batted balls with their published distances and conditions (sources beside each).
+BALLS = [
+    {"label": "D. Ortiz, 1 May 2006: 120.7 mph, 37.7°, standard conditions (Hit Tracker, G. Rybarczyk; Boston Globe, 2 May 2006)",
+     "mph": 120.7, "angle": 37.7, "air": {}, "measured_ft": 460},
+    {"label": "N. Arenado, Coors Field (1580 m), 17 Sep 2016: 103.9 mph, 35° (Statcast's projected distance, MLB.com)",
+     "mph": 103.9, "angle": 35.0, "air": {"atmosphere": {"elevation_m": 1580.0}}, "measured_ft": 444},
+]
+
+
+def backspin(angle: float) -> float:
+    """Nathan's trajectory calculator's default backspin for a launch angle (a TrackMan fit)."""
+    return -763.0 + 120.0 * angle
+
+
+def render_flight(d: dict) -> str:
+    rows = []
+    for ball in d["balls"]:
+        ft = ball["summary"]["carry_ft"]
+        rows.append([ball["label"], f"{ball['measured_ft']} ft", f"{ft:.0f} ft ({100 * (ft / ball['measured_ft'] - 1):+.1f} %)"])
+    best = max(d["extreme"], key=lambda b: b["summary"]["carry_ft"])
+    rows.append(["122.4 mph at the best angle, 75 °F, sea level (the calculator's extreme: \"a bit less than 515 ft\")",
+                 "≈ 515 ft", f"{best['summary']['carry_ft']:.0f} ft at {best['angle']:.0f}°"])
+    lift, no_lift = (x["summary"]["carry_ft"] for x in d["lift"])
+    rows.append(["100 mph, 28°, 2600 rpm: with / without Magnus lift", "—",
+                 f"{lift:.0f} / {no_lift:.0f} ft ({100 * (lift / no_lift - 1):+.0f} %)"])
+    return table(["batted ball", "measured", "nac-sim"], rows)
+
+
+@figure("flight_measured", "the flight model against measured batted balls", fresh=True)(render_flight)
+def make_flight(ctx: Context) -> dict:
+    def fly(mph, angle, air, spin=None, extra=()):
+        config = ctx.work / "air.json"
+        config.write_text(json.dumps({"air": air}))
+        out = ctx.work / "flight.json"
+        ctx.run(["flight", "--speed", f"{mph * MPH:.6f}", "--launch-angle", str(angle),
+                 "--backspin-rpm", f"{backspin(angle) if spin is None else spin:.6f}", "--config", config,
+                 "--summary", out, *extra])
+        return ctx.json(out)
+
+    balls = [dict(b, summary=fly(b["mph"], b["angle"], b["air"])) for b in BALLS]
+    warm = {"atmosphere": {"temperature_c": 23.9, "elevation_m": 0.0}}
+    extreme = [{"angle": a, "summary": fly(122.4, float(a), warm)} for a in range(20, 36)]
+    lift = [{"summary": fly(100.0, 28.0, {}, 2600.0)}, {"summary": fly(100.0, 28.0, {}, 2600.0, ["--no-lift"])}]
+    return {"balls": balls, "extreme": extreme, "lift": lift}
+
+
+# --- comparisons of learners -----------------------------------------------------------------
+
+def compare_data(ctx: Context, args: list[str], out: str) -> dict:
+    ctx.run(["compare", *args, "--out", out])
+    c = ctx.json(ctx.work / out / "compare.json")
+    for row in c["rows"]:
+        row.pop("band", None)
+    return {"compare": c}
+
+
+def render_compare(command: str):
+    def render(d: dict) -> str:
+        c = d["compare"]
+        text = f"```sh\n{command}\n```\n\n" + compare_table(c)
+        ref = c["spec"].get("reference")
+        best = c.get("best_of_all")
+        if ref is not None:
+            text += f"\n\nThe targets of \"episodes to X %\" are measured against `--reference` {ref}."
+        elif best is not None:
+            text += f"\n\nThe targets of \"episodes to X %\" are measured against the best of the runs compared, {f(best)}."
+        return text
+    return render
+
+
+BASEBALL_COMPARE = ["--task", "baseball", "--seeds", "10", "--episodes", "600", "--reference", "24.49"]
+
+
+@figure("compare_baseball", "baseball, 10 seeds × 600 episodes per learner", fresh=True)(
+    render_compare("nac-sim compare " + " ".join(BASEBALL_COMPARE)))
+def make_compare_baseball(ctx: Context) -> dict:
+    data = compare_data(ctx, BASEBALL_COMPARE, "compare_baseball")
+    shutil.copyfile(ctx.work / "compare_baseball" / "compare.png", ROOT / "assets" / "screenshots" / "compare_baseball.png")
+    return data
+
+
+LONG_COMPARE = ["--task", "baseball", "--seeds", "5", "--episodes", "3000"]
+
+
+@figure("compare_baseball_long", "baseball, 5 seeds × 3000 episodes per learner (about 13 min on 2 cores; not re-run in CI)")(
+    render_compare("nac-sim compare " + " ".join(LONG_COMPARE) + " --out compare_baseball_long"))
+def make_compare_long(ctx: Context) -> dict:
+    return compare_data(ctx, LONG_COMPARE, "compare_baseball_long")
+
+
+TOY_COMPARE = ["--task", "toy", "--seeds", "10"]
+
+
+@figure("compare_toy", "the motor-primitive toy, 10 seeds", fresh=True)(render_compare("nac-sim compare " + " ".join(TOY_COMPARE)))
+def make_compare_toy(ctx: Context) -> dict:
+    return compare_data(ctx, TOY_COMPARE, "compare_toy")
+
+
+# --- pycma on the same problem ---------------------------------------------------------------
+
+def render_pycma(d: dict) -> str:
+    runs = d["runs"]
+
+    def quartiles(values):
+        v = sorted(values)
+
+        def q(p):
+            x = p * (len(v) - 1)
+            i = int(math.floor(x))
+            return v[i] + (v[min(i + 1, len(v) - 1)] - v[i]) * (x - i)
+
+        return f"{f(q(0.5))} [{f(q(0.25))}, {f(q(0.75))}]"
+
+    ours = d["nac_sim_cmaes"]
+    rows = [
+        ["pycma 4.5 through `evaluate_batch`", quartiles([r["final_mean_m"] for r in runs]), quartiles([r["best_m"] for r in runs])],
+        ["nac-sim's CMA-ES (`compare_baseball` above)", f"{f(ours['final_score'][1])} [{f(ours['final_score'][0])}, {f(ours['final_score'][2])}]",
+         f"{f(ours['best_score'][1])} [{f(ours['best_score'][0])}, {f(ours['best_score'][2])}]"],
+    ]
+    return ("```sh\nfor seed in $(seq 1 10); do python python/examples/cma_swing.py 600 $seed; done\n```\n\n"
+            + table([f"{len(runs)} seeds × 600 swings", "final mean swing (m): median [IQR]", "best swing (m): median [IQR]"], rows))
+
+
+@figure("pycma", "pycma against nac-sim's CMA-ES on the same θ", needs=("python",))(render_pycma)
+def make_pycma(ctx: Context) -> dict:
+    runs = []
+    for seed in range(1, 11):
+        out = ctx.work / f"pycma_{seed}.json"
+        ctx.run([str(ROOT / "python/examples/cma_swing.py"), "600", str(seed), "--json", str(out)], program=[ctx.python])
+        runs.append(ctx.json(out))
+    compare = json.loads((FIGURES_DIR / "compare_baseball.json").read_text())["data"]["compare"]
+    cmaes = next(r for r in compare["rows"] if r["algorithm"] == "cmaes")
+    return {"runs": runs, "nac_sim_cmaes": cmaes}
+
+
+# --- the ten arms ----------------------------------------------------------------------------
+
+ARMS = [
+    ("UR5", "robots/ur_description/urdf/ur5_robot.urdf", "tool0"),
+    ("Panda", "robots/panda_description/urdf/panda.urdf", "panda_hand"),
+    ("xArm7", "robots/xarm_description/urdf/xarm7.urdf", "link_eef"),
+    ("Jaco2", "robots/kinova_description/robots/kinova.urdf", "j2s6s200_end_effector"),
+    ("Z1", "robots/z1_description/urdf/z1.urdf", "link06"),
+    ("SO-100", "robots/so_arm_description/urdf/so100.urdf", "gripper"),
+    ("SO-101", "robots/so_arm_description/urdf/so101.urdf", "gripper_link"),
+    ("Talos left arm", "robots/talos_data/robots/talos_left_arm.urdf", "gripper_left_base_link"),
+    ("human body, pelvis to hand", "robots/human_description/robots/human.urdf", "right_hand"),
+    ("Tiago", "robots/tiago_description/robots/tiago.urdf", "arm_tool_link"),
+]
+
+
+def render_arms(d: dict) -> str:
+    rows = []
+    for arm in d["arms"]:
+        s, p = arm["summary"], arm["policy"]
+        a, b = s["initial_swing"], s["final_swing"]
+        scene = p["swing"]["scene"]
+        m = scene["mount_position"]
+        ball_z = scene["tee_height"] + scene["ball_radius"]
+        mount = math.sqrt(m[0] ** 2 + m[1] ** 2 + (m[2] - ball_z) ** 2)
+        bat = arm["bat"]
+        rows.append([
+            f"{arm['name']} (`{arm['end_link']}`)", str(len(a["joints"])), bat["name"], f"{mount:.2f} m",
+            f"{s['duration_s'] / s['duration_scale']:.2f} s", f"{a['bat_speed_mps']:.2f} m/s",
+            f"{bat['length_m'] - a['impact_from_knob_m']:.3f} m", f"{a['flight_distance_m']:.2f} m",
+            f"{b['flight_distance_m']:.2f} m ({b['flight_distance_m'] / a['flight_distance_m']:.2f}×)",
+            f"{b['bat_speed_mps']:.2f} m/s (≤ {b['bat_speed_bound_mps']:.1f})",
+        ])
+    return table(["arm (end link)", "joints", "bat", "mount from ball", "demo", "demo bat speed", "contact from tip", "carry",
+                  "after 300 episodes", "learned bat speed (bound)"], rows)
+
+
+@figure("arms", "ten arms of example-robot-data, 300 episodes each (about 4 min; not re-run in CI)", needs=("robot_data",))(render_arms)
+def make_arms(ctx: Context) -> dict:
+    data = ctx.robot_data
+    arms = []
+    for name, urdf, end_link in ARMS:
+        stem = name.split(",")[0].replace(" ", "_")
+        cwd = ctx.work / "arms"
+        out = ctx.run(["baseball", "--urdf", data / urdf, "--end-link", end_link,
+                       "--package-path", f"example-robot-data={data}", "--episodes", "300", "--seed", "1", "--no-rrd",
+                       "--run-dir", f"{stem}.run", "--policy-out", f"{stem}.policy.json", "--summary", f"{stem}.json"], cwd=cwd)
+        bat_line = next(l.strip()[4:].strip() for l in out.splitlines() if l.strip().startswith("bat "))
+        bat = {"name": bat_line.split(" (")[0], "length_m": float(bat_line.split("(")[1].split(" ")[0])}
+        summary = ctx.json(cwd / f"{stem}.json")
+        summary.pop("curve", None)
+        arms.append({"name": name, "end_link": end_link, "bat": bat, "summary": summary,
+                     "policy": {"swing": {"scene": ctx.json(cwd / f"{stem}.policy.json")["swing"]["scene"]}}})
+    return {"arms": arms}
+
+
+# --- benchmarks ------------------------------------------------------------------------------
+
+def render_bench_swing(d: dict) -> str:
+    s, b = d["swing"], d["baseball"]
+    run = json.loads((FIGURES_DIR / "baseball_run.json").read_text())["data"]["summary"] if (FIGURES_DIR / "baseball_run.json").exists() else None
+
+    def med(bench, name, digits=2):
+        x = figure_value(bench, name)
+        return f"{f(x['median'], digits)} {x['unit']} (min {f(x['min'], digits)}, max {f(x['max'], digits)}, {x['repeats']} repeats)"
+
+    rows = [["physics steps per second, full scene, arm still, one core", med(s, "swing.steps_per_second", 0)],
+            ["one swing rollout including the flight, one core", med(s, "swing.rollout_ms")],
+            ["physics steps of that rollout", f(figure_value(s, "swing.rollout_physics_steps")["value"], 0)],
+            ["free flight to the ground (40 m/s, 30°, 2000 rpm), adaptive", med(s, "swing.flight_ms", 3)],
+            ["the same flight by fixed-step RK4 at 1 ms", med(s, "swing.flight_rk4_ms")],
+            ["one-swing recording", f"{f(figure_value(s, 'swing.recording_kib')['value'], 0)} KiB"]]
+    for fig in b["figures"]:
+        rows.append([fig["name"].replace("baseball.", "baseball: ").replace("_", " "), f"{f(fig['median'])} {fig['unit']}"])
+    if run:
+        rows.append(["default `baseball` run (docs/figures/baseball_run.json)", f"{f(run['wall_s'], 1)} s wall, {run['episodes']} episodes"])
+    return table(["figure (`nac-sim bench swing`, `bench baseball --quick`)", "value"], rows)
+
+
+@figure("bench_swing", "`bench swing` and `bench baseball --quick` (timings; not re-run in CI)")(render_bench_swing)
+def make_bench_swing(ctx: Context) -> dict:
+    ctx.run(["bench", "swing", "--json", "swing.json"])
+    ctx.run(["bench", "baseball", "--quick", "--json", "baseball.json"])
+    return {"swing": ctx.json(ctx.work / "swing.json"), "baseball": ctx.json(ctx.work / "baseball.json")}
+
+
+def render_bench_mujoco(d: dict) -> str:
+    rows = [[fig["name"].replace("mujoco.", "").replace("_", " "), f"{f(fig['median'], 3)} {fig['unit']}",
+             f"{f(fig['min'], 3)} … {f(fig['max'], 3)}", str(fig["repeats"])] for fig in d["mujoco"]["figures"]]
+    return ("```sh\nnac-sim bench mujoco --repeats 40 --python PY\n```\n\n"
+            + table(["figure", "median", "range", "repeats"], rows))
+
+
+@figure("bench_mujoco", "the swing in nac-sim and MuJoCo side by side (timings; not re-run in CI)", needs=("mujoco",))(render_bench_mujoco)
+def make_bench_mujoco(ctx: Context) -> dict:
+    ctx.run(["bench", "mujoco", "--repeats", "40", "--python", ctx.python, "--json", "mujoco.json"])
+    return {"mujoco": ctx.json(ctx.work / "mujoco.json")}
+
+
+def accuracy_stable(d: dict) -> Any:
+    """The errors (name and value), not the timings."""
+    return [(fig["name"], fig["value"]) for fig in d["accuracy"]["figures"] if ".error." in fig["name"]]
+
+
+ACCURACY_COLUMNS = [("rollout_ms", "rollout (imitation, one core)", 1), ("error.joint_rad", "joint angle to the impact", 4),
+                    ("error.bat_speed_mps", "bat speed", 3), ("error.exit_speed_mps", "exit speed", 3),
+                    ("error.launch_angle_deg", "launch", 2), ("error.backspin_rpm", "backspin", 1),
+                    ("error.distance_m", "distance", 3)]
+
+
+def render_bench_accuracy(d: dict) -> str:
+    settings: dict[str, dict] = {}
+    for fig in d["accuracy"]["figures"]:
+        parts = fig["name"].split(".")
+        drive, substeps = parts[1], parts[2].replace("substeps_", "")
+        settings.setdefault(f"{drive.replace('_', ' ')}, {substeps}", {})[".".join(parts[3:])] = fig
+    rows = []
+    for setting, values in settings.items():
+        row = [("**" + setting + " (default)**") if setting == "implicit pd, 1" else setting]
+        for key, _, digits in ACCURACY_COLUMNS:
+            v = values.get(key)
+            row.append("" if v is None else f"{f(v['median'], digits)} {v['unit']}")
+        rows.append(row)
+    return ("```sh\nnac-sim bench accuracy --repeats 3\n```\n\nLargest differences over the eight swings from motor rows at 64 substeps; "
+            "rollout times are medians on the machine below.\n\n" + table(["drive, substeps"] + [c[1] for c in ACCURACY_COLUMNS], rows))
+
+
+@figure("bench_accuracy", "each drive and substep count against motor rows at 64 substeps", fresh=True,
+        stable=accuracy_stable)(render_bench_accuracy)
+def make_bench_accuracy(ctx: Context) -> dict:
+    ctx.run(["bench", "accuracy", "--repeats", "3", "--json", "accuracy.json"])
+    return {"accuracy": ctx.json(ctx.work / "accuracy.json")}
+
+
+# ---------------------------------------------------------------------------------------------
+# Rendering and checking
+
+
+def load(name: str) -> Optional[dict]:
+    path = FIGURES_DIR / f"{name}.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.exists() else None
+
+
+def rendered(name: str) -> str:
+    record = load(name)
+    if record is None:
+        return f"_Not generated yet: `scripts/figures.py run {name}`._\n"
+    body = FIGURES[name].render(record["data"])
+    g = record["generated"]
+    commands = "; ".join(f"`{c}`" for c in record["commands"][:3]) + (" …" if len(record["commands"]) > 3 else "")
+    return (f"{body}\n\n<sub>Generated by `scripts/figures.py` from `docs/figures/{name}.json` ({commands}): "
+            f"commit {g['commit']}, {g['machine']}, {g['date']}.</sub>\n")
+
+
+def render_docs(write: bool) -> list[str]:
+    """Renders every block; writes the files (or returns the names of those that differ)."""
+    stale = []
+    for doc in DOCS:
+        text = doc.read_text(encoding="utf-8")
+
+        def replace(m: re.Match) -> str:
+            name = m.group("name")
+            if name not in FIGURES:
+                raise SystemExit(f"figures: {doc.relative_to(ROOT)} names an unknown figure '{name}'")
+            return m.group(1) + rendered(name) + m.group(4)
+
+        new = BLOCK.sub(replace, text)
+        if new != text:
+            stale.append(str(doc.relative_to(ROOT)))
+            if write:
+                doc.write_text(new, encoding="utf-8")
+    return stale
+
+
+def differences(a: Any, b: Any, path: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            if k not in a or k not in b:
+                out.append(f"{path}/{k}: only in {'the docs' if k in a else 'the fresh run'}")
+            else:
+                out += differences(a[k], b[k], f"{path}/{k}")
+        return out
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in differences(x, y, f"{path}[{i}]")]
+    return [] if a == b else [f"{path}: {json.dumps(a)[:200]} in the docs, {json.dumps(b)[:200]} now"]
+
+
+def make(name: str, ctx_args: dict) -> dict:
+    fig = FIGURES[name]
+    with tempfile.TemporaryDirectory(prefix=f"nac-sim-figure-{name}-") as work:
+        ctx = Context(work=Path(work), **ctx_args)
+        print(f"figure {name}: {fig.what}", file=sys.stderr)
+        data = fig.make(ctx)
+        return {"figure": name, "generated": stamp(), "commands": ctx.commands, "data": data}
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("action", choices=["run", "render", "check", "list"])
+    p.add_argument("names", nargs="*")
+    p.add_argument("--nac-sim", default=str(ROOT / "target" / "release" / "nac-sim"))
+    p.add_argument("--python", default=None)
+    p.add_argument("--robot-data", default=None)
+    p.add_argument("--fresh", action="store_true")
+    args = p.parse_args()
+    unknown = [n for n in args.names if n not in FIGURES]
+    if unknown:
+        raise SystemExit(f"figures: unknown figure(s) {unknown}; known: {sorted(FIGURES)}")
+    ctx_args = {"nac_sim": Path(args.nac_sim).resolve(), "python": args.python,
+                "robot_data": Path(args.robot_data).resolve() if args.robot_data else None}
+
+    if args.action == "list":
+        for name, fig in FIGURES.items():
+            where = [str(d.relative_to(ROOT)) for d in DOCS if f"<!-- figure: {name} -->" in d.read_text(encoding="utf-8")]
+            print(f"{name:24} {'fresh in CI' if fig.fresh else 'quoted':12} {', '.join(where) or '(unused)'}: {fig.what}")
+        return
+    if args.action == "run":
+        FIGURES_DIR.mkdir(parents=True, exist_ok=True)
+        for name in args.names or [n for n, fig in FIGURES.items() if not fig.needs]:
+            fig = FIGURES[name]
+            missing = [n for n in fig.needs if (n == "python" or n == "mujoco") and not args.python or n == "robot_data" and not args.robot_data]
+            if missing:
+                raise SystemExit(f"figures: {name} needs --{missing[0].replace('_', '-')}")
+            record = make(name, ctx_args)
+            (FIGURES_DIR / f"{name}.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        print("\n".join(f"rendered {d}" for d in render_docs(write=True)), file=sys.stderr)
+        return
+    if args.action == "render":
+        for d in render_docs(write=True):
+            print(f"rendered {d}")
+        return
+    # check
+    failures = []
+    stale = render_docs(write=False)
+    if stale:
+        failures.append(f"the tables in {', '.join(stale)} are not what docs/figures/ renders (run scripts/figures.py render)")
+    used = {m.group("name") for d in DOCS for m in BLOCK.finditer(d.read_text(encoding="utf-8"))}
+    for name in sorted(used):
+        if load(name) is None:
+            failures.append(f"docs/figures/{name}.json is missing (run scripts/figures.py run {name})")
+    if args.fresh:
+        for name in args.names or [n for n, fig in FIGURES.items() if fig.fresh]:
+            old = load(name)
+            if old is None:
+                continue
+            new = make(name, ctx_args)
+            diff = differences(FIGURES[name].stable(old["data"]), FIGURES[name].stable(new["data"]))
+            if diff:
+                failures.append(f"{name} moved (run scripts/figures.py run {name}):\n    " + "\n    ".join(diff[:12]))
+            else:
+                print(f"figure {name}: a fresh run gives the figures in the docs", file=sys.stderr)
+    if failures:
+        raise SystemExit("figures: " + "\nfigures: ".join(failures))
+    print("figures: the docs hold what the JSON renders" + (", and the fresh runs match" if args.fresh else ""))
+
+
+if __name__ == "__main__":
+    main()
