@@ -4,8 +4,8 @@
 # BSD-3; each robot under its own upstream licence), and unpacks the arms nac-sim is tested on:
 # Universal Robots UR5, Franka Emika Panda, UFACTORY xArm7, Kinova Jaco2 (j2s6s200), Unitree Z1,
 # the SO-100 and SO-101 hobby arms, PAL Talos' left arm, the human-body model, PAL Tiago, and
-# three full robots that used to be refused at load: Willow Garage's PR2, IIT's Centauro and
-# IIT's iCub.
+# three full robots whose files need a reader as lenient as urdfdom: Willow Garage's PR2, IIT's
+# Centauro and IIT's iCub.
 #
 #   scripts/fetch-robot-data.sh DIR
 #

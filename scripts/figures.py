@@ -550,8 +550,9 @@ def make(name: str, ctx_args: dict) -> dict:
     with tempfile.TemporaryDirectory(prefix=f"nac-sim-figure-{name}-") as work:
         ctx = Context(work=Path(work), **ctx_args)
         print(f"figure {name}: {fig.what}", file=sys.stderr)
+        generated = stamp()
         data = fig.make(ctx)
-        return {"figure": name, "generated": stamp(), "commands": ctx.commands, "data": data}
+        return {"figure": name, "generated": generated, "commands": ctx.commands, "data": data}
 
 
 def main() -> None:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The same swing in MuJoCo, for `bench`'s side-by-side comparison (see README, "Speed").
+"""The same swing in MuJoCo, for `bench mujoco`'s side-by-side comparison (docs/benchmarks.md).
 
 Loads nac-sim's arm URDF into MuJoCo with the bat nac-sim puts in its hand (--bat), mounts it
 beside a tee with a free ball on flat ground as

@@ -38,9 +38,15 @@
 //! The shipped arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind;
 //! the arm's recoil from the impact is not applied; concave collision meshes collide as convex
 //! parts (V-HACD); prismatic joints are held at zero by their motors, `<mimic>` joints locked,
-//! floating and planar joints rejected; the primitive's goal is not learned (its weights are,
-//! and its duration for a generated demonstration); eNAC stalls at 18 m on the baseball task
-//! (README, "Why eNAC stops at 18 m"); LSTD-Q's actor steps between batches.
+//! floating and planar joints rejected; the primitive's goal is not learned by default (its
+//! weights and its duration are); the learned swing settles on the tee's edge with the wrists
+//! at their torque caps (docs/learning.md); LSTD-Q's actor steps between batches.
+//!
+//! ## Files
+//! The shipped arm, its demonstration and the MuJoCo script are compiled in ([`assets`]): the
+//! library, the binary and the Python wheel need no file of the checkout. As a dependency the
+//! library builds with the vendored Rapier's `[patch.crates-io]` entry repeated in the
+//! dependent's manifest (docs/architecture.md, "nac-sim as a dependency").
 
 pub mod assets;
 pub mod compare;

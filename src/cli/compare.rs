@@ -44,7 +44,7 @@ pub struct CompareArgs {
     #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["algos", "episodes", "first_seed"])]
     merge: Vec<PathBuf>,
     /// The score the "episodes to 50 % / 90 %" columns measure against: the best known on the
-    /// task, e.g. from long runs (README, "Comparing learners") [default: the best of the runs
+    /// task, e.g. from long runs (docs/learning.md, "Comparing learners") [default: the best of the runs
     /// compared].
     #[arg(long, value_name = "SCORE", value_parser = parse_reference)]
     reference: Option<f64>,

@@ -56,7 +56,7 @@ pub struct BaseballExperiment {
     pub swing: SwingConfig,
     /// Where exploration enters. Default action: with isotropic parameter noise the Fisher matrix
     /// is I/σ², so the natural gradient is the vanilla one, while per-step action noise gives eNAC
-    /// the primitive's phase-dependent Fisher matrix (README).
+    /// the primitive's phase-dependent Fisher matrix (docs/learning.md).
     pub exploration: ExplorationKind,
     /// Exploration σ: on each weight (parameter) or on each forcing value (action), in the
     /// forcing term's units (rad) for a primitive as long as the shipped demonstration
@@ -70,28 +70,28 @@ pub struct BaseballExperiment {
     /// `sigma` (action noise: [`Sigma::PerAction`]; parameter noise: one σ per joint's weights,
     /// [`Exploration::LearnedParameter`]). Gradient learners only. Default false: under per-step
     /// action noise log σ's Fisher information is 2 per control step, so a natural step moves σ
-    /// by about 1 % (README, "eNAC on the baseball task").
+    /// by about 1 % (docs/notes/2026-12-23-enac-on-the-baseball-task.md).
     pub learn_sigma: bool,
     /// Learn the primitive's duration too, as an episodic parameter (its logarithm, explored by
     /// `duration_sigma` per swing, within a quarter to twice the demonstration's), for every
     /// learner alike: a slow arm's generated demonstration is slowed to half its joints' speed
     /// limits, and the learner can take that back; the shipped arm's learned swings are 10–20 %
-    /// faster than its demonstration. Default true (issue 20: on the shipped arm it raised every
-    /// learner's 600-episode distance, PoWER's from 19.82 to 20.31 m, README "Why eNAC stalls").
+    /// faster than its demonstration. Default true: on the shipped arm it raises every
+    /// learner's 600-episode distance (docs/notes/2026-12-23-enac-on-the-baseball-task.md).
     pub learn_duration: bool,
     /// Search along each step with [`ENAC_LINE_SEARCH`] (eNAC) or [`ARM_LINE_SEARCH`] (the
     /// others) when `train.line_search` is left empty and
     /// step halving is on: on ten arms from example-robot-data with generated demonstrations,
-    /// seed 1, 300 episodes, it raised all ten carries by at least half (README, "Bring your own
-    /// arm"), and on the shipped arm it is part of eNAC's defaults (issue 20). Default true.
+    /// seed 1, 300 episodes, it raises all ten carries by at least half (docs/robots.md), and on
+    /// the shipped arm it is part of eNAC's defaults (docs/learning.md). Default true.
     pub arm_line_search: bool,
     /// Standard deviation of the log-duration's draw per swing. Default 0.1.
     pub duration_sigma: f64,
     /// Learn the primitive's goal too: an offset per joint from the imitation's goal (rad), an
     /// episodic parameter explored by `goal_sigma` per swing, within
     /// ±[`GOAL_OFFSET_MAX_RAD`](crate::tasks::baseball::GOAL_OFFSET_MAX_RAD); for every learner
-    /// alike. Default false: on the shipped arm it did not lift eNAC (20.90 m against 20.87,
-    /// seeds 1–10) and sent PoWER's seed 8 onto the tee (README, "Why eNAC stalls").
+    /// alike. Default false: on the shipped arm it does not lift eNAC, and it sends some of
+    /// PoWER's seeds onto the tee (docs/notes/2026-12-23-enac-on-the-baseball-task.md).
     pub learn_goal: bool,
     /// Standard deviation of each goal offset's draw per swing (rad). Default 0.02 (of 0.02,
     /// 0.05 and 0.1 on the shipped arm: at 0.05 a third of PoWER's exploring swings strike the
@@ -108,16 +108,15 @@ pub struct BaseballExperiment {
 }
 
 /// The step factors the vanilla gradients (GPOMDP, REINFORCE) search along each step by default
-/// ([`BaseballExperiment::arm_line_search`]): the set measured on the ten test arms (README,
-/// "Bring your own arm"); four factors cost four swings a step.
+/// ([`BaseballExperiment::arm_line_search`]): the set measured on the ten test arms
+/// (docs/robots.md); four factors cost four swings a step.
 pub const ARM_LINE_SEARCH: [f64; 4] = [8.0, 2.0, 1.0, 0.25];
 
-/// The step factors eNAC searches along each step by default: of the fourteen sets measured on
-/// the shipped arm (issue 20, 600 episodes; README "Why eNAC stalls"), the one with the best
-/// median over seeds 1–30 at σ 20 (20.83 m against 20.35 with [`ARM_LINE_SEARCH`], no seed below
-/// 19.5 m) and the farthest at 200 episodes; three factors cost three swings a step. GPOMDP loses
-/// with longer steps (16.99 m against 17.91 at factors 16, 4 and 1), so the vanilla gradients
-/// keep [`ARM_LINE_SEARCH`].
+/// The step factors eNAC searches along each step by default: of fourteen sets measured on the
+/// shipped arm over seeds 1–30 at 600 episodes, the one with the best median and the farthest at
+/// 200 episodes (docs/notes/2026-12-23-enac-on-the-baseball-task.md); three factors cost three
+/// swings a step. GPOMDP loses with longer steps, so the vanilla gradients keep
+/// [`ARM_LINE_SEARCH`].
 pub const ENAC_LINE_SEARCH: [f64; 3] = [32.0, 8.0, 2.0];
 
 impl Default for BaseballExperiment {
@@ -135,12 +134,12 @@ impl BaseballExperiment {
         // 10), each by the mean swing's distance after 500 episodes over seeds 1 and 2.
         let step = StepRule::Normalized { epsilon: 1.0 };
         // eNAC carries its ridge-regularised regression across updates of 4 rollouts with
-        // forgetting β = 0.9, exploring with σ = 20 (issue 20, with the duration learned and the
-        // line search, seeds 1–30, 600 episodes: final distance median 20.71 m against 20.49,
-        // 20.35, 20.14 and 20.18 for batches of 3, 6, 8 and 10; σ 10, 25: 20.16, 20.53; β 0.8,
-        // 0.95: 20.51 (seeds 1–10), 20.48); the other learners update every 20 rollouts (vanilla
-        // gradients: better than 100 at 600 episodes, seeds 1 and 2; CMA-ES: λ = 20 ≈ its
-        // default 4 + 3 ln 56). Every gradient learner backs off by step halving.
+        // forgetting β = 0.9, exploring with σ = 20: of batches of 3 to 10, σ 10 to 25 and β 0.8
+        // to 0.95, the best median distance over seeds 1–30 at 600 episodes (the dated note
+        // docs/notes/2026-12-23-enac-on-the-baseball-task.md); the other learners update every
+        // 20 rollouts (vanilla gradients: better than 100 at 600 episodes, seeds 1 and 2;
+        // CMA-ES: λ = 20 ≈ its default 4 + 3 ln 56). Every gradient learner backs off by step
+        // halving.
         let (rollouts, forgetting, action_sigma) = match algorithm {
             Algorithm::Enac => (4, 0.9, 20.0),
             _ => (20, 0.0, 10.0),
@@ -157,10 +156,8 @@ impl BaseballExperiment {
                 step,
                 forgetting,
                 // A tee strike's −10 says the swing failed, not how good it was; fitted as a
-                // return it turns w away from the tee, beside which the best swing lies (issue
-                // 20: at the stall, w ascends the mean swing only without those rows). Seeds
-                // 1–10, 600 episodes: final 17.88 m median [17.78, 18.05] against 17.66
-                // [16.67, 17.84] with them.
+                // return it turns w away from the tee, beside which the best swing lies (w
+                // ascends the mean swing there only without those rows: tests/it/enac_stall.rs).
                 exclude_penalised: algorithm == Algorithm::Enac,
                 ..LearnerConfig::default()
             },
@@ -396,8 +393,8 @@ impl Experiment for BaseballExperiment {
     fn effective_train(&self) -> TrainConfig {
         let mut train = self.train.clone();
         if self.arm_line_search && train.step_halving && train.line_search.is_empty() {
-            // σ stays at each rejection: halving it (0.5, the default before the arms' URDF
-            // limits were read as a motor's) left the human body at 1.33× instead of 2.20×.
+            // σ stays at each rejection: halving it (`exploration_backoff` 0.5) leaves the human
+            // body at 1.33× its imitation's carry instead of 2.20× (measured on the arms' table).
             train.line_search = match self.learner.algorithm {
                 Algorithm::Enac => ENAC_LINE_SEARCH.to_vec(),
                 _ => ARM_LINE_SEARCH.to_vec(),
@@ -410,7 +407,7 @@ impl Experiment for BaseballExperiment {
     /// chain's primitive has more unknowns than the plain regression can afford to wait for: the
     /// human body's 105 took 106 swings per estimate, all lost at a rejected step, and reached
     /// 1.12× and 1.46× at seeds 2 and 3; on the shipped arm the ridge lets eNAC update every 4
-    /// swings (issue 20).
+    /// swings.
     fn effective_learner(&self) -> LearnerConfig {
         let mut learner = self.learner.clone();
         if learner.ridge.is_none() && learner.algorithm == Algorithm::Enac {

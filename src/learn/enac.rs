@@ -127,7 +127,8 @@ impl Enac {
 
     /// Leaves trajectories the task scored with a penalty ([`Trajectory::penalised`]) out of the
     /// regression: their return is a constant, not the value of the swing, and fitted as one it
-    /// tilts w away from wherever the penalty lies (issue 20: the tee beside the best swing).
+    /// tilts w away from wherever the penalty lies (the baseball task's tee, beside the best
+    /// swing).
     pub fn excluding_penalised(mut self, exclude: bool) -> Self {
         self.exclude_penalised = exclude;
         self

@@ -80,9 +80,8 @@ impl std::fmt::Display for TorqueVelocity {
 #[serde(rename_all = "snake_case")]
 pub enum Drive {
     /// Rapier's implicit motor: one constraint row per joint, solved with an LU solve in every
-    /// solver substep, capped symmetrically at the step's cap (the drive before issue 21; it
-    /// needs 4 substeps for the default accuracy, 64 to follow Pinocchio's continuous law to
-    /// 0.003 rad).
+    /// solver substep, capped symmetrically at the step's cap; it needs 4 substeps for the
+    /// implicit drive's accuracy, 64 to follow Pinocchio's continuous law to 0.003 rad.
     MotorRows,
     /// The PD law in the multibody's mass matrix: stiffness kp as a joint spring about the
     /// target shifted by (kd/kp)·q̇_des, damping kd added to the joint's own (backward Euler in
@@ -115,12 +114,11 @@ pub struct ActuatorConfig {
     /// Under [`Drive::ImplicitPd`]: the half-width, as a fraction of the cap, of the band of the
     /// midpoint PD torque over which a joint's drive is blended from the PD law (within the
     /// mass matrix) to the capped torque, linearly (see [`MotorCommand::implicit`]). 0: a hard
-    /// switch at the cap (the drive before this setting), under which a step's torque
-    /// jumps by about kp·q̇·dt/2 when the midpoint crosses the cap, and the swing's outcome is
-    /// not a continuous function of the policy. Default 0.05: the narrowest of 0.02, 0.05, 0.1
-    /// and 0.2 whose outcome is continuous over the README's scan of the learned swing's
-    /// duration, at the accuracy of the hard switch (`bench accuracy`: flight distance error
-    /// 0.303 m against 0.312 m). Range [0, 0.5].
+    /// switch at the cap, under which a step's torque jumps by about kp·q̇·dt/2 when the
+    /// midpoint crosses the cap, and the swing's outcome is not a continuous function of the
+    /// policy. Default 0.05: the narrowest of 0.02, 0.05, 0.1 and 0.2 whose outcome is
+    /// continuous over a scan of the learned swing's duration, at the accuracy of the hard
+    /// switch (`bench accuracy`). Range [0, 0.5].
     pub saturation_band: f64,
 }
 

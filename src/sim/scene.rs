@@ -32,7 +32,7 @@ use crate::sim::strikes::{Obstacle, Strike, StrikeDetector, StrikeKind};
 /// [`SceneConfig::coriolis_refresh`] under the implicit PD drive (physics steps). Over the eight
 /// swings of `bench accuracy` the joint angles and bat speed stay as close to the converged swing
 /// as when the matrix is formed every step, exit speed, launch, spin and distance within 3 % of
-/// that error, for 17 % fewer instructions per swing (README, "Speed and accuracy").
+/// that error, for 17 % fewer instructions per swing (docs/benchmarks.md, "The drive").
 pub const DEFAULT_CORIOLIS_REFRESH: usize = 4;
 
 /// Everything physical about the scene. Lengths in m, masses in kg, times in s.
@@ -306,8 +306,8 @@ impl Scene {
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
         world.integration_parameters.num_internal_pgs_iterations = config.pgs_iterations;
         // No collider is in Rapier's world (strikes and the impact are nac-sim's own exact-time
-        // queries), so its continuous collision detection has nothing to sweep: off, it no longer
-        // walks the bodies for fast movers every step.
+        // queries), so its continuous collision detection has nothing to sweep: off, it does not
+        // walk the bodies for fast movers every step.
         world.integration_parameters.max_ccd_substeps = 0;
         let robot_in_world = Robot::insert(
             &mut world,

@@ -47,7 +47,7 @@ pub struct TrainConfig {
     /// Under step halving, also scale the exploration's σ by this factor (in (0, 1)) at each
     /// rejection, and have the learner drop what it carries (rows taken at the rejected policies
     /// and at the old σ): exploration that narrows where exploring swings fall off a cliff
-    /// beside the best policy (issue 20's tee). Default none.
+    /// beside the best policy (the baseball task's tee). Default none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exploration_backoff: Option<f64>,
     /// Line search along each step (needs step halving): the mean policy is evaluated at the

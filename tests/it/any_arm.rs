@@ -7,9 +7,10 @@
 //! hold a bat that suits it, and get a demonstration that meets the ball within 0.1 m of the bat's
 //! sweet spot.
 //!
-//! With `NAC_SIM_LONG=1` each also learns for 300 episodes with the default settings, and the
-//! table of the README ("Bring your own arm") is printed (about 7 minutes on 2 cores); with
-//! `NAC_SIM_ARM_SEEDS=2,3` as well, the same for those seeds instead of seed 1.
+//! With `NAC_SIM_LONG=1` each also learns for 300 episodes with the default settings, and must
+//! raise its carry by half; its table is printed (about 4 minutes on 2 cores; the docs' table,
+//! docs/robots.md, is `scripts/figures.py run arms`); with `NAC_SIM_ARM_SEEDS=2,3`, the same for
+//! those seeds instead of seed 1.
 
 use crate::common::{self, robot_data};
 
@@ -161,7 +162,7 @@ fn learning_raises_every_arms_carry() {
     }
     let Some(data) = robot_data() else { return };
     let dir = tempfile::tempdir().unwrap();
-    // `NAC_SIM_ARM_SEEDS=2,3` runs those seeds instead of seed 1 (the README's other seeds).
+    // `NAC_SIM_ARM_SEEDS=2,3` runs those seeds instead of seed 1.
     let seeds: Vec<u64> = std::env::var("NAC_SIM_ARM_SEEDS")
         .map(|v| {
             v.split(',')
@@ -234,7 +235,7 @@ fn learning_raises_every_arms_carry() {
                 b["bat_speed_mps"].as_f64().unwrap(),
                 b["bat_speed_bound_mps"].as_f64().unwrap(),
             );
-            // Issue 19's target: every arm's carry up by at least half within 300 episodes.
+            // Every arm's carry up by at least half within 300 episodes.
             assert!(
                 carry(b) >= 1.5 * carry(a),
                 "{name}, seed {seed}: learning raised the carry by less than half ({} → {} m)",

@@ -43,27 +43,21 @@ fn learn(dir: &Path, threads: &str, summary: &str, policy: &str) -> serde_json::
     summary
 }
 
-/// Final distance of the short run (m), measured when the test was written (default
-/// configuration, 202 swings in 31 updates, seed 1; eNAC's ridge regression carried with
-/// β = 0.9 over updates of 4, σ 20, the line search at factors 32, 8 and 2, the learned
-/// duration: issue 20's defaults; the implicit drive's saturation blended over ±5 % of the cap;
-/// 20.0568 m with the hard switch at the cap; 19.9076 m with the vanilla gradients' factors 8, 2, 1 and ¼;
-/// 19.7059 m before the implicit PD drive reused its Coriolis matrix over 4 steps (issue 21);
-/// 17.8656 m before issue 20's defaults, with 20 updates × 10 of the weights alone and step halving; 18.0144 m
-/// under the motor-row drive before issue 21; 17.3989 m before eNAC left the tee strikes'
-/// penalty out of its regression). Change it only deliberately, saying why.
+/// Final distance of the short run (m): the default configuration, 202 swings in 31 updates,
+/// seed 1 (eNAC's ridge regression carried with β = 0.9 over updates of 4, σ 20, the line search
+/// at factors 32, 8 and 2, the learned duration, the implicit drive's saturation blended over
+/// ±5 % of the cap). Change it only deliberately, saying why in the commit and in CHANGELOG.md.
 const GOLDEN_FINAL_DISTANCE_M: f64 = 20.5210;
-/// The distance the previous default (30 updates × 100 rollouts, eNAC afresh each update)
-/// reaches after 3000 episodes (m, today's physics; 17.73 under commit b81a573's); the default
-/// must get there within 600, as the paper's few hundred episodes.
-const OLD_DEFAULT_AT_3000_M: f64 = 16.73;
+/// The distance plain eNAC (30 updates × 100 rollouts, afresh each update, the weights alone)
+/// reaches after 3000 episodes (m); the default must get there within 600, as the paper's few
+/// hundred episodes.
+const PLAIN_ENAC_AT_3000_M: f64 = 16.73;
 /// Tolerance (m). A learning run chains contact physics in f32, regressions and steps, and a
-/// strike is a cliff in an exploring swing's return (−10 m instead of its distance): under the
-/// defaults before issue 20, perturbing the demonstration by 1e-14 or 1e-11 (relative) flipped
-/// single swings of a batch and moved this result by 0.02–0.33 m in eight of eight trials; under
-/// today's, scaling it by 1 ± 1e-14 … 1e-8 moved it by at most 0.002 m in eight trials (the
-/// line search keeps only better swings). 0.5 m stays above the older spread, while a change of
-/// the learner, the noise or the physics moves the result by metres.
+/// strike is a cliff in an exploring swing's return (−10 m instead of its distance): scaling the
+/// demonstration by 1 ± 1e-14 … 1e-8 moves the result by at most 0.002 m in eight trials (the
+/// line search keeps only better swings), and without the line search by up to 0.33 m. 0.5 m
+/// stays above that spread, while a change of the learner, the noise or the physics moves the
+/// result by metres.
 const TOLERANCE_M: f64 = 0.5;
 /// The short run must reach at least this far (m), and this many times the imitation's distance.
 const FLOOR_M: f64 = 13.0;
@@ -128,11 +122,11 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
         "final {last} m, golden {GOLDEN_FINAL_DISTANCE_M} m"
     );
 
-    // The short run is the start of the default run (same seed and streams): it reaches the old
-    // default's 3000-episode distance within 600 episodes.
+    // The short run is the start of the default run (same seed and streams): it reaches plain
+    // eNAC's 3000-episode distance within 600 episodes.
     let reached = curve
         .iter()
-        .find(|p| p["distance_m"].as_f64().unwrap() >= OLD_DEFAULT_AT_3000_M)
+        .find(|p| p["distance_m"].as_f64().unwrap() >= PLAIN_ENAC_AT_3000_M)
         .map(|p| p["episodes"].as_u64().unwrap());
     assert!(reached.is_some_and(|e| e <= 600), "reached at {reached:?}");
     // The line search, as it claims: the curve holds the best policy (its return never falls); a

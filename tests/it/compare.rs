@@ -257,7 +257,7 @@ fn results(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
     files
 }
 
-/// Issue 22: a comparison sent SIGTERM mid-run (as Slurm does at a time limit or on preemption)
+/// A comparison sent SIGTERM mid-run (as Slurm does at a time limit or on preemption)
 /// ends its runs after their current update, checkpoints them and exits 143; the same command run
 /// again skips the finished runs, resumes the others from their checkpoints, and gives exactly
 /// the uninterrupted comparison, every file, with no run directory left behind.

@@ -1,5 +1,6 @@
-//! Why eNAC stalls on the baseball task (issue 20): the diagnosis, kept so that anyone can rerun
-//! it (`cargo test --release -- --ignored enac_stall --nocapture`, about 2 minutes on 2 cores).
+//! Why plain eNAC stalls on the baseball task: the diagnosis, kept so that anyone can rerun it
+//! (`cargo test --release -- --ignored enac_stall --nocapture`, about 2 minutes on 2 cores; its
+//! figures are in docs/notes/2026-12-23-enac-on-the-baseball-task.md), and the options it led to.
 //!
 //! It runs the default `baseball` experiment with a given learner configuration, takes the best
 //! policy θ* it reached, and there measures
@@ -169,10 +170,10 @@ fn probe(
 }
 
 #[test]
-#[ignore = "the issue-20 diagnosis: about 2 minutes; run with --ignored --nocapture"]
+#[ignore = "the stall's diagnosis: about 2 minutes; run with --ignored --nocapture"]
 fn enac_stall() {
-    // The defaults before issue 20: σ 10 fixed, updates of 10, the weights alone, every row in
-    // the plain regression, step halving without a search.
+    // Plain eNAC: σ 10 fixed, updates of 10, the weights alone, every row in the plain
+    // regression, step halving without a search.
     let mut exp = BaseballExperiment {
         learn_sigma: false,
         sigma: 10.0,
@@ -197,8 +198,8 @@ fn exploration_backoff_narrows_sigma_at_each_rejection() {
     let p = dir.path();
     std::fs::write(
         p.join("backoff.json"),
-        // Step halving alone (no line search), as before the defaults of issue 20, which a
-        // rejection narrows: σ 10, updates of 10, the weights only, the plain regression.
+        // Step halving alone (no line search), which a rejection narrows: σ 10, updates of
+        // 10, the weights only, the plain regression.
         r#"{"sigma": 10, "arm_line_search": false, "learn_duration": false,
             "learner": {"ridge": false}, "train": {"rollouts": 10, "exploration_backoff": 0.5}}"#,
     )
@@ -295,7 +296,7 @@ fn line_search_moves_only_to_better_swings_and_counts_its_swings() {
 
 /// `arm_line_search`: an arm whose demonstration is generated (here the shipped arm under other
 /// joint names, so that the shipped demonstration does not fit) searches along its steps by
-/// default, as every arm does since issue 20, with the factors the summary reports, and spends
+/// default, as every arm does, with the factors the summary reports, and spends
 /// its searched swings from the budget; `"arm_line_search": false` gives the plain step back.
 #[test]
 fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
@@ -357,7 +358,7 @@ fn an_arm_with_a_generated_demonstration_searches_along_its_steps_by_default() {
     assert!(!stdout.contains("regression        ridge"), "{stdout}");
 }
 
-/// `learner.exclude_penalised` (issue 20): a swing that strikes the tee before the ball returns
+/// `learner.exclude_penalised`: a swing that strikes the tee before the ball returns
 /// the strike cost whatever the swing was like; the task flags such a rollout as penalised, and
 /// eNAC with the option fits its regression to the other rollouts alone, giving exactly the
 /// estimate of a regression fed only those.

@@ -82,9 +82,8 @@ fn the_default_swing_is_within_its_stated_tolerances_of_a_converged_one() {
     );
 }
 
-/// The motor-row drive at four substeps, the default before issue 21 (measured: joint 0.029 rad,
-/// bat speed 0.13 m/s, exit speed 0.51 m/s, launch 1.7°, backspin 62 rpm, distance 0.69 m), and
-/// sixteen substeps halve its error.
+/// The motor-row drive at four substeps (`bench accuracy` measures its errors: docs/benchmarks.md),
+/// and sixteen substeps halve its error.
 #[test]
 fn the_motor_row_drive_at_four_substeps_is_within_its_stated_tolerances() {
     assert_converging(
@@ -99,9 +98,9 @@ fn the_motor_row_drive_at_four_substeps_is_within_its_stated_tolerances() {
 /// the default implicit PD drive stays about as close to the converged swing as motor rows at
 /// four substeps over the whole recorded swing, within 5 % (measured: 0.378 rad against 0.374;
 /// without the stop rules, 2.2 rad). The saturation band costs the follow-through, where joints
-/// brake at their caps for long: 0.359 rad with the hard switch, 0.369, 0.378, 0.384 and 0.420
-/// at bands 0.02, 0.05, 0.1 and 0.2; the errors up to the impact, which decide the ball's
-/// flight, are unchanged (the tolerances test above).
+/// brake at their caps for long: 0.359 rad with the hard switch (band 0), 0.369, 0.378, 0.384
+/// and 0.420 at bands 0.02, 0.05, 0.1 and 0.2; the errors up to the impact, which decide the
+/// ball's flight, do not change with it (the tolerances test above).
 #[test]
 fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {
     let implicit = common::default_setup();

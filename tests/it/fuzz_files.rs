@@ -1,4 +1,4 @@
-//! Fuzzing the file loaders past URDF and configuration (issue 22): meshes (STL binary and ASCII,
+//! Fuzzing the file loaders past URDF and configuration: meshes (STL binary and ASCII,
 //! OBJ, COLLADA), policies, checkpoints, demonstrations and comparison runs, each mutated by a
 //! seeded, structure-aware mutator (JSON: values swapped for edge cases, keys dropped or added;
 //! text: numbers, spans, names; binary STL: bytes, counts, extreme floats, truncation). Every
@@ -528,7 +528,7 @@ fn files_over_the_size_limits_are_refused_with_the_limit_named() {
     assert!(common::stderr(&out).contains(&limit));
 }
 
-/// A checkpoint whose policy lost a parameter (found by the fuzzer above: it used to panic on
+/// A checkpoint whose policy lost a parameter (a case the fuzzer above found panicking at
 /// resume) is refused with one error line before the run.
 #[test]
 fn a_checkpoint_whose_policy_has_another_shape_is_refused() {

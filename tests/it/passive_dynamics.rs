@@ -23,11 +23,11 @@ use nac_sim::sim::urdf::RobotSpec;
 use nalgebra::Isometry3;
 use rapier3d::prelude::*;
 
-/// How far nac-sim's joints may be from Pinocchio's (rad). When this was written the largest
-/// differences were 1.0e-3 rad (human arm, 154 ms) and 3.4e-3 rad (SO-101, 292 ms); the SO-101's
-/// had been 3.9e-2 rad, its wrist tumbled by a jaw whose small inertia tensor Rapier's f32 eigen
-/// solver turned (`sim::robot`'s body masses now computed in f64). MuJoCo 4.1 (RK4, 0.1 ms) agrees
-/// with Pinocchio on the SO-101 to 1e-8 rad.
+/// How far nac-sim's joints may be from Pinocchio's (rad). The largest differences measured are
+/// 1.0e-3 rad (human arm, 154 ms) and 3.4e-3 rad (SO-101, 292 ms); with body mass properties
+/// diagonalised in Rapier's f32 eigen-solver instead of `sim::robot`'s f64 the SO-101's wrist
+/// tumbles to 3.9e-2 rad (its jaw's small tensor turned). MuJoCo 4.1 (RK4, 0.1 ms) agrees with
+/// Pinocchio on the SO-101 to 1e-8 rad.
 const TOLERANCE: f64 = 0.005;
 
 /// How far from its limits every joint must be for the fall to be compared (rad). Rapier's limit

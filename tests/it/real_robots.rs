@@ -359,7 +359,7 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
     }
 }
 
-/// Two full robots that used to be refused at load (issue 19) load as Pinocchio loads them:
+/// Two full robots whose files break a naive reader load as Pinocchio loads them:
 /// PR2, whose `sensor_mount_link` on the torso lift ships principal moments that break the
 /// triangle inequality (kept with its mass: the lift only translates, where no tensor changes
 /// the motion; the same tensor on a turning body stays an error), and Centauro, whose wheel
@@ -433,7 +433,7 @@ fn pr2_and_centauro_load_as_shipped() {
 /// whole file), and the head's tensor is zero but for one product of inertia of 2.4e-35 kg·m²,
 /// which is rounding noise (eigenvalues ±2.4e-35), not a negative moment: the head is a point
 /// mass of the file's 1.33687 kg, its inertia bounded from below as any point mass's. (Its arm
-/// then finds no stance within its joint limits that puts a bat on the ball: README.)
+/// then finds no stance within its joint limits that puts a bat on the ball: docs/robots.md.)
 #[test]
 fn icub_loads_as_shipped() {
     let Some(data) = robot_data() else { return };

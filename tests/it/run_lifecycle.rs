@@ -280,7 +280,7 @@ fn environment_failures_are_not_reported_as_bad_input() {
     assert_eq!(nac_sim::Error::invalid("--rollouts", "0").exit_code(), 2);
 }
 
-/// One process per run directory (issue 22): a second run given a live run's `--run-dir` is
+/// One process per run directory: a second run given a live run's `--run-dir` is
 /// refused with one line naming the holder and leaves the holder's checkpoint alone; once the
 /// holder is killed (no clean-up), the next run takes its stale lock over with a note.
 #[test]
@@ -348,7 +348,7 @@ fn a_run_directory_in_use_is_refused_and_a_dead_holders_lock_is_taken_over() {
     assert!(!common::stderr(&out).contains("took over"));
 }
 
-/// A second SIGTERM ends the process at once with 143 (issue 22): no waiting for the current
+/// A second SIGTERM ends the process at once with 143: no waiting for the current
 /// update, no clean-up message; the checkpoint of the last finished update stays.
 #[test]
 fn a_second_signal_ends_the_run_at_once() {

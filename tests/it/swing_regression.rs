@@ -4,13 +4,10 @@ use crate::common;
 
 use nac_sim::tasks::baseball::run_swing;
 
-/// The imitation-initialised swing's flight distance (m), measured when this test was written
-/// (arm7.urdf with the standard bat, assets/demo_swing.json, default configuration; 6.5329 m
-/// under the motor-row drive at 4 substeps, before issue 21's implicit PD drive became the
-/// default; 6.8180 m before the implicit PD drive reused its Coriolis matrix over 4 steps; 6.8273
-/// m before it blended saturation over ±5 % of the cap instead of switching at it; the
-/// converged swing scores 6.52 m). Change it only deliberately, saying why in the
-/// commit.
+/// The imitation-initialised swing's flight distance (m): arm7.urdf with the standard bat,
+/// assets/demo_swing.json, the default configuration (the converged swing, motor rows at 64
+/// substeps, scores 6.52 m). Change it only deliberately, saying why in the commit and in
+/// CHANGELOG.md.
 const GOLDEN_DISTANCE_M: f64 = 6.8191;
 /// Tolerance (m). Rapier works in f32: perturbing the primitive's weights by 1e-11 … 1e-8
 /// (relative) flips the rounding of some f32 motor target and moves the distance by up to 1.4 mm,
@@ -116,7 +113,7 @@ fn kinks(band: f64) -> usize {
 /// in that step jumps by about kp·q̇·dt/2, and the distance by 1–4 cm. The default band blends
 /// the two across ±5 % of the cap, and the staircase goes: 27 second differences beyond 1 cm
 /// under the switch, 3 under the band, where one isolated jump of 2.5 cm remains at a scale of
-/// 1.008 (another discrete switch, not found; README "Why eNAC stalls").
+/// 1.008 (another discrete switch, not found).
 #[test]
 fn the_swing_is_continuous_in_its_duration_where_joints_saturate() {
     let smooth = kinks(nac_sim::sim::actuator::DEFAULT_SATURATION_BAND);

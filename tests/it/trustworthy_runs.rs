@@ -139,7 +139,7 @@ fn arm_variant(dir: &Path, name: &str, from: &str, to: &str) -> String {
 fn a_robot_that_fails_after_it_loads_says_what_loading_it_warned_about() {
     // The head drawn from a mesh that is not there (a warning: it is drawn as its collision
     // shapes), then a bat the wrist cannot hold: the one-line error names the joint and also
-    // carries the warning, which used to be lost with the robot.
+    // carries the warning, which would otherwise be lost with the robot.
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path();
     let urdf = arm_variant(
@@ -506,7 +506,7 @@ fn diverging_swings_are_counted_and_never_poison_the_learner() {
     );
 }
 
-/// A full disk and a device as an output (issue 22): `/dev/full` gives a clear error naming it
+/// A full disk and a device as an output: `/dev/full` gives a clear error naming it
 /// and a non-zero exit, earlier outputs stay as they were, and the device is never replaced by a
 /// file (an atomic write renames onto its target; as root that would swap out `/dev/full`).
 #[test]
@@ -582,7 +582,7 @@ fn files_under(dir: &Path) -> Vec<std::path::PathBuf> {
     found
 }
 
-/// A real full disk (issue 22): on a 1 MiB tmpfs, filled but for `room` bytes, a learning run
+/// A real full disk: on a 1 MiB tmpfs, filled but for `room` bytes, a learning run
 /// with every output fails with one error line naming the output it could not write and exit 1, leaves the earlier
 /// summary as it was and no temporary or partial file behind. Needs root to mount; elsewhere it
 /// says so and passes.

@@ -3,7 +3,7 @@
 //! their outcomes and joint trajectories.
 //!
 //! Rapier integrates the arm with `scene.solver_iterations` substeps per physics step; its error
-//! falls with the substep (README, "Speed and accuracy"), and the motor-row drive at 64 substeps
+//! falls with the substep (docs/benchmarks.md, "Accuracy"), and the motor-row drive at 64 substeps
 //! follows Pinocchio's continuous-law reference to 0.003 rad (`tests/it/driven_dynamics.rs`), so
 //! it stands for the converged swing.
 
