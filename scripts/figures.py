@@ -7,6 +7,8 @@
                                           --fresh the deterministic figures are run again and
                                           must match the JSON (distances, goldens, medians)
     scripts/figures.py list               the figures, their commands and where they appear
+    scripts/figures.py selftest           the check catches a table edited by hand and a moved
+                                          figure (on copies)
 
 Options: --nac-sim BIN (default target/release/nac-sim), --python PY (an interpreter with the
 nac_sim package and pycma, for `pycma`; with mujoco, for `bench_mujoco`), --robot-data DIR
@@ -511,21 +513,28 @@ def rendered(name: str) -> str:
             f"commit {g['commit']}, {g['machine']}, {g['date']}.</sub>\n")
 
 
-def render_docs(write: bool) -> list[str]:
+def rel(doc: Path) -> str:
+    try:
+        return str(doc.relative_to(ROOT))
+    except ValueError:
+        return doc.name
+
+
+def render_docs(write: bool, docs: Optional[list[Path]] = None) -> list[str]:
     """Renders every block; writes the files (or returns the names of those that differ)."""
     stale = []
-    for doc in DOCS:
+    for doc in docs or DOCS:
         text = doc.read_text(encoding="utf-8")
 
         def replace(m: re.Match) -> str:
             name = m.group("name")
             if name not in FIGURES:
-                raise SystemExit(f"figures: {doc.relative_to(ROOT)} names an unknown figure '{name}'")
+                raise SystemExit(f"figures: {rel(doc)} names an unknown figure '{name}'")
             return m.group(1) + rendered(name) + m.group(4)
 
         new = BLOCK.sub(replace, text)
         if new != text:
-            stale.append(str(doc.relative_to(ROOT)))
+            stale.append(rel(doc))
             if write:
                 doc.write_text(new, encoding="utf-8")
     return stale
@@ -555,9 +564,43 @@ def make(name: str, ctx_args: dict) -> dict:
         return {"figure": name, "generated": generated, "commands": ctx.commands, "data": data}
 
 
+def selftest() -> None:
+    """The check on copies of the docs: a clean copy passes, a digit changed by hand in a table
+    fails, and a moved figure is named by the fresh comparison."""
+    with tempfile.TemporaryDirectory(prefix="nac-sim-figures-selftest-") as tmp:
+        copies = []
+        for doc in DOCS:
+            copy = Path(tmp) / rel(doc).replace("/", "__")
+            copy.write_text(doc.read_text(encoding="utf-8"), encoding="utf-8")
+            copies.append(copy)
+        clean = render_docs(write=False, docs=copies)
+        if clean:
+            raise SystemExit(f"figures selftest: the docs are stale before any edit: {clean}")
+        tampered = None
+        for copy in copies:
+            text = copy.read_text(encoding="utf-8")
+            m = next((m for m in BLOCK.finditer(text) if re.search(r"\d", m.group("body"))), None)
+            if m:
+                body = m.group("body")
+                i = re.search(r"\d", body).start()
+                digit = str((int(body[i]) + 1) % 10)
+                copy.write_text(text[: m.start("body") + i] + digit + text[m.start("body") + i + 1:], encoding="utf-8")
+                tampered = copy
+                break
+        if tampered is None:
+            raise SystemExit("figures selftest: no generated table with a figure in the docs")
+        caught = render_docs(write=False, docs=copies)
+        if caught != [tampered.name]:
+            raise SystemExit(f"figures selftest: a digit changed in {tampered.name} was not caught ({caught})")
+    moved = differences({"a": [1.0, {"b": 2.0}], "wall_s": 3.0}, {"a": [1.0, {"b": 2.5}], "wall_s": 4.0})
+    if len(moved) != 2 or differences(strip_volatile({"x": 1, "wall_s": 3.0}), strip_volatile({"x": 1, "wall_s": 9.0})):
+        raise SystemExit(f"figures selftest: the fresh comparison is wrong: {moved}")
+    print("figures selftest: a table edited by hand and a moved figure are caught")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("action", choices=["run", "render", "check", "list"])
+    p.add_argument("action", choices=["run", "render", "check", "list", "selftest"])
     p.add_argument("names", nargs="*")
     p.add_argument("--nac-sim", default=str(ROOT / "target" / "release" / "nac-sim"))
     p.add_argument("--python", default=None)
@@ -585,6 +628,9 @@ def main() -> None:
             record = make(name, ctx_args)
             (FIGURES_DIR / f"{name}.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
         print("\n".join(f"rendered {d}" for d in render_docs(write=True)), file=sys.stderr)
+        return
+    if args.action == "selftest":
+        selftest()
         return
     if args.action == "render":
         for d in render_docs(write=True):

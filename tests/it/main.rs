@@ -8,6 +8,7 @@ mod baseball;
 mod common;
 mod compare;
 mod credible_physics;
+mod docs_figures;
 mod driven_dynamics;
 mod enac_stall;
 mod experiments_cli;
