@@ -19,7 +19,15 @@ trap 'rm -rf "$work"' EXIT
 
 copy="$work/copy"
 mkdir -p "$copy"
-(cd "$repo" && git ls-files -z --cached --others --exclude-standard) |
+# The repository's files as a clone has them (without git: every file outside target/).
+files() {
+  if git -C "$repo" rev-parse --git-dir >/dev/null 2>&1; then
+    (cd "$repo" && git ls-files -z --cached --others --exclude-standard)
+  else
+    (cd "$repo" && find . -path ./target -prune -o -path ./.git -prune -o -type f -print0)
+  fi
+}
+files |
   while IFS= read -r -d '' file; do
     if [ -f "$repo/$file" ]; then
       mkdir -p "$copy/$(dirname "$file")"

@@ -86,7 +86,10 @@ def stamp() -> dict:
         return out.stdout.strip() if out.returncode == 0 else ""
 
     commit = git("rev-parse", "--short=10", "HEAD") or "unknown"
-    changed = [l for l in git("status", "--porcelain", "--untracked-files=no").splitlines() if "docs/" not in l]
+    # "+changes": the code measured differs from the commit (edits of docs and of this script
+    # change no figure).
+    code = re.compile(r"^(src/|vendor/|urdf/|assets/demo|python/src/|python/nac_sim/|scripts/mujoco_swing.py|Cargo\.)")
+    changed = [l for l in git("status", "--porcelain", "--untracked-files=no").splitlines() if code.match(l[3:])]
     cpu = ""
     try:
         cpu = next(l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines() if l.startswith("model name"))
@@ -320,6 +323,50 @@ TOY_COMPARE = ["--task", "toy", "--seeds", "10"]
 @figure("compare_toy", "the motor-primitive toy, 10 seeds", fresh=True)(render_compare("nac-sim compare " + " ".join(TOY_COMPARE)))
 def make_compare_toy(ctx: Context) -> dict:
     return compare_data(ctx, TOY_COMPARE, "compare_toy")
+
+
+# --- the paper's claims, measured -----------------------------------------------------------
+
+def convergence(r: dict, unit: str) -> str:
+    n = len(r["runs"])
+    text = f"{r['algorithm']} at α = {r['alpha']:g}: {r['reached']}/{n} within the budget of {r['budget']:g} {unit}"
+    if r["median"] is not None:
+        text += f", median {r['median']:g} {unit}"
+    if r["max_reached"] is not None:
+        text += f" (slowest {r['max_reached']:g})"
+    return text
+
+
+def render_claims(d: dict) -> str:
+    k = d["cartpole"]["extra"]
+    gain = ", ".join(f"{x:.2f}" for x in k["optimal_gain"])
+    paper = ", ".join(f"{x:g}" for x in k["paper_gain"])
+    worst = max(abs(a / b - 1) for a, b in zip(k["optimal_gain"], k["paper_gain"]))
+    learned = ", ".join(f"{x:.2f}" for x in d["cartpole"]["final_parameters"][:4])
+    rows = [["Fig. 3: optimal cart-pole gain K ≈ [" + paper + "]",
+             f"Riccati: [{gain}] (≤ {100 * worst:.1f} % from the paper's) with a point-mass pole, zero-order hold at 60 Hz, "
+             f"γ = 0.99, u = Kx, θ > 0 when the pole leans towards −x; `nac-sim cartpole` learns [{learned}] "
+             f"({100 * k['final_gain_error']:.1f} % from it) and is within 5 % after {k['converged_at_simulated_s'] / 60:.1f} simulated min"],
+            ["Fig. 3: NAC under 10 min, vanilla over 2 h",
+             f"{len(d['bench_cartpole'][0]['runs'])} random initial gains K*∘U(0.5, 1.5), simulated minutes to within 5 % of K*: "
+             + "; ".join(convergence(r, "min") for r in d["bench_cartpole"])]]
+    for t in d["bench_toy"]:
+        a, b = t["results"]
+        ratio = f" ({b['median'] / a['median']:.0f}×)" if a["median"] and b["median"] else ""
+        rows.append([f"Fig. 4: eNAC < 10³ episodes, GPOMDP ~10⁶ (cost within {100 * t['threshold']:g} % of the possible improvement)",
+                     "; ".join(convergence(r, "episodes") for r in t["results"]) + ratio])
+    return ("```sh\nnac-sim cartpole --summary k.json; nac-sim bench cartpole --summary c.json; nac-sim bench toy --summary t.json\n```\n\n"
+            + table(["claim", "measured here"], rows))
+
+
+@figure("claims", "the paper's Fig. 3 and Fig. 4 claims, measured (about 10 min; not re-run in CI)")(render_claims)
+def make_claims(ctx: Context) -> dict:
+    ctx.run(["cartpole", "--no-rrd", "--summary", "k.json"])
+    ctx.run(["bench", "cartpole", "--summary", "c.json"])
+    ctx.run(["bench", "toy", "--summary", "t.json"])
+    cartpole = ctx.json(ctx.work / "k.json")
+    cartpole.pop("curve", None)
+    return {"cartpole": cartpole, "bench_cartpole": ctx.json(ctx.work / "c.json"), "bench_toy": ctx.json(ctx.work / "t.json")}
 
 
 # --- pycma on the same problem ---------------------------------------------------------------
