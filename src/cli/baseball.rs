@@ -85,10 +85,13 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         }
         prepared.execute(observers)?
     };
-    let summary = prepared.conclude(&finished, recorder)?;
+    // The recorder's handle on the stream goes first, so that the file is whole once the
+    // recording finishes (its digest is kept in the checkpoint).
+    let recorded = recording.map(|r| r.recorded);
+    let policy = cfg.policy_file(&finished);
+    let summary = prepared.conclude(&finished, recorder, Some(&policy))?;
     print_report(&cfg, &summary);
     if let Some(path) = &prepared.outputs.policy {
-        files::save(path, &cfg.policy_file(&finished))?;
         println!(
             "  policy            {} (replay: nac-sim swing --policy {})",
             path.display(),
@@ -106,11 +109,8 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         );
     }
     prepared.print_outputs();
-    if let Some(r) = &recording {
-        println!(
-            "  recorded swings   mean swings after updates {:?}",
-            r.recorded
-        );
+    if let Some(recorded) = &recorded {
+        println!("  recorded swings   mean swings after updates {recorded:?}");
     }
     Ok(())
 }

@@ -173,10 +173,10 @@ fn conclude(spec: &CompareSpec, runs: &[PairFile], out: &Path, args: &CompareArg
     let record: &RecordArgs = &args.record;
     std::fs::create_dir_all(out).map_err(|e| nac_sim::Error::io(out, e))?;
     let table = summarize(spec, runs, spec.task.score_label(), args.reference);
-    files::save(&out.join("compare.json"), &table)?;
-    files::write_atomically(&out.join("compare.csv"), CompareTable::csv(runs).as_bytes())?;
+    files::save_owned(&out.join("compare.json"), &table)?;
+    files::write_owned(&out.join("compare.csv"), CompareTable::csv(runs).as_bytes())?;
     let markdown = table.markdown();
-    files::write_atomically(&out.join("compare.md"), markdown.as_bytes())?;
+    files::write_owned(&out.join("compare.md"), markdown.as_bytes())?;
     nac_sim::compare::plot::write_png(
         &table,
         &format!(

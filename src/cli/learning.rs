@@ -10,7 +10,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nac_sim::experiment::{
     self, Built, CheckpointOf, CheckpointTarget, Experiment, Finished, RunOptions, load_checkpoint,
 };
-use nac_sim::files::{self, RunLock, RunOutputs, Summary, checkpoint_path};
+use nac_sim::files::outputs::{OutputKind, ResumeCheck, record_written};
+use nac_sim::files::{
+    self, PolicyFile, RunLock, RunOutputs, Summary, VersionedFile, checkpoint_path,
+};
 use nac_sim::record::{Recorder, RecordingTarget};
 use nac_sim::rollout::Task;
 use nac_sim::train::{
@@ -122,11 +125,19 @@ pub fn prepare<E: Experiment>(
     let record = command.record;
     let default_rrd = format!("{}.rrd", command.name);
     // A fresh run's outputs come from the flags; a resumed run keeps its original outputs unless
-    // a flag names another.
+    // a flag names another, and writes those it takes from its checkpoint only where
+    // `files::outputs` allows (inside the run directory, or over its own earlier files).
     let mut outputs = resume
         .as_ref()
         .map_or_else(RunOutputs::default, |c| c.outputs.clone());
-    if resume.is_none() || record.rrd.is_some() || record.no_rrd || record.connect.is_some() {
+    let checkpoint_file = checkpoint_path(&run_dir);
+    let check = resume.as_ref().map(|c| ResumeCheck {
+        checkpoint: &checkpoint_file,
+        run_dir: &run_dir,
+        outputs: &c.outputs,
+    });
+    let recording_flag = record.rrd.is_some() || record.no_rrd || record.connect.is_some();
+    if resume.is_none() || recording_flag {
         outputs.recording = None;
         outputs.viewer = None;
         match record.target(&default_rrd) {
@@ -134,15 +145,60 @@ pub fn prepare<E: Experiment>(
             Some(RecordingTarget::Viewer(a)) => outputs.viewer = Some(a),
             _ => {}
         }
+    } else if let Some(check) = &check {
+        if let Some(address) = &outputs.viewer {
+            return Err(Error::Json {
+                path: checkpoint_file.clone(),
+                message: format!(
+                    "outputs.viewer: the run streamed to {address}; a resumed run connects only \
+                     where its command line says (give --connect [ADDR], --rrd PATH or --no-rrd)"
+                ),
+            }
+            .into());
+        }
+        if let Some(rrd) = &outputs.recording {
+            let rrd = check.output(
+                "outputs.recording",
+                rrd,
+                OutputKind::Recording,
+                "--rrd PATH or --no-rrd",
+            )?;
+            let update = resume.as_ref().map_or(0, |c| c.run.update);
+            check.sibling(
+                "outputs.recording",
+                &resumed_recording(&rrd, update),
+                OutputKind::Recording,
+                "--rrd PATH or --no-rrd",
+            )?;
+            outputs.recording = Some(rrd);
+        }
     }
-    if let Some(p) = &command.config.summary {
-        outputs.summary = Some(absolute(p)?);
+    match (&command.config.summary, &check, &outputs.summary) {
+        (Some(p), _, _) => outputs.summary = Some(absolute(p)?),
+        (None, Some(check), Some(p)) => {
+            outputs.summary = Some(check.output(
+                "outputs.summary",
+                p,
+                OutputKind::Json(<Summary<E::Summary> as VersionedFile>::FORMAT),
+                "--summary PATH",
+            )?);
+        }
+        _ => {}
     }
-    if let Some((flag, default)) = &command.policy_out
-        && (resume.is_none() || flag.is_some())
-    {
-        let path = flag.clone().unwrap_or_else(|| default.into());
-        outputs.policy = Some(absolute(&path)?);
+    if let Some((flag, default)) = &command.policy_out {
+        match (flag, &check, &outputs.policy) {
+            (Some(p), _, _) => outputs.policy = Some(absolute(p)?),
+            (None, None, _) => outputs.policy = Some(absolute(Path::new(default))?),
+            (None, Some(check), Some(p)) => {
+                outputs.policy = Some(check.output(
+                    "outputs.policy",
+                    p,
+                    OutputKind::Json(<PolicyFile as VersionedFile>::FORMAT),
+                    "--policy-out PATH",
+                )?);
+            }
+            (None, Some(_), None) => {}
+        }
     }
     // Outputs are written at the run's end: a missing directory is refused now, not then.
     for path in [&outputs.policy, &outputs.summary, &outputs.recording]
@@ -232,12 +288,15 @@ impl<E: Experiment> Prepared<E> {
         )?)
     }
 
-    /// Writes the summary and finishes the recording; for an interrupted run, says how to
+    /// Writes the summary, finishes the recording and writes `policy` (the policy so far, for
+    /// an interrupted run too); keeps their digests in the checkpoint, so that a resumed run
+    /// may write over them ([`nac_sim::files::outputs`]); for an interrupted run, says how to
     /// continue and returns [`Error::Interrupted`].
     pub fn conclude(
-        &self,
+        &mut self,
         finished: &Finished<E>,
         recorder: Option<Recorder>,
+        policy: Option<&PolicyFile>,
     ) -> anyhow::Result<E::Summary> {
         let summary = Summary(self.config.summarize(finished)?);
         if let Some(path) = &self.outputs.summary {
@@ -247,6 +306,10 @@ impl<E: Experiment> Prepared<E> {
         if let Some(recorder) = recorder {
             recorder.finish()?;
         }
+        if let (Some(path), Some(policy)) = (&self.outputs.policy, policy) {
+            files::save(path, policy)?;
+        }
+        self.keep_digests()?;
         if !finished.complete {
             eprintln!(
                 "interrupted after update {} of {}: checkpoint in {}, summary so far{} and recording flushed; continue with `nac-sim {} --resume {}`",
@@ -275,6 +338,28 @@ impl<E: Experiment> Prepared<E> {
             .into());
         }
         Ok(summary)
+    }
+
+    /// Records in the run's checkpoint the digests of the files this part wrote (its recording,
+    /// summary and policy).
+    fn keep_digests(&mut self) -> Result<()> {
+        let path = checkpoint_path(&self.run_dir);
+        if !path.exists() {
+            return Ok(());
+        }
+        let recording = match &self.recording {
+            Some(RecordingTarget::File(p)) => Some(p.clone()),
+            _ => None,
+        };
+        let written: Vec<PathBuf> = [&self.outputs.summary, &self.outputs.policy, &recording]
+            .into_iter()
+            .flatten()
+            .cloned()
+            .collect();
+        record_written(&mut self.outputs, written.iter().map(PathBuf::as_path))?;
+        let mut checkpoint: CheckpointOf<E> = files::load(&path)?;
+        checkpoint.outputs = self.outputs.clone();
+        files::save_owned(&path, &checkpoint)
     }
 
     /// The lines that say where this run wrote (recording, summary, checkpoint).

@@ -321,7 +321,7 @@ fn run_one<E: Experiment>(
         Err(e @ Error::Divergence(_)) => file.failure = Some(e.to_string()),
         Err(e) => return Err(e),
     }
-    files::save(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
+    files::save_owned(&pair_path(dir, pair.algorithm, pair.seed), &file)?;
     // The result is safe; the run directory goes (its lock last).
     let _ = std::fs::remove_file(files::checkpoint_path(&run_dir));
     let _ = std::fs::remove_file(lock.path());
@@ -348,7 +348,7 @@ pub fn save_runs(dir: &Path, runs: &[PairFile]) -> Result<()> {
     let folder = dir.join("runs");
     std::fs::create_dir_all(&folder).map_err(|e| Error::io(&folder, e))?;
     for file in runs {
-        files::save(&pair_path(dir, file.algorithm, file.seed), file)?;
+        files::save_owned(&pair_path(dir, file.algorithm, file.seed), file)?;
     }
     Ok(())
 }

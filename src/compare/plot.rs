@@ -10,7 +10,7 @@ use plotters::style::FontStyle;
 
 use crate::compare::CompareTable;
 use crate::error::{Error, Result};
-use crate::files::write_atomically;
+use crate::files::write_owned;
 
 /// The plot's size (pixels).
 pub const PLOT_SIZE: (u32, u32) = (1200, 720);
@@ -40,7 +40,7 @@ pub fn write_png(table: &CompareTable, title: &str, path: &Path) -> Result<()> {
     let (w, h) = PLOT_SIZE;
     let mut rgb = vec![255u8; (w * h * 3) as usize];
     draw(table, title, &mut rgb)?;
-    write_atomically(path, &encode_png(&rgb, w, h)?)
+    write_owned(path, &encode_png(&rgb, w, h)?)
 }
 
 /// The range of the plot's axes: exploring episodes (0 to the longest run) and the scores' range

@@ -180,7 +180,7 @@ impl<E: Experiment> Observer<E::Task> for Checkpointer<'_, E> {
             recording_id: self.target.recording_id.clone(),
             outputs: self.target.outputs.clone(),
         };
-        files::save(&checkpoint_path(&self.target.dir), &checkpoint)
+        files::save_owned(&checkpoint_path(&self.target.dir), &checkpoint)
     }
 }
 

@@ -1,6 +1,7 @@
 //! A run's checkpoint: written after every update into its run folder, enough to continue the run
 //! bit-identically and to keep the outputs the run started with.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
@@ -11,7 +12,7 @@ use crate::rollout::TaskStats;
 use crate::train::RunState;
 
 /// The outputs of a run, kept in its checkpoints so that a resumed run writes where the original
-/// would have (absolute paths).
+/// would have (absolute paths), within the rule of [`crate::files::outputs`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunOutputs {
@@ -23,6 +24,10 @@ pub struct RunOutputs {
     pub summary: Option<PathBuf>,
     /// The learned policy file (baseball).
     pub policy: Option<PathBuf>,
+    /// The SHA-256 (hex) of each output file as this run last wrote it, by path: what a resumed
+    /// run may overwrite outside its run directory. Empty in checkpoints of nac-sim 0.1.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub written: BTreeMap<PathBuf, String>,
 }
 
 /// A checkpoint: the configuration `C` of an experiment and its run state.

@@ -5,6 +5,7 @@
 //! [`load`], which names the file in every error.
 
 mod checkpoint;
+pub mod outputs;
 mod policy;
 mod run_lock;
 mod summary;
@@ -77,9 +78,21 @@ struct Header<'a, T> {
     body: &'a T,
 }
 
-/// Writes `value` to `path` atomically, headed by its format and version.
+/// Writes `value` to `path` atomically, headed by its format and version: an output the user
+/// named ([`write_atomically`]).
 pub fn save<T: VersionedFile>(path: &Path, value: &T) -> Result<()> {
-    write_json_atomically(
+    write_atomically(path, &versioned_json(path, value)?)
+}
+
+/// Writes `value` to `path`, a file nac-sim names inside a folder it writes (a checkpoint, a
+/// comparison's files), atomically and headed by its format and version ([`write_owned`]).
+pub fn save_owned<T: VersionedFile>(path: &Path, value: &T) -> Result<()> {
+    write_owned(path, &versioned_json(path, value)?)
+}
+
+/// `value` as pretty JSON headed by its format and version.
+fn versioned_json<T: VersionedFile>(path: &Path, value: &T) -> Result<Vec<u8>> {
+    pretty_json(
         path,
         &Header {
             format: T::FORMAT,
@@ -161,9 +174,9 @@ pub fn check_output_dir(path: &Path) -> Result<()> {
     }
 }
 
-/// Writes `contents` to `path` atomically: to `<path>.tmp`, synced, then renamed onto `path`. A
-/// `path` that exists and is not a regular file (a device such as `/dev/null` or `/dev/full`, a
-/// pipe) is written in place instead, never replaced.
+/// Writes `contents` to `path`, an output the user named, atomically ([`write_owned`]). A `path`
+/// that exists and is not a regular file (a device such as `/dev/null` or `/dev/full`, a pipe,
+/// or a link to one such as `/dev/stdout`) is written in place instead, never replaced.
 pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
     if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
         let write = || -> std::io::Result<()> {
@@ -173,6 +186,14 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
         };
         return write().map_err(|e| Error::io(path, e));
     }
+    write_owned(path, contents)
+}
+
+/// Writes `contents` to `path` atomically: to a new `<path>.tmp` (whatever had that name is
+/// removed first, so that a link there is never written through), synced, then renamed onto
+/// `path`. Whatever is at `path` (a file, a link, a special file) is replaced, never written
+/// through: the writer for files nac-sim names inside a folder it writes.
+pub fn write_owned(path: &Path, contents: &[u8]) -> Result<()> {
     let mut name = path
         .file_name()
         .map(|n| n.to_os_string())
@@ -180,23 +201,36 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<()> {
     name.push(".tmp");
     let tmp = path.with_file_name(name);
     let write = || -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&tmp)?;
+        if std::fs::symlink_metadata(&tmp).is_ok() {
+            std::fs::remove_file(&tmp)?;
+        }
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
         file.write_all(contents)?;
         file.sync_all()?;
         std::fs::rename(&tmp, path)
     };
     write().map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
+        if std::fs::symlink_metadata(&tmp).is_ok_and(|m| m.is_file()) {
+            let _ = std::fs::remove_file(&tmp);
+        }
         Error::io(path, e)
     })
 }
 
-/// Writes `value` as pretty JSON to `path` atomically.
-pub fn write_json_atomically(path: &Path, value: &impl Serialize) -> Result<()> {
+/// `value` as pretty JSON with a final newline; `path` names it in the error.
+fn pretty_json(path: &Path, value: &impl Serialize) -> Result<Vec<u8>> {
     let mut text = serde_json::to_string_pretty(value).map_err(|e| Error::Json {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
     text.push('\n');
-    write_atomically(path, text.as_bytes())
+    Ok(text.into_bytes())
+}
+
+/// Writes `value` as pretty JSON to `path`, an output the user named, atomically.
+pub fn write_json_atomically(path: &Path, value: &impl Serialize) -> Result<()> {
+    write_atomically(path, &pretty_json(path, value)?)
 }

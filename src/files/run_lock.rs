@@ -24,13 +24,31 @@ impl RunLock {
     pub fn acquire(run_dir: &Path) -> Result<(Self, Option<String>)> {
         std::fs::create_dir_all(run_dir).map_err(|e| Error::io(run_dir, e))?;
         let path = run_dir.join("lock");
-        let mut file = OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| Error::io(&path, e))?;
+        // The lock file is the run directory's own: a link of that name (a shared folder's) is
+        // refused rather than followed, so that taking the lock never writes another file.
+        let mut options = OpenOptions::new();
+        options.read(true).write(true).create(true).truncate(false);
+        #[cfg(unix)]
+        std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NOFOLLOW);
+        let not_its_own = || {
+            Error::invalid(
+                "run directory",
+                format!(
+                    "{} is a link or a special file, not the run's own lock file (remove it)",
+                    path.display()
+                ),
+            )
+        };
+        let mut file = options.open(&path).map_err(|e| {
+            if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_symlink()) {
+                not_its_own()
+            } else {
+                Error::io(&path, e)
+            }
+        })?;
+        if !file.metadata().map_err(|e| Error::io(&path, e))?.is_file() {
+            return Err(not_its_own());
+        }
         let previous = read_record(&mut file, &path)?;
         match file.try_lock() {
             Ok(()) => {}

@@ -72,6 +72,12 @@ impl Recorder {
                         message: "not a regular file (a recording is written beside it and renamed onto it)".into(),
                     });
                 }
+                // The partial file is this recording's own: whatever has its name (a link left
+                // in a shared folder) is removed, never written through.
+                let partial = partial_path(path);
+                if std::fs::symlink_metadata(&partial).is_ok() {
+                    std::fs::remove_file(&partial).map_err(|e| Error::io(&partial, e))?;
+                }
                 let stream = builder.save(partial_path(path)).map_err(|e| {
                     // The sink may have created the file before failing (a full disk).
                     let _ = std::fs::remove_file(partial_path(path));

@@ -552,3 +552,132 @@ fn a_checkpoint_whose_policy_has_another_shape_is_refused() {
     );
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
 }
+
+/// Every file under `dir` (links not followed) with its bytes or its link's target.
+fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            let meta = std::fs::symlink_metadata(&path).unwrap();
+            if meta.file_type().is_symlink() {
+                out.insert(
+                    path.clone(),
+                    std::fs::read_link(&path)
+                        .unwrap()
+                        .into_os_string()
+                        .into_encoded_bytes(),
+                );
+            } else if meta.is_dir() {
+                stack.push(path);
+            } else {
+                out.insert(path.clone(), std::fs::read(&path).unwrap_or_default());
+            }
+        }
+    }
+    out
+}
+
+/// The path fields of a checkpoint (its outputs and their digests) set to hostile places:
+/// absolute paths out of the case's folder, `..`, links inside the run folder pointing out,
+/// devices, the run folder itself and its own files, forged digests of the user's files.
+/// Resuming each with the binary writes nothing outside the case's folder: the files beside it
+/// stay byte for byte, and no file appears there.
+#[cfg(unix)]
+#[test]
+fn checkpoint_output_paths_never_write_outside_the_case() {
+    let tmp = tempfile::tempdir().unwrap();
+    let outside = tmp.path().join("outside");
+    std::fs::create_dir_all(outside.join("folder")).unwrap();
+    std::fs::write(outside.join("important.txt"), "the user's words\n").unwrap();
+    std::fs::write(
+        outside.join("policy.json"),
+        "{\"format\": \"nac-sim policy\", \"version\": 1}\n",
+    )
+    .unwrap();
+    std::fs::write(outside.join("run.rrd"), b"RRF2 not this run's").unwrap();
+    std::os::unix::fs::symlink(outside.join("important.txt"), outside.join("link.txt")).unwrap();
+    let case = tmp.path().join("case");
+    std::fs::create_dir(&case).unwrap();
+    let (_, run) = learned_run(&case);
+    let text = std::fs::read_to_string(files::checkpoint_path(&run)).unwrap();
+    let base: Value = serde_json::from_str(&text).unwrap();
+    std::os::unix::fs::symlink(outside.join("important.txt"), run.join("planted.json")).unwrap();
+    std::os::unix::fs::symlink(&outside, run.join("up")).unwrap();
+    let before = tree(&outside);
+    let digest = |p: &Path| nac_sim::files::outputs::digest(p).unwrap().unwrap();
+    let o = |name: &str| outside.join(name).display().to_string();
+    let pool: Vec<String> = vec![
+        o("important.txt"),
+        o("policy.json"),
+        o("run.rrd"),
+        o("link.txt"),
+        o("folder"),
+        o("new.json"),
+        o("folder/../important.txt"),
+        "../../outside/important.txt".into(),
+        "../outside/new.json".into(),
+        "up/important.txt".into(),
+        run.join("planted.json").display().to_string(),
+        run.display().to_string(),
+        run.join("checkpoint.json").display().to_string(),
+        run.join("lock").display().to_string(),
+        "/dev/full".into(),
+        "/dev/null".into(),
+        "/".into(),
+        "".into(),
+        ".".into(),
+        "inside.json".into(),
+        case.join("policy.json").display().to_string(),
+    ];
+    let mut tally = Tally::default();
+    for n in 0..cases(150) {
+        let mut rng = stream(33, Purpose::Fixture, &[n]);
+        let mut c = base.clone();
+        for field in ["policy", "summary", "recording"] {
+            if rng.random_bool(0.7) {
+                c["outputs"][field] = pool[rng.random_range(0..pool.len())].clone().into();
+            }
+        }
+        if rng.random_bool(0.5) {
+            let mut written = serde_json::Map::new();
+            // Forged digests of the user's files (a digest proves a file's bytes, not who
+            // wrote them, so a forged digest of a nac-sim file of the output's kind would let
+            // the run replace it by its own output: the one case the rule leaves, out of this
+            // test).
+            if rng.random_bool(0.7) {
+                written.insert(
+                    o("important.txt"),
+                    digest(&outside.join("important.txt")).into(),
+                );
+            }
+            c["outputs"]["written"] = Value::Object(written);
+        }
+        std::fs::write(
+            files::checkpoint_path(&run),
+            serde_json::to_vec(&c).unwrap(),
+        )
+        .unwrap();
+        let out = common::nac_sim(&case, &["baseball", "--resume", "run"]);
+        let err = common::stderr(&out);
+        assert!(!err.contains("panicked"), "case {n}: {err}");
+        if out.status.success() {
+            tally.accepted += 1;
+        } else {
+            assert!(
+                err.starts_with("error: ") && err.lines().count() == 1,
+                "case {n}: {err}"
+            );
+            tally.refused += 1;
+        }
+        assert_eq!(
+            tree(&outside),
+            before,
+            "case {n} wrote outside its folder: {}",
+            c["outputs"]
+        );
+    }
+    eprintln!("fuzzed checkpoint output paths: {tally:?}");
+    assert!(tally.accepted >= 3 && tally.refused > 50, "{tally:?}");
+}

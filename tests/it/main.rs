@@ -15,6 +15,7 @@ mod experiments_cli;
 mod fast_path_accuracy;
 mod fuzz_files;
 mod fuzz_loaders;
+mod hostile_files;
 mod kinematics;
 mod learners;
 mod paper_claims;

@@ -247,7 +247,24 @@ fn a_resumed_run_keeps_its_outputs_and_writes_no_recording_it_was_not_asked_for(
     assert!(common::send_signal(&child, libc::SIGINT));
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", common::stderr(&out));
+    // The interrupted run wrote its summary and its policy so far.
+    assert!(json(&p.join("summary.json"))["complete"] == false);
+    assert!(p.join("policy.json").exists());
+
+    // An output the run wrote outside its run directory and the user removed since is not
+    // written again from the checkpoint alone: a resumed run writes there only over the
+    // run's own file, or where its command line says.
+    let summary = fs::read(p.join("summary.json")).unwrap();
     fs::remove_file(p.join("summary.json")).unwrap();
+    let out = common::nac_sim(&p.join("elsewhere"), &["baseball", "--resume", "../run"]);
+    assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+    assert!(
+        common::stderr(&out).contains("outputs.summary"),
+        "{}",
+        common::stderr(&out)
+    );
+    assert!(!p.join("summary.json").exists());
+    fs::write(p.join("summary.json"), summary).unwrap();
 
     // Resume from another folder with no output flags: the original outputs, no recording.
     let out = common::nac_sim(&p.join("elsewhere"), &["baseball", "--resume", "../run"]);
