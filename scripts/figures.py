@@ -479,7 +479,7 @@ def render_bench_swing(d: dict) -> str:
             ["the same flight by fixed-step RK4 at 1 ms", med(s, "swing.flight_rk4_ms")],
             ["one-swing recording", f"{f(figure_value(s, 'swing.recording_kib')['value'], 0)} KiB"]]
     for fig in b["figures"]:
-        rows.append([fig["name"].replace("baseball.", "baseball: ").replace("_", " "), f"{f(fig['median'])} {fig['unit']}"])
+        rows.append([BASEBALL_LABELS.get(fig["name"], fig["name"]), f"{f(fig['median'])} {fig['unit']}"])
     if run:
         rows.append(["default `baseball` run (docs/figures/baseball_run.json)", f"{f(run['wall_s'], 1)} s wall, {run['episodes']} episodes"])
     return table(["figure (`nac-sim bench swing`, `bench baseball --quick`)", "value"], rows)
@@ -492,11 +492,35 @@ def make_bench_swing(ctx: Context) -> dict:
     return {"swing": ctx.json(ctx.work / "swing.json"), "baseball": ctx.json(ctx.work / "baseball.json")}
 
 
+MUJOCO_LABELS = {
+    "mujoco.rollout_ratio": "one rollout, nac-sim / MuJoCo, per round (the ratio to quote)",
+    "mujoco.nac_sim_rollout_ms": "nac-sim: one rollout (451 steps and the flight)",
+    "mujoco.rollout_ms": "MuJoCo 4.1 `implicitfast`: one rollout (451 steps)",
+    "mujoco.nac_sim_step_us": "nac-sim: per physics step",
+    "mujoco.step_us": "MuJoCo: per physics step",
+    "mujoco.nac_sim_joint_error_rad": "nac-sim: joint error to the impact against its own converged step",
+    "mujoco.joint_error_rad": "MuJoCo: joint error to the impact against a 40× finer step",
+}
+
+BASEBALL_LABELS = {
+    "baseball.rollouts_per_second_1": "baseball rollouts per second, 1 thread",
+    "baseball.rollouts_per_second_2": "baseball rollouts per second, 2 threads",
+    "baseball.parallel_efficiency": "parallel efficiency, 2 threads",
+    "baseball.update_s": "one update of the default run, recording off",
+    "baseball.recorded_update_s": "one update of the default run, recording on",
+}
+
+
 def render_bench_mujoco(d: dict) -> str:
-    rows = [[fig["name"].replace("mujoco.", "").replace("_", " "), f"{f(fig['median'], 3)} {fig['unit']}",
-             f"{f(fig['min'], 3)} … {f(fig['max'], 3)}", str(fig["repeats"])] for fig in d["mujoco"]["figures"]]
+    figs = {fig["name"]: fig for fig in d["mujoco"]["figures"]}
+    rows = []
+    for name, label in MUJOCO_LABELS.items():
+        fig = figs.get(name)
+        if fig:
+            spread = f"{f(fig['min'], 3)} … {f(fig['max'], 3)}" if fig["repeats"] > 1 else ""
+            rows.append([label, f"{f(fig['median'], 3)} {fig['unit']}", spread, str(fig["repeats"])])
     return ("```sh\nnac-sim bench mujoco --repeats 40 --python PY\n```\n\n"
-            + table(["figure", "median", "range", "repeats"], rows))
+            + table(["figure", "median", "range", "samples"], rows))
 
 
 @figure("bench_mujoco", "the swing in nac-sim and MuJoCo side by side (timings; not re-run in CI)", needs=("mujoco",))(render_bench_mujoco)
