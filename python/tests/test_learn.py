@@ -70,3 +70,19 @@ def test_ctrl_c_raises_keyboard_interrupt_after_a_clean_checkpoint(tmp_path):
         watcher.join()
     checkpoint = json.loads((run_dir / "checkpoint.json").read_text())
     assert 1 <= checkpoint["run"]["update"] < 500
+
+
+def test_a_run_directory_with_a_planted_link_is_refused_and_its_target_untouched(tmp_path):
+    victim = tmp_path / "important.txt"
+    victim.write_text("the user's words\n")
+    run_dir = tmp_path / "shared_run"
+    run_dir.mkdir()
+    (run_dir / "lock").symlink_to(victim)
+    with pytest.raises(nac_sim.InputError, match="lock"):
+        nac_sim.learn("toy", episodes=30, run_dir=run_dir)
+    (run_dir / "lock").unlink()
+    (run_dir / "checkpoint.json.tmp").symlink_to(victim)
+    (run_dir / "checkpoint.json").symlink_to(victim)
+    nac_sim.learn("toy", episodes=30, run_dir=run_dir)
+    assert victim.read_text() == "the user's words\n"
+    assert json.loads((run_dir / "checkpoint.json").read_text())["format"] == "nac-sim checkpoint"

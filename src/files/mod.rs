@@ -40,9 +40,27 @@ pub trait VersionedFile: Serialize + DeserializeOwned {
 /// run's checkpoint is a few MB), and a bound on the memory a bad file can take.
 pub const MAX_INPUT_BYTES: u64 = 256 << 20;
 
+/// Opens `path` for reading without waiting on it: a named pipe that no process writes to (one
+/// left where a file was expected, or named inside a file nac-sim reads) reads as empty instead
+/// of blocking forever, while a pipe that is being written (a shell's `<(…)`) reads as usual.
+fn open_input(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::OpenOptionsExt::custom_flags(&mut options, libc::O_NONBLOCK);
+        let file = options.open(path)?;
+        let flags = rustix::fs::fcntl_getfl(&file)?;
+        rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
+        Ok(file)
+    }
+    #[cfg(not(unix))]
+    options.open(path)
+}
+
 /// Reads the text file at `path`, refusing one over `limit` bytes before reading it.
 pub fn read_text_limited(path: &Path, limit: u64) -> Result<String> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let file = open_input(path).map_err(|e| Error::io(path, e))?;
     let bytes = file.metadata().map_err(|e| Error::io(path, e))?.len();
     if bytes > limit {
         return Err(Error::TooLarge {

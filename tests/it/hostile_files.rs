@@ -338,3 +338,52 @@ fn a_run_never_destroys_what_it_did_not_make() {
         "written outside the outputs' folder: {new:?}"
     );
 }
+
+/// Runs nac-sim with `args` in `dir`, failing the test if it has not ended within 60 s.
+fn within_a_minute(dir: &Path, args: &[&str]) -> std::process::Output {
+    use std::time::{Duration, Instant};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            panic!("nac-sim {} waited on its input", args.join(" "));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// A named pipe where a file was expected (given, or named inside a checkpoint) is read as what
+/// it holds, nothing, instead of waiting forever for a writer.
+#[cfg(unix)]
+#[test]
+fn a_named_pipe_in_place_of_a_file_is_not_waited_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let work = tmp.path();
+    let made = std::process::Command::new("mkfifo")
+        .arg(work.join("pipe"))
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let out = within_a_minute(work, &["swing", "--no-rrd", "--config", "pipe"]);
+    assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+    short_run(work);
+    let pipe = work.join("pipe").display().to_string();
+    edit_checkpoint(work, |c| {
+        c["config"]["swing"]["demonstration"] = pipe.clone().into()
+    });
+    let out = within_a_minute(work, &["baseball", "--resume", "run", "--no-rrd"]);
+    assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
+    assert!(
+        common::stderr(&out).contains("pipe"),
+        "{}",
+        common::stderr(&out)
+    );
+}

@@ -96,9 +96,12 @@ fn a_run_interrupted_by_sigint_resumes_to_the_uninterrupted_summary() {
         "a flushed recording"
     );
     assert!(!p.join("part.rrd.partial").exists());
-    assert!(
-        !p.join("part_policy.json").exists(),
-        "no final policy for an unfinished run"
+    // The policy so far, written as the run stopped (not the final one).
+    let part_policy = json(&p.join("part_policy.json"));
+    assert_eq!(part_policy["format"], "nac-sim policy");
+    assert_ne!(
+        fs::read(p.join("part_policy.json")).unwrap(),
+        fs::read(p.join("full_policy.json")).unwrap()
     );
 
     let out = common::nac_sim(
