@@ -78,11 +78,6 @@ pub fn locate(path: &Path) -> Source {
     }
 }
 
-/// Whether `path` reads the shipped copy (no user file of that name is there).
-pub fn is_shipped(path: &Path) -> bool {
-    matches!(locate(path), Source::Shipped(_))
-}
-
 /// The text at `path`: the user's file (at most [`crate::files::MAX_INPUT_BYTES`]) or the
 /// shipped one (see [`locate`]).
 pub fn read_text(path: &Path) -> Result<String> {

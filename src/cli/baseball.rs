@@ -85,9 +85,6 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         }
         prepared.execute(observers)?
     };
-    // The recorder's handle on the stream goes first, so that the file is whole once the
-    // recording finishes (its digest is kept in the checkpoint).
-    let recorded = recording.map(|r| r.recorded);
     let policy = cfg.policy_file(&finished);
     let summary = prepared.conclude(&finished, recorder, Some(&policy))?;
     print_report(&cfg, &summary);
@@ -109,8 +106,11 @@ pub fn run(args: BaseballArgs) -> Result<()> {
         );
     }
     prepared.print_outputs();
-    if let Some(recorded) = &recorded {
-        println!("  recorded swings   mean swings after updates {recorded:?}");
+    if let Some(r) = &recording {
+        println!(
+            "  recorded swings   mean swings after updates {:?}",
+            r.recorded
+        );
     }
     Ok(())
 }

@@ -116,9 +116,6 @@ where
         prepared.execute(observers)?
     };
     before_close(&prepared.config, &finished, recorder.as_ref())?;
-    // The logger's handle on the stream goes first, so that the file is whole once the
-    // recorder finishes (its digest is kept in the checkpoint).
-    drop(logger);
     let result = prepared.conclude(&finished, recorder, None)?;
     report(&result);
     prepared.print_outputs();

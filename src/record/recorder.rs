@@ -117,7 +117,9 @@ impl Recorder {
         })?;
         self.finished = true;
         if let RecordingTarget::File(path) = &self.target {
-            // Replacing the stream closes the file sink before the rename.
+            // The file sink is swapped out (which writes its footer and closes it, whatever
+            // clones of the stream observers still hold), so the file is whole once renamed.
+            self.stream.disconnect();
             self.stream = RecordingStream::disabled();
             std::fs::rename(partial_path(path), path).map_err(|e| Error::io(path, e))?;
         }

@@ -20,8 +20,14 @@ use super::common;
 fn a_crate_outside_the_workspace_depends_on_nac_sim_and_swings() {
     let root = common::root().canonicalize().unwrap();
     let example = root.join("examples/dependent");
-    // A fixed place under the target folder, so that a second run rebuilds only what changed.
-    let work = root.join("target/as-dependency");
+    // This build's target folder (the binary's grandparent: `CARGO_TARGET_DIR` when set), and a
+    // fixed place in it, so that a second run rebuilds only what changed.
+    let target = Path::new(env!("CARGO_BIN_EXE_nac-sim"))
+        .ancestors()
+        .nth(2)
+        .expect("the binary lies in <target>/release")
+        .to_path_buf();
+    let work = target.join("as-dependency");
     let clone = work.join("nac-sim");
     copy_tree(&root, &clone);
     let dir = work.join("dependent");
@@ -52,7 +58,6 @@ fn a_crate_outside_the_workspace_depends_on_nac_sim_and_swings() {
     );
 
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let target = root.join("target");
     let mut build = Command::new(&cargo);
     build
         .args(["build", "--release", "--offline", "--quiet"])

@@ -116,3 +116,25 @@ pub fn pinocchio() -> Option<String> {
         "the Pinocchio reference tests",
     )
 }
+
+/// Every file under `dir` (links not followed) with its bytes, or for a link its target: what
+/// must be the same, byte for byte, after a command that was not asked to touch it.
+pub fn snapshot(dir: &std::path::Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            let meta = std::fs::symlink_metadata(&path).unwrap();
+            if meta.file_type().is_symlink() {
+                let target = std::fs::read_link(&path).unwrap();
+                out.insert(path, format!("-> {}", target.display()).into_bytes());
+            } else if meta.is_dir() {
+                stack.push(path);
+            } else if meta.is_file() {
+                out.insert(path.clone(), std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    out
+}

@@ -553,32 +553,6 @@ fn a_checkpoint_whose_policy_has_another_shape_is_refused() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
 }
 
-/// Every file under `dir` (links not followed) with its bytes or its link's target.
-fn tree(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = std::collections::BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            let meta = std::fs::symlink_metadata(&path).unwrap();
-            if meta.file_type().is_symlink() {
-                out.insert(
-                    path.clone(),
-                    std::fs::read_link(&path)
-                        .unwrap()
-                        .into_os_string()
-                        .into_encoded_bytes(),
-                );
-            } else if meta.is_dir() {
-                stack.push(path);
-            } else {
-                out.insert(path.clone(), std::fs::read(&path).unwrap_or_default());
-            }
-        }
-    }
-    out
-}
-
 /// The path fields of a checkpoint (its outputs and their digests) set to hostile places:
 /// absolute paths out of the case's folder, `..`, links inside the run folder pointing out,
 /// devices, the run folder itself and its own files, forged digests of the user's files.
@@ -605,7 +579,7 @@ fn checkpoint_output_paths_never_write_outside_the_case() {
     let base: Value = serde_json::from_str(&text).unwrap();
     std::os::unix::fs::symlink(outside.join("important.txt"), run.join("planted.json")).unwrap();
     std::os::unix::fs::symlink(&outside, run.join("up")).unwrap();
-    let before = tree(&outside);
+    let before = common::snapshot(&outside);
     let digest = |p: &Path| nac_sim::files::outputs::digest(p).unwrap().unwrap();
     let o = |name: &str| outside.join(name).display().to_string();
     let pool: Vec<String> = vec![
@@ -672,7 +646,7 @@ fn checkpoint_output_paths_never_write_outside_the_case() {
             tally.refused += 1;
         }
         assert_eq!(
-            tree(&outside),
+            common::snapshot(&outside),
             before,
             "case {n} wrote outside its folder: {}",
             c["outputs"]

@@ -4,7 +4,6 @@
 //! their temporary files, a recording's partial file, a comparison's files) are never written
 //! through a link; and a run never destroys a file it did not make.
 
-use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -14,27 +13,6 @@ use super::common;
 
 fn json(path: &Path) -> Value {
     serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
-}
-
-/// Every file under `dir` (links not followed) with its bytes, or its link target.
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            let meta = fs::symlink_metadata(&path).unwrap();
-            if meta.file_type().is_symlink() {
-                let target = fs::read_link(&path).unwrap();
-                out.insert(path, format!("-> {}", target.display()).into_bytes());
-            } else if meta.is_dir() {
-                stack.push(path);
-            } else if meta.is_file() {
-                out.insert(path.clone(), fs::read(&path).unwrap());
-            }
-        }
-    }
-    out
 }
 
 /// A home of the user's files: words, a dotfile, a folder, and links to them.
@@ -94,7 +72,7 @@ fn an_edited_checkpoint_never_writes_where_its_user_did_not_ask() {
     fs::create_dir(&work).unwrap();
     short_run(&work);
     let honest = fs::read(work.join("run/checkpoint.json")).unwrap();
-    let before = snapshot(&home);
+    let before = common::snapshot(&home);
 
     let victim = home.join("important.txt");
     let cases: Vec<(&str, Value)> = vec![
@@ -153,7 +131,7 @@ fn an_edited_checkpoint_never_writes_where_its_user_did_not_ask() {
             "outputs.{field} = {value}: {err}"
         );
         assert_eq!(
-            snapshot(&home),
+            common::snapshot(&home),
             before,
             "outputs.{field} = {value} touched the home"
         );
@@ -166,7 +144,7 @@ fn an_edited_checkpoint_never_writes_where_its_user_did_not_ask() {
     });
     let out = common::nac_sim(&work, &["baseball", "--resume", "run"]);
     assert_eq!(out.status.code(), Some(2), "{}", common::stderr(&out));
-    assert_eq!(snapshot(&home), before);
+    assert_eq!(common::snapshot(&home), before);
 
     // The outputs the command line names go where they say; the honest checkpoint resumes.
     fs::write(work.join("run/checkpoint.json"), &honest).unwrap();
@@ -183,7 +161,7 @@ fn an_edited_checkpoint_never_writes_where_its_user_did_not_ask() {
     // checkpoint says so: the next resume may write over them again.
     let out = common::nac_sim(&work, &["baseball", "--resume", "run"]);
     assert!(out.status.success(), "{}", common::stderr(&out));
-    assert_eq!(snapshot(&home), before);
+    assert_eq!(common::snapshot(&home), before);
 }
 
 #[cfg(unix)]
@@ -194,7 +172,7 @@ fn links_planted_in_a_shared_folder_are_never_written_through() {
     let home = home(tmp.path());
     let work = tmp.path().join("work");
     fs::create_dir_all(work.join("run")).unwrap();
-    let before = snapshot(&home);
+    let before = common::snapshot(&home);
 
     // A run folder whose lock is a link: refused, naming it.
     symlink(home.join("important.txt"), work.join("run/lock")).unwrap();
@@ -256,7 +234,11 @@ fn links_planted_in_a_shared_folder_are_never_written_through() {
         ],
     );
     assert!(out.status.success(), "{}", common::stderr(&out));
-    assert_eq!(snapshot(&home), before, "a link was written through");
+    assert_eq!(
+        common::snapshot(&home),
+        before,
+        "a link was written through"
+    );
 }
 
 /// Every command, and every resume, with the home as working directory and outputs named into
@@ -265,7 +247,7 @@ fn links_planted_in_a_shared_folder_are_never_written_through() {
 fn a_run_never_destroys_what_it_did_not_make() {
     let tmp = tempfile::tempdir().unwrap();
     let home = home(tmp.path());
-    let before = snapshot(&home);
+    let before = common::snapshot(&home);
     let runs: [&[&str]; 9] = [
         &["swing", "--no-rrd", "--summary", "out/swing.json"],
         &[
@@ -325,7 +307,7 @@ fn a_run_never_destroys_what_it_did_not_make() {
         let out = common::nac_sim(&home, args);
         assert!(out.status.success(), "{args:?}: {}", common::stderr(&out));
     }
-    let after = snapshot(&home);
+    let after = common::snapshot(&home);
     for (path, bytes) in &before {
         assert_eq!(after.get(path), Some(bytes), "{} changed", path.display());
     }
