@@ -38,7 +38,7 @@
 //! The shipped arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind;
 //! the arm's recoil from the impact is not applied; concave collision meshes collide as convex
 //! parts (V-HACD); prismatic joints are held at zero by their motors, `<mimic>` joints locked,
-//! floating and planar joints rejected; the primitive's goal is not learned by default (its
+//! floating and planar joints held at their zero pose; the primitive's goal is not learned by default (its
 //! weights and its duration are); the learned swing settles on the tee's edge with the wrists
 //! at their torque caps (docs/learning.md); LSTD-Q's actor steps between batches.
 //!

@@ -7,6 +7,7 @@
 
 mod baseball;
 mod bench;
+mod check;
 mod compare;
 mod config;
 mod demo;
@@ -62,6 +63,9 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Measure speed and size (see `bench --help`).
     Bench(bench::BenchArgs),
+    /// Print what nac-sim reads of a URDF (tree, joints driven or held, masses, bounds,
+    /// warnings), or refuse it in one line with exit code 2.
+    Check(check::CheckArgs),
 }
 
 /// Configuration and summary options every command takes.
@@ -127,6 +131,10 @@ pub struct RobotArgs {
     /// A MoveIt SRDF whose <disable_collisions> link pairs are not checked for self-collision.
     #[arg(long, value_name = "PATH")]
     pub srdf: Option<PathBuf>,
+    /// A joint's actuator limits, replacing the URDF's: effort (N·m) and velocity (rad/s)
+    /// (repeatable; scene.joint_limits).
+    #[arg(long, value_name = "NAME=EFFORT,VELOCITY", value_parser = parse_joint_limit)]
+    pub joint_limit: Vec<(String, nac_sim::sim::urdf::ActuatorLimit)>,
 }
 
 impl RobotArgs {
@@ -137,6 +145,7 @@ impl RobotArgs {
             || !self.package_path.is_empty()
             || !self.joints.is_empty()
             || self.srdf.is_some()
+            || !self.joint_limit.is_empty()
     }
 
     /// Sets the given options on `scene` (package paths are added to the configured ones).
@@ -155,6 +164,9 @@ impl RobotArgs {
         }
         if let Some(srdf) = &self.srdf {
             scene.srdf = Some(srdf.clone());
+        }
+        for (joint, limit) in &self.joint_limit {
+            scene.joint_limits.insert(joint.clone(), *limit);
         }
     }
 }
@@ -217,6 +229,24 @@ pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), 
         }
         _ => Err(format!("expected NAME=DIR, got '{text}'")),
     }
+}
+
+/// `NAME=EFFORT,VELOCITY` of `--joint-limit`.
+pub fn parse_joint_limit(
+    text: &str,
+) -> std::result::Result<(String, nac_sim::sim::urdf::ActuatorLimit), String> {
+    let usage = || format!("expected NAME=EFFORT,VELOCITY (N·m, rad/s), got '{text}'");
+    let (name, values) = text.split_once('=').ok_or_else(usage)?;
+    let (effort, velocity) = values.split_once(',').ok_or_else(usage)?;
+    let limit = nac_sim::sim::urdf::ActuatorLimit {
+        effort: effort.trim().parse().map_err(|_| usage())?,
+        velocity: velocity.trim().parse().map_err(|_| usage())?,
+    };
+    if name.is_empty() {
+        return Err(usage());
+    }
+    limit.validate().map_err(|e| e.to_string())?;
+    Ok((name.to_string(), limit))
 }
 
 /// Learning options every learning command takes.
@@ -296,6 +326,7 @@ pub fn run() -> Result<()> {
         Command::Flight(args) => flight::run(args),
         Command::Compare(args) => compare::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Check(args) => check::run(args),
     }
 }
 

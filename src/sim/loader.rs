@@ -7,6 +7,7 @@
 //! Errors name the file, or the field of [`RobotSource`] at fault (`end_link`, `joints`), which
 //! callers prefix with where the source sits in their configuration.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -20,7 +21,7 @@ use crate::sim::mesh::PackagePaths;
 use crate::sim::model::{Attachment, Drive, ModelError, RobotModel};
 use crate::sim::srdf::{Unchecked, UncheckedPair, srdf_pairs, touching_at_rest};
 use crate::sim::strikes::LinkAdjacency;
-use crate::sim::urdf::RobotSpec;
+use crate::sim::urdf::{ActuatorLimit, RobotSpec};
 
 /// The name of an attached bat's link and of the joint that fixes it to the end link.
 const BAT_LINK: &str = "bat";
@@ -33,6 +34,8 @@ pub struct RobotSource<'a> {
     pub urdf: &'a Path,
     /// Folders of ROS packages for `package://` mesh URIs.
     pub package_paths: &'a PackagePaths,
+    /// Actuator limits replacing the URDF's, by joint name.
+    pub joint_limits: &'a BTreeMap<String, ActuatorLimit>,
     /// The link that holds the bat, or is it.
     pub end_link: &'a str,
     /// The bat.
@@ -96,7 +99,9 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
         path: path.clone(),
         message,
     };
-    let spec = RobotSpec::load(&path, source.package_paths)?;
+    let spec = RobotSpec::load(&path, source.package_paths)?
+        .with_actuator_limits(source.joint_limits)
+        .map_err(|e| Error::invalid("joint_limits", format!("URDF {}: {e}", path.display())))?;
     let end = spec
         .links()
         .iter()

@@ -204,23 +204,43 @@ impl PackagePaths {
     }
 }
 
-/// Resolves a URDF mesh `uri` for the URDF in folder `urdf_dir`. `package:///NAME/…`, with an
+/// The folder of package `name` found from the URDF's folder `urdf_dir` where no package path
+/// names it: that folder or one above it called `name`, or a folder `name` inside one of them (a
+/// package unpacked with its descriptions, as pybullet_data and example-robot-data ship them,
+/// and as pybullet and yourdfpy find it).
+fn beside_or_above(urdf_dir: &Path, name: &str) -> Option<PathBuf> {
+    let start = std::path::absolute(urdf_dir).ok()?;
+    start.ancestors().find_map(|dir| {
+        if dir.file_name().is_some_and(|n| n == name) {
+            Some(dir.to_path_buf())
+        } else {
+            let inside = dir.join(name);
+            inside.is_dir().then_some(inside)
+        }
+    })
+}
+
+/// Resolves a URDF mesh `uri` for the URDF in folder `urdf_dir`: `package://NAME/…` through
+/// `packages` (then `ROS_PACKAGE_PATH`, then a folder NAME beside or above the URDF). `package:///NAME/…`, with an
 /// empty authority (example-robot-data's `talos_full_v2.urdf` ships so), is read as
-/// `package://NAME/…`, as Pinocchio reads it.
+/// `package://NAME/…`, as Pinocchio reads it; `file://` with a relative path (Gazebo-style models
+/// ship `file://meshes/…`) and a bare relative path are relative to `urdf_dir`, as Gazebo and
+/// Pinocchio resolve them.
 pub fn resolve(uri: &str, urdf_dir: &Path, packages: &PackagePaths) -> Result<PathBuf, String> {
     if let Some(rest) = uri.strip_prefix("package://") {
         let rest = rest.trim_start_matches('/');
         let (name, inner) = rest.split_once('/').unwrap_or((rest, ""));
-        let dir = packages.find(name).ok_or_else(|| {
-            format!(
-                "mesh '{uri}': unknown package '{name}' (give --package-path {name}=DIR, scene.package_paths or ROS_PACKAGE_PATH)"
-            )
-        })?;
+        let dir = packages
+            .find(name)
+            .or_else(|| beside_or_above(urdf_dir, name))
+            .ok_or_else(|| {
+                format!(
+                    "mesh '{uri}': unknown package '{name}' (give --package-path {name}=DIR, scene.package_paths or ROS_PACKAGE_PATH)"
+                )
+            })?;
         return Ok(dir.join(inner));
     }
-    if let Some(path) = uri.strip_prefix("file://") {
-        return Ok(PathBuf::from(path));
-    }
+    let uri = uri.strip_prefix("file://").unwrap_or(uri);
     if uri.contains("://") {
         return Err(format!(
             "mesh '{uri}': only package://, file:// and file paths are supported"
@@ -392,6 +412,24 @@ mod tests {
         }
         let err = resolve("package:///other/m.stl", here, &packages).unwrap_err();
         assert!(err.contains("unknown package 'other'"), "{err}");
+    }
+
+    #[test]
+    fn file_uris_are_absolute_or_relative_to_the_urdf() {
+        let packages = PackagePaths::default();
+        let here = Path::new("/models/arm");
+        for (uri, path) in [
+            ("file:///abs/m.stl", "/abs/m.stl"),
+            ("file://meshes/m.stl", "/models/arm/meshes/m.stl"),
+            ("meshes/m.stl", "/models/arm/meshes/m.stl"),
+            ("/abs/m.stl", "/abs/m.stl"),
+        ] {
+            assert_eq!(
+                resolve(uri, here, &packages),
+                Ok(PathBuf::from(path)),
+                "{uri}"
+            );
+        }
     }
 
     #[test]

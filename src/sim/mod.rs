@@ -1,9 +1,9 @@
 //! The physical world, knowing nothing of learning: the robot read from URDF ([`urdf`], its
-//! meshes [`mesh`]) and compiled for a swing ([`model`]), loaded with its bat ([`loader`],
+//! document read as urdfdom reads it [`urdf_document`], its meshes [`mesh`]) and compiled for a swing ([`model`]), loaded with its bat ([`loader`],
 //! [`bat`], [`holding`], [`srdf`]); the Rapier multibody with its actuators ([`robot`], [`actuator`]); the
 //! T-ball scene ([`scene`]) and one swing through it ([`swing`]) with the bat–ball impact
 //! ([`impact`], [`motion`]), strikes ([`strikes`]) and the ball's flight ([`flight`]); inverse
-//! kinematics ([`ik`]).
+//! kinematics ([`ik`]); what was read, as data ([`inspect`]).
 
 pub mod actuator;
 pub mod bat;
@@ -12,6 +12,7 @@ pub mod flight;
 pub mod holding;
 pub mod ik;
 pub mod impact;
+pub mod inspect;
 pub mod loader;
 pub mod mesh;
 pub mod model;
@@ -22,3 +23,4 @@ pub mod srdf;
 pub mod strikes;
 pub mod swing;
 pub mod urdf;
+pub mod urdf_document;

@@ -52,6 +52,13 @@ pub enum HeldReason {
     NotNamed,
     /// A revolute joint whose limits are one angle (lower = upper, rad): locked there.
     Immobile(f64),
+    /// A `floating` or `planar` joint (a base's virtual joint to the world): locked at its zero
+    /// pose.
+    Virtual,
+    /// On the chain, but its URDF gives it no actuator (effort or velocity limit 0 or absent: a
+    /// mobile base's virtual joint, a description written for a simulator that sets its own
+    /// drives): locked at zero unless named to be driven.
+    NoActuator,
 }
 
 /// A movable joint the swing does not drive, and why.
@@ -71,6 +78,8 @@ impl std::fmt::Display for HeldReason {
             HeldReason::OffChain => write!(f, "off the chain to the end link"),
             HeldReason::NotNamed => write!(f, "not among the driven joints"),
             HeldReason::Immobile(at) => write!(f, "limits [{at}, {at}] rad: cannot move"),
+            HeldReason::Virtual => write!(f, "a virtual joint to the world"),
+            HeldReason::NoActuator => write!(f, "no effort or velocity limit in the URDF"),
         }
     }
 }
@@ -108,7 +117,7 @@ impl BodyGroups {
     }
 
     /// The grouping of `links` links joined by `joints` (in topological order).
-    fn of_tree(links: usize, joints: &[Joint]) -> Self {
+    pub(crate) fn of_tree(links: usize, joints: &[Joint]) -> Self {
         let mut link_in_body = vec![(0usize, Isometry3::identity()); links];
         let mut body_links: Vec<Vec<usize>> = vec![vec![0]];
         for joint in joints {
@@ -175,7 +184,7 @@ impl std::fmt::Display for Regularized {
 /// Which joints the swing drives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Drive<'a> {
-    /// Every revolute and continuous joint that mimics none.
+    /// Every revolute and continuous joint that mimics none and has an actuator.
     All,
     /// Those on the chain from the root to the link with this index.
     ChainTo(usize),
@@ -213,7 +222,7 @@ pub enum ModelError {
     ImpossibleInertial(String),
     /// A driven joint has no effort or speed limit (0).
     #[error(
-        "joint '{joint}' is driven but its {what} limit is 0 (give it one in the URDF, or drive other joints with scene.joints)"
+        "joint '{joint}' is named to be driven but its URDF gives it no {what} limit (give it <limit effort velocity> in the URDF, or drive other joints with scene.joints)"
     )]
     NoLimit {
         /// The joint.
@@ -249,6 +258,7 @@ impl RobotModel {
         for (k, joint) in joints.iter_mut().enumerate() {
             let reason = match (&joint.mimic, joint.kind) {
                 (_, JointKind::Fixed) => continue,
+                (_, JointKind::Floating | JointKind::Planar) => HeldReason::Virtual,
                 (Some(of), _) => HeldReason::Mimics(of.clone()),
                 (None, JointKind::Revolute) if joint.is_immobile() => {
                     // Locked at its one angle: the turn goes into the joint's frame.
@@ -259,6 +269,7 @@ impl RobotModel {
                 (None, JointKind::Prismatic) => HeldReason::Prismatic,
                 (None, _) if driven.contains(&k) => continue,
                 (None, _) if matches!(drive, Drive::Named(_)) => HeldReason::NotNamed,
+                (None, _) if !has_actuator(joint) => HeldReason::NoActuator,
                 (None, _) => HeldReason::OffChain,
             };
             if reason != HeldReason::Prismatic {
@@ -703,17 +714,24 @@ fn chain(joints: &[Joint], link: usize) -> Vec<usize> {
     chain
 }
 
-/// Indices of the joints of `spec` that `drive` selects; named joints must exist and move.
+/// Whether the URDF gives `joint` an actuator: effort and velocity limits above 0.
+fn has_actuator(joint: &Joint) -> bool {
+    joint.effort > 0.0 && joint.velocity > 0.0
+}
+
+/// Indices of the joints of `spec` that `drive` selects; named joints must exist and move. By
+/// default (all, or the chain to a link) a joint without an actuator is left out (held); a
+/// joint named to be driven must have one (checked by [`RobotModel::compile`]).
 fn driven_joints(spec: &RobotSpec, drive: Drive<'_>) -> Result<Vec<usize>, ModelError> {
     let joints = spec.joints();
     let drivable = |j: &Joint| j.is_actuated() && j.mimic.is_none() && !j.is_immobile();
     Ok(match drive {
         Drive::All => (0..joints.len())
-            .filter(|&j| drivable(&joints[j]))
+            .filter(|&j| drivable(&joints[j]) && has_actuator(&joints[j]))
             .collect(),
         Drive::ChainTo(link) => chain(joints, link)
             .into_iter()
-            .filter(|&j| drivable(&joints[j]))
+            .filter(|&j| drivable(&joints[j]) && has_actuator(&joints[j]))
             .collect(),
         Drive::Named(names) => {
             let mut driven = Vec::new();
@@ -864,6 +882,60 @@ mod tests {
         assert_eq!(
             RobotModel::compile(&spec, Drive::Named(&named), None),
             Err(ModelError::NotDrivable("j1".into()))
+        );
+    }
+
+    #[test]
+    fn joints_without_an_actuator_and_virtual_joints_are_held_unless_named() {
+        // j1 without effort (a base's joint written for a simulator), side a planar base joint.
+        let text = THREE_LINK
+            .replacen(
+                r#"<limit lower="-1" upper="1" effort="10" velocity="3"/>"#,
+                r#"<limit lower="-1" upper="1" effort="0" velocity="0"/>"#,
+                1,
+            )
+            .replace(r#"type="prismatic""#, r#"type="planar""#);
+        let spec = spec(&text);
+        let model = RobotModel::of(&spec).unwrap();
+        assert_eq!(model.actuated_joint_names(), ["j2"]);
+        let held: Vec<String> = model.held().iter().map(ToString::to_string).collect();
+        assert_eq!(
+            held,
+            [
+                "j1 (no effort or velocity limit in the URDF)",
+                "side (a virtual joint to the world)"
+            ]
+        );
+        let named = ["j1".to_string()];
+        let err = RobotModel::compile(&spec, Drive::Named(&named), None).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("'j1' is named to be driven but its URDF gives it no effort limit"),
+            "{err}"
+        );
+        // Limits given outside the URDF make it an actuator again.
+        let limits = std::collections::BTreeMap::from([(
+            "j1".to_string(),
+            crate::sim::urdf::ActuatorLimit {
+                effort: 5.0,
+                velocity: 2.0,
+            },
+        )]);
+        let given = spec.with_actuator_limits(&limits).unwrap();
+        assert_eq!(
+            RobotModel::of(&given).unwrap().actuated_joint_names(),
+            ["j1", "j2"]
+        );
+        let unknown = std::collections::BTreeMap::from([(
+            "nope".to_string(),
+            crate::sim::urdf::ActuatorLimit {
+                effort: 5.0,
+                velocity: 2.0,
+            },
+        )]);
+        assert_eq!(
+            spec.with_actuator_limits(&unknown).unwrap_err(),
+            "has no joint 'nope'"
         );
     }
 

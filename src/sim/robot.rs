@@ -431,8 +431,13 @@ fn joint_for(joint: &Joint, frame: &Isometry3<f64>) -> GenericJointBuilder {
     };
     if joint.kind == JointKind::Prismatic {
         let stiffness = (joint.effort / 1e-3) as f32;
-        return builder(JointAxesMask::LOCKED_PRISMATIC_AXES)
-            .limits(JointAxis::LinX, [lower, upper])
+        let slider = builder(JointAxesMask::LOCKED_PRISMATIC_AXES);
+        let slider = if lower.is_finite() && upper.is_finite() {
+            slider.limits(JointAxis::LinX, [lower, upper])
+        } else {
+            slider
+        };
+        return slider
             .motor_model(JointAxis::LinX, MotorModel::ForceBased)
             .motor_position(JointAxis::LinX, 0.0, stiffness, (stiffness * 0.05).sqrt())
             .motor_max_force(JointAxis::LinX, joint.effort as f32);

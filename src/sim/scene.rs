@@ -9,6 +9,7 @@
 //! ground and the tee's post are obstacles the swing must not strike before the ball
 //! ([`crate::sim::strikes`]).
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -28,6 +29,7 @@ use crate::sim::model::BodyGroups;
 use crate::sim::model::RobotModel;
 use crate::sim::robot::Robot;
 use crate::sim::strikes::{Obstacle, Strike, StrikeDetector, StrikeKind};
+use crate::sim::urdf::ActuatorLimit;
 
 /// [`SceneConfig::coriolis_refresh`] under the implicit PD drive (physics steps). Over the eight
 /// swings of `bench accuracy` the joint angles and bat speed stay as close to the converged swing
@@ -65,6 +67,11 @@ pub struct SceneConfig {
     /// Folders of ROS packages for `package://NAME/…` mesh URIs: NAME → folder (searched before
     /// `ROS_PACKAGE_PATH`). Default none.
     pub package_paths: PackagePaths,
+    /// Actuator limits by joint name, replacing the URDF's (`{"elbow": {"effort": N·m,
+    /// "velocity": rad/s}}`): for a description that gives a joint none, which is otherwise held
+    /// on the chain and refused when named in `joints`. Default none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub joint_limits: BTreeMap<String, ActuatorLimit>,
     /// A MoveIt SRDF whose `<disable_collisions>` link pairs are not checked for self-collision
     /// (pairs touching in the rest pose never are). Default none.
     pub srdf: Option<PathBuf>,
@@ -118,6 +125,7 @@ impl Default for SceneConfig {
             joints: Vec::new(),
             grip: None,
             package_paths: PackagePaths::default(),
+            joint_limits: BTreeMap::new(),
             srdf: None,
             mount_position: [0.0, 1.05, 1.40],
             auto_mount: None,
@@ -165,6 +173,9 @@ impl SceneConfig {
         if self.end_link.is_empty() {
             return Err(Error::invalid("end_link", "must name a link"));
         }
+        for (joint, limit) in &self.joint_limits {
+            limit.validate().within(&format!("joint_limits.{joint}"))?;
+        }
         self.bat.validate().within("bat")?;
         self.actuators.validate().within("actuators")?;
         self.impact.validate().within("impact")?;
@@ -184,6 +195,7 @@ impl SceneConfig {
         RobotSource {
             urdf: &self.urdf,
             package_paths: &self.package_paths,
+            joint_limits: &self.joint_limits,
             end_link: &self.end_link,
             joints: &self.joints,
             bat: &self.bat,

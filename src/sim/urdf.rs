@@ -2,22 +2,26 @@
 //! needs. The spec is compiled into the simulated [`crate::sim::model::RobotModel`] (which
 //! joints are driven, what is held, what is attached) by [`crate::sim::model`].
 //!
-//! urdf-rs parses the XML; this module checks it and keeps what Rapier's own URDF importer drops:
-//! joint limits, effort and velocity limits, `<dynamics>` damping and friction, `<mimic>`. Every
-//! problem is reported as [`Error::Urdf`] naming the file and the culprit link or joint.
+//! [`crate::sim::urdf_document`] reads the XML as urdfdom reads it (elements in any order and
+//! number, urdfdom's defaults and requirements) into urdf-rs's types; this module checks what
+//! it read for what a body can be and keeps what Rapier's own URDF importer drops: joint limits,
+//! effort and velocity limits, `<dynamics>` damping and friction, `<mimic>`. Every problem is
+//! reported as [`Error::Urdf`] naming the file and the culprit link or joint.
 //!
-//! Supported: `revolute`, `continuous`, `prismatic` and `fixed` joints in a tree with one root
-//! (prismatic and `<mimic>` joints are read here and held by the model); box, cylinder, capsule
-//! and sphere geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ and
-//! COLLADA meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`),
-//! colliding as their convex hulls (or convex parts, [`crate::sim::mesh`]) and drawn as triangles. Floating and planar joints are refused.
-//! Tags that do not concern the simulation (`<gazebo>`, `<transmission>`) are ignored. Units are
-//! SI: metres, kilograms, radians, N·m, N·m·s/rad.
+//! Supported: `revolute`, `continuous`, `prismatic` and `fixed` joints in a tree with one root;
+//! `floating` and `planar` joints (a mobile base's virtual joints) are read and held by the model
+//! at their zero pose, as are prismatic and `<mimic>` joints; box, cylinder, capsule and sphere
+//! geometry (URDF cylinders and capsules lie along their local Z axis); STL, OBJ and COLLADA
+//! meshes ([`crate::sim::mesh`]: `package://`, `file://` or relative URIs, `scale`), colliding
+//! as their convex hulls (or convex parts, [`crate::sim::mesh`]) and drawn as triangles. Tags
+//! that do not concern the simulation (`<gazebo>`, `<transmission>`, textures) are ignored.
+//! Units are SI: metres, kilograms, radians, N·m, N·m·s/rad.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Matrix3, SymmetricEigen, Translation3, Unit, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::sim::mesh::{self, MeshData, PackagePaths};
@@ -129,6 +133,11 @@ pub enum JointKind {
     /// A slider with position limits (m): simulated and held at zero by its motor (a gripper's
     /// finger), never driven by the swing.
     Prismatic,
+    /// Six degrees of freedom (a base's virtual joint to the world): held at its zero pose.
+    Floating,
+    /// Motion in the plane normal to the axis (a mobile base's virtual joint): held at its zero
+    /// pose.
+    Planar,
 }
 
 /// One joint. The child link's frame is `parent frame · origin · rotation(axis, q)`.
@@ -175,6 +184,32 @@ impl Joint {
     }
 }
 
+/// An actuator's limits given outside the URDF (`scene.joint_limits`), for a description that
+/// carries none (written for a simulator that sets its own drives) or whose limits are wrong.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorLimit {
+    /// Largest torque (N·m; N for a prismatic joint), > 0.
+    pub effort: f64,
+    /// Largest speed (rad/s; m/s), > 0.
+    pub velocity: f64,
+}
+
+impl ActuatorLimit {
+    /// Checks both values, naming the bad one (`effort`, `velocity`).
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [("effort", self.effort), ("velocity", self.velocity)] {
+            if !(v.is_finite() && v > 0.0 && v <= MAX_JOINT_VALUE) {
+                return Err(Error::invalid(
+                    name,
+                    format!("must be a finite number in (0, {MAX_JOINT_VALUE:e}], got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A robot as its URDF file describes it, validated: a tree of links joined by joints, links in
 /// breadth-first order from the root (index 0), each joint's parent the root or an earlier
 /// joint's child. Read-only: [`crate::sim::model::RobotModel::compile`] makes the simulated
@@ -203,13 +238,15 @@ impl RobotSpec {
             path: source.to_path_buf(),
             message,
         };
-        let robot = urdf_rs::read_from_string(&without_textures(text))
-            .map_err(|e| fail(format!("malformed URDF: {}", first_line(&e.to_string()))))?;
+        let document = crate::sim::urdf_document::read(text)
+            .map_err(|e| fail(format!("malformed URDF: {e}")))?;
         let meshes = MeshContext {
             dir: source.parent().unwrap_or(Path::new(".")).to_path_buf(),
             packages,
         };
-        spec_of(&robot, source, &meshes).map_err(fail)
+        let mut spec = spec_of(&document.robot, source, &meshes).map_err(fail)?;
+        spec.warnings.splice(0..0, document.warnings);
+        Ok(spec)
     }
 
     /// The robot's name.
@@ -233,9 +270,31 @@ impl RobotSpec {
     }
 
     /// What was read but left out, for the user: visual meshes that could not be read (their
-    /// links are drawn as their collision shapes).
+    /// links are drawn as their collision shapes), repeated elements of which the first is read.
     pub fn warnings(&self) -> &[String] {
         &self.warnings
+    }
+
+    /// This spec with the effort and velocity limits of the joints `limits` names replaced;
+    /// `Err` names a joint that does not exist or does not move.
+    pub fn with_actuator_limits(
+        &self,
+        limits: &std::collections::BTreeMap<String, ActuatorLimit>,
+    ) -> std::result::Result<Self, String> {
+        let mut spec = self.clone();
+        for (name, limit) in limits {
+            let joint = spec
+                .joints
+                .iter_mut()
+                .find(|j| &j.name == name)
+                .ok_or_else(|| format!("has no joint '{name}'"))?;
+            if joint.kind == JointKind::Fixed {
+                return Err(format!("joint '{name}' is fixed and has no actuator"));
+            }
+            joint.effort = limit.effort;
+            joint.velocity = limit.velocity;
+        }
+        Ok(spec)
     }
 }
 
@@ -252,41 +311,6 @@ const MAX_INERTIA: f64 = 1e6;
 const INERTIA_NOISE: f64 = 1e-15;
 /// Largest joint limit, effort, velocity, damping or friction magnitude accepted.
 const MAX_JOINT_VALUE: f64 = 1e7;
-
-/// `text` without its `<texture>` elements. Links are drawn in their URDF colours, so textures
-/// are never read; urdfdom (ROS, Pinocchio) accepts a `<texture />` without a filename, as
-/// example-robot-data's iCub ships every material, where urdf-rs refuses the whole file. Text
-/// that is not XML roxmltree reads is left as it is, for urdf-rs to report.
-fn without_textures(text: &str) -> std::borrow::Cow<'_, str> {
-    let Ok(doc) = roxmltree::Document::parse(text) else {
-        return std::borrow::Cow::Borrowed(text);
-    };
-    // Elements in document order; a texture inside another is inside its range.
-    let mut cuts: Vec<std::ops::Range<usize>> = Vec::new();
-    for node in doc.descendants().filter(|n| n.has_tag_name("texture")) {
-        if cuts
-            .last()
-            .is_none_or(|last| node.range().start >= last.end)
-        {
-            cuts.push(node.range());
-        }
-    }
-    if cuts.is_empty() {
-        return std::borrow::Cow::Borrowed(text);
-    }
-    let mut kept = String::with_capacity(text.len());
-    let mut from = 0;
-    for cut in cuts {
-        kept.push_str(&text[from..cut.start]);
-        from = cut.end;
-    }
-    kept.push_str(&text[from..]);
-    std::borrow::Cow::Owned(kept)
-}
-
-fn first_line(s: &str) -> &str {
-    s.lines().next().unwrap_or(s)
-}
 
 fn pose_of(p: &urdf_rs::Pose, what: &str) -> std::result::Result<Isometry3<f64>, String> {
     let [x, y, z] = p.xyz.0;
@@ -490,7 +514,7 @@ fn spec_of(
     let joints = tree
         .joint_order
         .iter()
-        .map(|&j| joint_of(&robot.joints[j], &tree))
+        .map(|&j| joint_of(&robot.joints[j], &tree, &mut warnings))
         .collect::<std::result::Result<Vec<_>, _>>()?;
     Ok(RobotSpec {
         name: robot.name.clone(),
@@ -698,23 +722,35 @@ fn link_of(
 }
 
 /// A joint with its kind, frame, axis, limits and dynamics checked.
-fn joint_of(joint: &urdf_rs::Joint, tree: &Tree<'_>) -> std::result::Result<Joint, String> {
+fn joint_of(
+    joint: &urdf_rs::Joint,
+    tree: &Tree<'_>,
+    warnings: &mut Vec<String>,
+) -> std::result::Result<Joint, String> {
     let name = &joint.name;
     let kind = match joint.joint_type {
         urdf_rs::JointType::Revolute => JointKind::Revolute,
         urdf_rs::JointType::Continuous => JointKind::Continuous,
         urdf_rs::JointType::Fixed => JointKind::Fixed,
         urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        urdf_rs::JointType::Floating => JointKind::Floating,
+        urdf_rs::JointType::Planar => JointKind::Planar,
         ref other => {
             return Err(format!(
-                "joint '{name}' has type '{}', but nac-sim supports only revolute, continuous, prismatic and fixed joints",
+                "joint '{name}' has type '{}', which URDF does not define",
                 format!("{other:?}").to_lowercase()
             ));
         }
     };
     let origin = pose_of(&joint.origin, &format!("joint '{name}'"))?;
     let axis = joint_axis(joint, kind)?;
-    let (lower, upper) = joint_limits(joint, kind)?;
+    let (lower, upper) = joint_limits(joint, kind, warnings)?;
+    // A revolute joint without limits is a continuous one.
+    let kind = if kind == JointKind::Revolute && !(lower.is_finite() && upper.is_finite()) {
+        JointKind::Continuous
+    } else {
+        kind
+    };
     let (effort, velocity) = joint_effort_and_speed(joint, kind)?;
     let (damping, friction) = joint_dynamics(joint)?;
     Ok(Joint {
@@ -734,12 +770,12 @@ fn joint_of(joint: &urdf_rs::Joint, tree: &Tree<'_>) -> std::result::Result<Join
     })
 }
 
-/// The unit axis of a moving joint (+X for a fixed one).
+/// The unit axis of a moving joint (+X for a fixed or floating one).
 fn joint_axis(
     joint: &urdf_rs::Joint,
     kind: JointKind,
 ) -> std::result::Result<Unit<Vector3<f64>>, String> {
-    if kind == JointKind::Fixed {
+    if matches!(kind, JointKind::Fixed | JointKind::Floating) {
         return Ok(Unit::new_normalize(Vector3::x()));
     }
     let axis = Vector3::from(joint.axis.xyz.0);
@@ -752,14 +788,25 @@ fn joint_axis(
     Ok(Unit::new_normalize(axis))
 }
 
-/// Position limits: finite lower < upper for a revolute joint, lower ≤ 0 ≤ upper for a prismatic
-/// one (held at 0), none otherwise.
+/// Position limits: finite lower ≤ upper for a revolute joint, lower ≤ 0 ≤ upper for a prismatic
+/// one (held at 0), none otherwise. Lower above upper is pybullet's way of writing no limit
+/// (its `cube_no_rotation.urdf` ships `lower="1" upper="-1"`), and is read so with a warning;
+/// so are limits beyond ±1e7 (example-robot-data's Iris writes its rotors' as ±1e16).
 fn joint_limits(
     joint: &urdf_rs::Joint,
     kind: JointKind,
+    warnings: &mut Vec<String>,
 ) -> std::result::Result<(f64, f64), String> {
     let (name, limit) = (&joint.name, &joint.limit);
     let finite = limit.lower.is_finite() && limit.upper.is_finite();
+    let limited = matches!(kind, JointKind::Revolute | JointKind::Prismatic);
+    if limited && finite && limit.lower > limit.upper {
+        warnings.push(format!(
+            "joint '{name}' has limits [{}, {}], lower above upper: read as no limit, as pybullet reads it",
+            limit.lower, limit.upper
+        ));
+        return Ok((f64::NEG_INFINITY, f64::INFINITY));
+    }
     let (lower, upper) = match kind {
         JointKind::Revolute => {
             // lower = upper: a joint that cannot move (a wheel written with limits [0, 0]),
@@ -783,14 +830,14 @@ fn joint_limits(
         }
         _ => return Ok((f64::NEG_INFINITY, f64::INFINITY)),
     };
-    for (what, v) in [("limit lower", lower), ("limit upper", upper)] {
+    let unbounded = |v: f64| {
         if v.abs() > MAX_JOINT_VALUE {
-            return Err(format!(
-                "joint '{name}' has {what} {v}, beyond ±{MAX_JOINT_VALUE:e}"
-            ));
+            v.signum() * f64::INFINITY
+        } else {
+            v
         }
-    }
-    Ok((lower, upper))
+    };
+    Ok((unbounded(lower), unbounded(upper)))
 }
 
 /// Effort and speed limits: both > 0 and finite for a moving joint, +∞ for a fixed one.
@@ -913,8 +960,7 @@ mod tests {
         ] {
             assert_eq!(parse(&material(texture)).unwrap(), plain, "{texture}");
         }
-        assert_eq!(without_textures("<texturex/>"), "<texturex/>");
-        // An unterminated element is left for the parser, which names it.
+        // An unterminated element is malformed XML.
         assert!(parse(&material("<texture filename=\"t.png\">")).is_err());
     }
 
@@ -950,8 +996,11 @@ mod tests {
         assert!(err.contains("negative principal moment"), "{err}");
         let err = model_error(&TWO_LINK.replace(r#"mass value="1""#, r#"mass value="-0.1""#));
         assert!(err.contains("mass -0.1"), "{err}");
-        let err = model_error(&TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#));
-        assert!(err.contains("non-finite"), "{err}");
+        // A number that is not one is the document's error, naming the attribute.
+        let err = parse(&TWO_LINK.replace(r#"iyy="1""#, r#"iyy="NaN""#))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("iyy is 'NaN', not a finite number"), "{err}");
         // Mass 0 with an impossible tensor stays an error.
         let err = model_error(
             &TWO_LINK
@@ -1045,9 +1094,17 @@ mod tests {
         );
         let err = parse(&cyc).unwrap_err().to_string();
         assert!(err.contains("cycle"), "{err}");
-        let floating = TWO_LINK.replace(r#"type="revolute""#, r#"type="floating""#);
-        let err = parse(&floating).unwrap_err().to_string();
-        assert!(err.contains("'j'") && err.contains("floating"), "{err}");
+        let ball = TWO_LINK.replace(r#"type="revolute""#, r#"type="ball""#);
+        let err = parse(&ball).unwrap_err().to_string();
+        assert!(err.contains("'j'") && err.contains("ball"), "{err}");
+        // Floating and planar joints are read (the model holds them).
+        for (kind, read) in [
+            ("floating", JointKind::Floating),
+            ("planar", JointKind::Planar),
+        ] {
+            let text = TWO_LINK.replace(r#"type="revolute""#, &format!(r#"type="{kind}""#));
+            assert_eq!(parse(&text).unwrap().joints()[0].kind, read);
+        }
         // A prismatic joint is read as such (the model holds it).
         let pri = TWO_LINK.replace(r#"type="revolute""#, r#"type="prismatic""#);
         let spec = parse(&pri).unwrap();

@@ -29,4 +29,5 @@ mod scene_physics;
 mod slurm;
 mod swing_regression;
 mod trustworthy_runs;
+mod urdf_corpus;
 mod urdf_model;

@@ -230,11 +230,11 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
         (
             arm_variant(
                 p,
-                "floating.urdf",
+                "ball_joint.urdf",
                 r#"<joint name="elbow" type="revolute">"#,
-                r#"<joint name="elbow" type="floating">"#,
+                r#"<joint name="elbow" type="ball">"#,
             ),
-            "floating",
+            "type 'ball'",
         ),
         (
             arm_variant(

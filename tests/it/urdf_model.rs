@@ -223,13 +223,13 @@ fn bad_urdf_files_get_clear_errors() {
         negative_mass.contains("'forearm'") && negative_mass.contains("mass -1.28"),
         "{negative_mass}"
     );
-    let floating = load_err(&good.replace(
+    let ball = load_err(&good.replace(
         r#"<joint name="elbow" type="revolute">"#,
-        r#"<joint name="elbow" type="floating">"#,
+        r#"<joint name="elbow" type="ball">"#,
     ));
     assert!(
-        floating.contains("'elbow'") && floating.contains("floating"),
-        "{floating}"
+        ball.contains("'elbow'") && ball.contains("type 'ball'"),
+        "{ball}"
     );
     let missing =
         RobotModel::load(Path::new("/nonexistent/arm.urdf"), &Default::default()).unwrap_err();
