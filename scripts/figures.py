@@ -59,19 +59,28 @@ class Context:
     python: Optional[str]
     robot_data: Optional[Path]
     work: Path
+    corpus: Optional[Path] = None
     commands: list = field(default_factory=list)
 
-    def run(self, args: list[str], cwd: Optional[Path] = None, program: Optional[list[str]] = None) -> str:
-        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd`; returns its standard output."""
+    def run(self, args: list[str], cwd: Optional[Path] = None, program: Optional[list[str]] = None,
+            env: Optional[dict] = None) -> str:
+        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd` with `env` added to the environment;
+        returns its standard output."""
         cwd = cwd or self.work
         cwd.mkdir(parents=True, exist_ok=True)
         command = (program or [str(self.nac_sim)]) + [str(a) for a in args]
-        shown = " ".join(["nac-sim" if program is None else Path(program[-1]).name] + [str(a) for a in args])
+        shown = " ".join([f"{k}={v}" for k, v in (env or {}).items()]
+                         + ["nac-sim" if program is None else Path(program[-1]).name] + [str(a) for a in args])
         if self.robot_data:
             shown = shown.replace(str(self.robot_data), "$ROBOT_DATA")
+        if self.corpus:
+            shown = shown.replace(str(self.corpus), "$CORPUS")
+        if self.python:
+            shown = shown.replace(str(self.python), "$PYTHON")
         self.commands.append(shown.replace(str(self.work) + "/", "").replace(str(ROOT) + "/", ""))
         print(f"  $ {shown}", file=sys.stderr)
-        out = subprocess.run(command, cwd=cwd, capture_output=True, text=True)
+        out = subprocess.run(command, cwd=cwd, capture_output=True, text=True,
+                             env={**os.environ, **{k: str(v) for k, v in (env or {}).items()}})
         if out.returncode != 0:
             raise SystemExit(f"figures: `{shown}` failed ({out.returncode}):\n{out.stderr[-2000:]}")
         return out.stdout.replace(str(cwd) + "/", "")
@@ -464,6 +473,32 @@ def make_arms(ctx: Context) -> dict:
     return {"arms": arms}
 
 
+# --- the URDF corpus against urdfdom ---------------------------------------------------------
+
+def render_urdf_corpus(d: dict) -> str:
+    c = d["corpus"]
+    rows = [[package, outcome, str(n)] for package, outcomes in c["outcomes"].items() for outcome, n in outcomes.items()]
+    totals: dict = {}
+    for outcomes in c["outcomes"].values():
+        for outcome, n in outcomes.items():
+            totals[outcome] = totals.get(outcome, 0) + n
+    rows += [["**all**", outcome, f"**{n}**"] for outcome, n in sorted(totals.items())]
+    classes = "; ".join(f"*{k['class']}*: {k['why']}" for k in c["classes"])
+    left = len(c["disagreements"])
+    return (f"{c['files']} files, judged by Pinocchio {c['pinocchio']} (urdfdom); disagreements left: {left}.\n\n"
+            + table(["package", "outcome", "files"], rows) + f"\n\nnac-sim's own refusals: {classes}.\n")
+
+
+@figure("urdf_corpus", "every .urdf of four PyPI robot packages against urdfdom through Pinocchio (about 1 min; not re-run in CI)",
+        needs=("corpus", "python"))(render_urdf_corpus)
+def make_urdf_corpus(ctx: Context) -> dict:
+    out = ctx.work / "corpus.json"
+    ctx.run(["test", "--release", "--test", "it", "urdf_corpus", "--", "--nocapture"], cwd=ROOT, program=["cargo"],
+            env={"NAC_SIM_URDF_CORPUS": ctx.corpus, "NAC_SIM_PINOCCHIO_PYTHON": ctx.python,
+                 "NAC_SIM_URDF_CORPUS_JSON": out})
+    return {"corpus": ctx.json(out)}
+
+
 # --- benchmarks ------------------------------------------------------------------------------
 
 def render_bench_swing(d: dict) -> str:
@@ -681,6 +716,7 @@ def main() -> None:
     p.add_argument("--nac-sim", default=str(ROOT / "target" / "release" / "nac-sim"))
     p.add_argument("--python", default=None)
     p.add_argument("--robot-data", default=None)
+    p.add_argument("--corpus", default=None, help="the folder of scripts/fetch-urdf-corpus.sh")
     p.add_argument("--fresh", action="store_true")
     args = p.parse_args()
     unknown = [n for n in args.names if n not in FIGURES]
@@ -688,7 +724,8 @@ def main() -> None:
         raise SystemExit(f"figures: unknown figure(s) {unknown}; known: {sorted(FIGURES)}")
     python = os.path.abspath(args.python) if args.python and "/" in args.python else args.python
     ctx_args = {"nac_sim": Path(args.nac_sim).resolve(), "python": python,
-                "robot_data": Path(args.robot_data).resolve() if args.robot_data else None}
+                "robot_data": Path(args.robot_data).resolve() if args.robot_data else None,
+                "corpus": Path(args.corpus).resolve() if args.corpus else None}
 
     if args.action == "list":
         for name, fig in FIGURES.items():
@@ -699,7 +736,8 @@ def main() -> None:
         FIGURES_DIR.mkdir(parents=True, exist_ok=True)
         for name in args.names or [n for n, fig in FIGURES.items() if not fig.needs]:
             fig = FIGURES[name]
-            missing = [n for n in fig.needs if (n == "python" or n == "mujoco") and not args.python or n == "robot_data" and not args.robot_data]
+            missing = [n for n in fig.needs if (n == "python" or n == "mujoco") and not args.python
+                       or n == "robot_data" and not args.robot_data or n == "corpus" and not args.corpus]
             if missing:
                 raise SystemExit(f"figures: {name} needs --{missing[0].replace('_', '-')}")
             record = make(name, ctx_args)

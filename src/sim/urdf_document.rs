@@ -16,7 +16,7 @@
 //! extension is read that urdfdom leaves out: `<capsule radius length>` (the shipped arm's
 //! links; Drake and urdf-rs read it too).
 //!
-//! Errors are one line naming the element ("joint 'elbow': <limit> has no velocity attribute").
+//! Errors are one line naming the element ("joint 'elbow': `<limit>` has no velocity attribute").
 
 use roxmltree::Node;
 
