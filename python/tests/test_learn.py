@@ -51,15 +51,27 @@ def test_bad_options_raise(tmp_path):
 def test_ctrl_c_raises_keyboard_interrupt_after_a_clean_checkpoint(tmp_path):
     run_dir = tmp_path / "run"
     done = threading.Event()
+    # Ctrl-C as Python's default handler takes it, but once: a signal sent again while the run
+    # ends (below) must not interrupt the test itself.
+    seen = []
+
+    def ctrl_c_once(signum, frame):
+        if not seen:
+            seen.append(signum)
+            raise KeyboardInterrupt
 
     def interrupt_after_the_first_checkpoint():
         # Ctrl-C once an update has been checkpointed (not after a fixed delay: on a loaded
-        # machine the set-up alone may outlast it).
+        # machine the set-up alone may outlast it), again every half second until the run has
+        # ended, so that no scheduling of the threads can let the run finish uninterrupted.
         while not done.wait(0.05):
             if (run_dir / "checkpoint.json").exists():
-                os.kill(os.getpid(), signal.SIGINT)
+                while not seen and not done.is_set():
+                    os.kill(os.getpid(), signal.SIGINT)
+                    done.wait(0.5)
                 return
 
+    previous = signal.signal(signal.SIGINT, ctrl_c_once)
     watcher = threading.Thread(target=interrupt_after_the_first_checkpoint, daemon=True)
     watcher.start()
     try:
@@ -68,6 +80,7 @@ def test_ctrl_c_raises_keyboard_interrupt_after_a_clean_checkpoint(tmp_path):
     finally:
         done.set()
         watcher.join()
+        signal.signal(signal.SIGINT, previous)
     checkpoint = json.loads((run_dir / "checkpoint.json").read_text())
     assert 1 <= checkpoint["run"]["update"] < 500
 

@@ -358,8 +358,14 @@ fn bad_meshes_and_packages_are_named() {
         assert!(err.contains(culprit), "should name {culprit}: {err}");
         assert_eq!(std::fs::read(tmp.path().join("swing.rrd")).unwrap(), b"old");
     };
-    // No package path: the package is unknown.
+    // No package path: the package is found beside the URDF's folder, as pybullet finds it…
+    let out = swing(tmp.path(), &urdf, None, &[]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    // …and where it is not there either, it is unknown.
+    let away = tmp.path().join("elsewhere");
+    std::fs::rename(&package, &away).unwrap();
     check(None, &format!("unknown package '{PACKAGE}'"));
+    std::fs::rename(&away, &package).unwrap();
     // A mesh file that does not exist.
     let hand = meshes.join("hand_collision_0.stl");
     let saved = std::fs::read(&hand).unwrap();

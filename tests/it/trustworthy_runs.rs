@@ -243,7 +243,7 @@ fn every_class_of_bad_input_is_named_with_exit_code_2_and_outputs_stay() {
                 r#"<mass value="2.24"/>"#,
                 r#"<mass value="NaN"/>"#,
             ),
-            "'upper_arm' has mass NaN",
+            "'upper_arm' <inertial> mass is 'NaN', not a finite number",
         ),
         (
             arm_variant(p, "inertia.urdf", r#"ixx="0.002268""#, r#"ixx="-0.002268""#),
