@@ -135,6 +135,10 @@ pub struct RobotArgs {
     /// (repeatable; scene.joint_limits).
     #[arg(long, value_name = "NAME=EFFORT,VELOCITY", value_parser = parse_joint_limit)]
     pub joint_limit: Vec<(String, nac_sim::sim::urdf::ActuatorLimit)>,
+    /// The axis of the robot's root frame that points up: z (URDF's convention), y or x
+    /// (scene.up_axis).
+    #[arg(long, value_name = "AXIS", value_parser = parse_up_axis)]
+    pub up_axis: Option<nac_sim::sim::scene::UpAxis>,
 }
 
 impl RobotArgs {
@@ -146,6 +150,7 @@ impl RobotArgs {
             || !self.joints.is_empty()
             || self.srdf.is_some()
             || !self.joint_limit.is_empty()
+            || self.up_axis.is_some()
     }
 
     /// Sets the given options on `scene` (package paths are added to the configured ones).
@@ -167,6 +172,9 @@ impl RobotArgs {
         }
         for (joint, limit) in &self.joint_limit {
             scene.joint_limits.insert(joint.clone(), *limit);
+        }
+        if let Some(up) = self.up_axis {
+            scene.up_axis = up;
         }
     }
 }
@@ -228,6 +236,17 @@ pub fn parse_package_path(text: &str) -> std::result::Result<(String, PathBuf), 
             Ok((name.to_string(), PathBuf::from(dir)))
         }
         _ => Err(format!("expected NAME=DIR, got '{text}'")),
+    }
+}
+
+/// `x`, `y` or `z` of `--up-axis`.
+pub fn parse_up_axis(text: &str) -> std::result::Result<nac_sim::sim::scene::UpAxis, String> {
+    use nac_sim::sim::scene::UpAxis;
+    match text {
+        "x" => Ok(UpAxis::X),
+        "y" => Ok(UpAxis::Y),
+        "z" => Ok(UpAxis::Z),
+        _ => Err(format!("expected x, y or z, got '{text}'")),
     }
 }
 

@@ -37,6 +37,37 @@ use crate::sim::urdf::ActuatorLimit;
 /// that error, for 17 % fewer instructions per swing (docs/benchmarks.md, "The drive").
 pub const DEFAULT_CORIOLIS_REFRESH: usize = 4;
 
+/// Which axis of a robot's root frame points up ([`SceneConfig::up_axis`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UpAxis {
+    /// +X up.
+    X,
+    /// +Y up.
+    Y,
+    /// +Z up (URDF's convention).
+    #[default]
+    Z,
+}
+
+impl UpAxis {
+    /// Whether it is the default, +Z.
+    pub fn is_z(&self) -> bool {
+        *self == UpAxis::Z
+    }
+
+    /// The rotation that turns this axis of the root frame to world +Z (a quarter turn about the
+    /// root's X axis for +Y, about its Y axis for +X).
+    pub fn upright(&self) -> UnitQuaternion<f64> {
+        let quarter = std::f64::consts::FRAC_PI_2;
+        match self {
+            UpAxis::X => UnitQuaternion::from_axis_angle(&Vector3::y_axis(), -quarter),
+            UpAxis::Y => UnitQuaternion::from_axis_angle(&Vector3::x_axis(), quarter),
+            UpAxis::Z => UnitQuaternion::identity(),
+        }
+    }
+}
+
 /// Everything physical about the scene. Lengths in m, masses in kg, times in s.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -86,6 +117,12 @@ pub struct SceneConfig {
     /// Rotation of the root link about world Z (deg). Default −90: the arm's zero pose points at
     /// the tee.
     pub mount_yaw_deg: f64,
+    /// The axis of the root link's frame that points up: `"z"` (default; URDF's and ROS's
+    /// convention, REP 103), `"y"` (models exported Y-up, as from many graphics tools) or `"x"`.
+    /// The root is turned so that this axis points along world +Z, then by `mount_yaw_deg`. A URDF
+    /// says nothing of its up axis, so it is not guessed.
+    #[serde(skip_serializing_if = "UpAxis::is_z")]
+    pub up_axis: UpAxis,
     /// Height of the tee's top above the ground (m). Default 0.70.
     pub tee_height: f64,
     /// Radius of the tee's post (m). Default 0.02.
@@ -130,6 +167,7 @@ impl Default for SceneConfig {
             mount_position: [0.0, 1.05, 1.40],
             auto_mount: None,
             mount_yaw_deg: -90.0,
+            up_axis: UpAxis::Z,
             tee_height: 0.70,
             tee_radius: 0.02,
             ball_mass: 0.145,
@@ -216,7 +254,8 @@ impl SceneConfig {
         let [x, y, z] = self.mount_position;
         Isometry3::from_parts(
             Translation3::new(x, y, z),
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.mount_yaw_deg.to_radians()),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.mount_yaw_deg.to_radians())
+                * self.up_axis.upright(),
         )
     }
 

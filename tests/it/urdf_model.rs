@@ -361,3 +361,66 @@ fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings
     };
     assert_eq!(figures(&plain), figures(&with));
 }
+
+/// A model exported Y-up (the shipped arm under a root whose +Y is the arm's up) lies on its
+/// side as read, and stands as the shipped arm with `--up-axis y`: the same swing.
+#[test]
+fn a_y_up_model_stands_upright_with_up_axis_y() {
+    let dir = tempfile::tempdir().unwrap();
+    let arm = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    // The arm's Z axis is the new root's +Y: a quarter turn about X, −90°.
+    let y_up = arm.replacen(
+        r#"<link name="torso">"#,
+        r#"<link name="y_up_root"/>
+  <joint name="z_to_y" type="fixed"><parent link="y_up_root"/><child link="torso"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 0 0"/></joint>
+  <link name="torso">"#,
+        1,
+    );
+    std::fs::write(dir.path().join("y_up.urdf"), y_up).unwrap();
+    let swing = |extra: &[&str], summary: &str| {
+        let mut args = vec![
+            "swing",
+            "--urdf",
+            "y_up.urdf",
+            "--no-rrd",
+            "--summary",
+            summary,
+        ];
+        args.extend_from_slice(extra);
+        let out = common::nac_sim(dir.path(), &args);
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join(summary)).unwrap()).unwrap();
+        s["flight_distance_m"].as_f64().unwrap_or(0.0)
+    };
+    let upright = swing(&["--up-axis", "y"], "up.json");
+    let out = common::nac_sim(
+        dir.path(),
+        &["swing", "--no-rrd", "--summary", "shipped.json"],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let shipped: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("shipped.json")).unwrap()).unwrap();
+    let shipped = shipped["flight_distance_m"].as_f64().unwrap();
+    assert!(
+        (upright - shipped).abs() < 0.01,
+        "upright {upright} m, shipped {shipped} m"
+    );
+    let lying = swing(&[], "side.json");
+    assert!(
+        (lying - shipped).abs() > 0.5,
+        "on its side {lying} m, shipped {shipped} m"
+    );
+    // A bad axis is named.
+    let out = common::nac_sim(
+        dir.path(),
+        &["swing", "--urdf", "y_up.urdf", "--up-axis", "w"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        common::stderr(&out).contains("expected x, y or z"),
+        "{}",
+        common::stderr(&out)
+    );
+}
