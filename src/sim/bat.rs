@@ -270,6 +270,7 @@ impl BatSpec {
         Link {
             name: name.into(),
             impossible_inertial: None,
+            impossible_tensor: None,
             inertial: Some(Inertial {
                 origin: Isometry3::translation(knob + self.balance_point, 0.0, 0.0),
                 mass: self.mass,

@@ -60,7 +60,8 @@ pub struct BodyReport {
     /// Inertia about the centre of mass in the reference link's axes (kg·m²), row-major.
     pub inertia: [f64; 9],
     /// Links of the body whose URDF tensor no rigid body has, read with an isotropic tensor of
-    /// their largest principal moment (see the warnings).
+    /// their largest principal moment (see the warnings); a link fused into a body that is a
+    /// real one keeps the URDF's and is not listed.
     pub impossible: Vec<String>,
 }
 
@@ -180,12 +181,29 @@ impl RobotReport {
             .into_iter()
             .map(|j| model.joints()[j].name.clone())
             .collect();
+        // The links as read, with the URDF's own tensor where the model simulates it (a link
+        // fused into a body that is a real one).
+        let as_read: Vec<crate::sim::urdf::Link> = spec
+            .links()
+            .iter()
+            .zip(model.links())
+            .map(|(read, compiled)| {
+                let mut link = read.clone();
+                if compiled.impossible_inertial.is_none()
+                    && let (Some(tensor), Some(inertial)) =
+                        (read.impossible_tensor, link.inertial.as_mut())
+                {
+                    inertial.inertia = tensor;
+                }
+                link
+            })
+            .collect();
         let groups = BodyGroups::of_tree(spec.links().len(), spec.joints());
         let bodies: Vec<BodyReport> = groups
             .body_links
             .iter()
             .map(|links| {
-                let (mass, com, inertia) = body_mass(spec.links(), &groups, links);
+                let (mass, com, inertia) = body_mass(&as_read, &groups, links);
                 BodyReport {
                     joint: spec
                         .joints()
@@ -198,7 +216,7 @@ impl RobotReport {
                     inertia: row_major(&inertia),
                     impossible: links
                         .iter()
-                        .filter(|&&l| spec.links()[l].impossible_inertial.is_some())
+                        .filter(|&&l| model.links()[l].impossible_inertial.is_some())
                         .map(|&l| link_name(l))
                         .collect(),
                 }

@@ -594,23 +594,39 @@ fn can_turn(l: usize, joints: &[Joint]) -> bool {
     false
 }
 
-/// Impossible inertials: an error on a body that can turn; a warning on the fixed base (the
-/// inertial left out) and on a body that only translates (a torso on a held lift: its mass is
-/// kept with an isotropic tensor, exact there since no tensor changes a translation), as
-/// Pinocchio loads them too.
+/// Impossible inertials: a warning on the fixed base (the inertial left out), on a link fused
+/// into a body whose combined tensor is a real one (HyQ's feet, PR2's sensor mount: simulated
+/// as read, as Pinocchio and MuJoCo combine them), and on a body that only translates (a torso
+/// on a held lift: its mass is kept with an isotropic tensor, exact there since no tensor changes
+/// a translation), as Pinocchio loads them too; an error on a body that can turn.
 fn impossible_inertials(links: &mut [Link], joints: &[Joint]) -> Result<Vec<String>, ModelError> {
     let groups = BodyGroups::of_tree(links.len(), joints);
     let mut warnings = Vec::new();
-    for (l, link) in links.iter_mut().enumerate() {
-        let Some(message) = link.impossible_inertial.clone() else {
+    for l in 0..links.len() {
+        let Some(message) = links[l].impossible_inertial.clone() else {
             continue;
         };
-        if groups.link_in_body[l].0 == 0 {
-            link.inertial = None;
+        let body = groups.link_in_body[l].0;
+        if body == 0 {
+            links[l].inertial = None;
             warnings.push(format!(
                 "{message}; it is on the fixed base, where it changes nothing, and is left out"
             ));
-        } else if can_turn(l, joints) || link.inertial.is_none() {
+        } else if let Some(members) = fused_as_read(links, &groups, body) {
+            // The link's tensor alone is impossible, but the body it is fused into (what moves,
+            // as Pinocchio and MuJoCo's fusestatic combine it) is a real one: simulated as read.
+            for &m in &groups.body_links[body] {
+                if let (Some(tensor), Some(inertial)) =
+                    (links[m].impossible_tensor, links[m].inertial.as_mut())
+                {
+                    inertial.inertia = tensor;
+                }
+                links[m].impossible_inertial = None;
+            }
+            warnings.push(format!(
+                "{message}; fused into the body of {members}, whose combined tensor is a real one, it is simulated as the URDF gives it"
+            ));
+        } else if can_turn(l, joints) || links[l].inertial.is_none() {
             return Err(ModelError::ImpossibleInertial(message));
         } else {
             warnings.push(format!(
@@ -619,6 +635,29 @@ fn impossible_inertials(links: &mut [Link], joints: &[Joint]) -> Result<Vec<Stri
         }
     }
     Ok(warnings)
+}
+
+/// The names of the links of body `body`, if it has more than one and its combined tensor with
+/// the URDF's own tensors (impossible ones included) is one a rigid body has.
+fn fused_as_read(links: &[Link], groups: &BodyGroups, body: usize) -> Option<String> {
+    let members = &groups.body_links[body];
+    if members.len() < 2 {
+        return None;
+    }
+    let as_read: Vec<Link> = links
+        .iter()
+        .map(|link| {
+            let mut link = link.clone();
+            if let (Some(tensor), Some(inertial)) = (link.impossible_tensor, link.inertial.as_mut())
+            {
+                inertial.inertia = tensor;
+            }
+            link
+        })
+        .collect();
+    let (mass, _, inertia) = body_mass(&as_read, groups, members);
+    (mass > 0.0 && crate::sim::urdf::impossibility(&inertia).is_none())
+        .then(|| format!("'{}' ({} links)", links[members[0]].name, members.len()))
 }
 
 /// Bounds the mass properties of every moving body from below (see the module's
@@ -858,6 +897,41 @@ mod tests {
                 .any(|w| w.contains("'b'") && w.contains("only translates")),
             "{:?}",
             sliding.warnings()
+        );
+    }
+
+    #[test]
+    fn an_impossible_tensor_fused_into_a_real_body_is_simulated_as_read() {
+        // b's tensor alone breaks the triangle inequality; fixed to e, whose tensor is large, the
+        // body they make is a real one.
+        let text = impossible_on("revolute").replace(
+            "</robot>",
+            r#"<link name="e"><inertial><mass value="2"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="2"/></inertial></link>
+      <joint name="weld" type="fixed"><parent link="b"/><child link="e"/></joint></robot>"#,
+        );
+        let model = RobotModel::of(&spec(&text)).unwrap();
+        let b = model.link_index("b").unwrap();
+        let inertia = model.links()[b].inertial.as_ref().unwrap().inertia;
+        assert_eq!(
+            (inertia[(0, 0)], inertia[(1, 1)], inertia[(2, 2)]),
+            (1.0, 0.1, 0.1)
+        );
+        assert!(
+            model
+                .warnings()
+                .iter()
+                .any(|w| w.contains("'b'") && w.contains("fused into the body of 'b' (2 links)")),
+            "{:?}",
+            model.warnings()
+        );
+        // A body too small to hide it is still refused.
+        let light = text.replace(r#"<mass value="2"/><inertia ixx="2" ixy="0" ixz="0" iyy="2" iyz="0" izz="2"/>"#,
+            r#"<mass value="0.001"/><inertia ixx="1e-9" ixy="0" ixz="0" iyy="1e-9" iyz="0" izz="1e-9"/>"#);
+        assert!(
+            RobotModel::of(&spec(&light))
+                .unwrap_err()
+                .to_string()
+                .contains("triangle")
         );
     }
 

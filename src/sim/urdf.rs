@@ -115,6 +115,10 @@ pub struct Link {
     /// triangle inequality, NaN), if it is not: the model refuses it on a body that moves and
     /// leaves it out, with a warning, on the fixed base.
     pub impossible_inertial: Option<String>,
+    /// The URDF's tensor (kg·m², in the inertial's axes) where it is one no body has; the
+    /// `inertial` then holds an isotropic one. The model keeps the URDF's where the link is fused
+    /// into a body whose combined tensor is a real one.
+    pub impossible_tensor: Option<Matrix3<f64>>,
     /// Collision shapes.
     pub collisions: Vec<Shape>,
     /// Visual shapes (primitives and meshes), drawn in recordings.
@@ -427,17 +431,7 @@ fn inertial_of(
     let inertia = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
     );
-    let mut eig: Vec<f64> = SymmetricEigen::new(inertia)
-        .eigenvalues
-        .iter()
-        .copied()
-        .collect();
-    eig.sort_by(f64::total_cmp);
-    let (a, b, c) = (eig[0], eig[1], eig[2]);
-    // Rounding in the file (moments written to a few digits) may leave a principal moment a hair
-    // below 0, or a triangle inequality a hair short; and an exporter's noise on a zero tensor
-    // (iCub's head: one product of inertia 2.4e-35 kg·m²) has no scale of its own.
-    let slack = (1e-6 * (a.abs() + b.abs() + c.abs())).max(INERTIA_NOISE);
+    let [_, _, c] = principal_moments(&inertia);
     if c > MAX_INERTIA {
         return Err(format!(
             "link '{name}' has a principal moment {c:.3e} kg·m², beyond {MAX_INERTIA:e} kg·m²"
@@ -445,17 +439,7 @@ fn inertial_of(
         .into());
     }
     let origin = pose_of(&i.origin, &format!("link '{name}' inertial"))?;
-    let impossible = if a < -slack {
-        Some(format!(
-            "link '{name}' has an inertia tensor with a negative principal moment (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²), which no body has"
-        ))
-    } else if a + b + slack < c || a + c + slack < b || b + c + slack < a {
-        Some(format!(
-            "link '{name}' has principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m² that violate the triangle inequality, so no rigid body has them"
-        ))
-    } else {
-        None
-    };
+    let impossible = impossibility(&inertia).map(|why| format!("link '{name}' has {why}"));
     if impossible.is_none() && m == 0.0 {
         warnings.push(format!(
             "link '{name}' has an inertia tensor but mass 0: loaded as Pinocchio and MuJoCo load it, as rotational inertia alone"
@@ -476,7 +460,40 @@ fn inertial_of(
                 mass: m,
                 inertia: Matrix3::identity() * c.abs(),
             })),
+            tensor: Some(inertia),
         }),
+    }
+}
+
+/// The principal moments of a symmetric tensor, ascending (kg·m²).
+fn principal_moments(inertia: &Matrix3<f64>) -> [f64; 3] {
+    let mut eig: Vec<f64> = SymmetricEigen::new(*inertia)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    eig.sort_by(f64::total_cmp);
+    [eig[0], eig[1], eig[2]]
+}
+
+/// Why no rigid body has the inertia tensor `inertia` (about its centre of mass), if none has:
+/// a negative principal moment, or principal moments that break the triangle inequality.
+/// Rounding in a file (moments written to a few digits) may leave a principal moment a hair below
+/// 0, or a triangle inequality a hair short, and an exporter's noise on a zero tensor (iCub's
+/// head: one product of inertia 2.4e-35 kg·m²) has no scale of its own: both are allowed for.
+pub(crate) fn impossibility(inertia: &Matrix3<f64>) -> Option<String> {
+    let [a, b, c] = principal_moments(inertia);
+    let slack = (1e-6 * (a.abs() + b.abs() + c.abs())).max(INERTIA_NOISE);
+    if a < -slack {
+        Some(format!(
+            "an inertia tensor with a negative principal moment (eigenvalues {a:.3e}, {b:.3e}, {c:.3e} kg·m²), which no body has"
+        ))
+    } else if a + b + slack < c || a + c + slack < b || b + c + slack < a {
+        Some(format!(
+            "principal moments {a:.3e}, {b:.3e}, {c:.3e} kg·m² that violate the triangle inequality, so no rigid body has them"
+        ))
+    } else {
+        None
     }
 }
 
@@ -487,6 +504,8 @@ struct ImpossibleInertial {
     /// Its mass and centre of mass with a valid (isotropic) tensor, when only the tensor is
     /// impossible: exact on a body that only translates, where no tensor changes the motion.
     mass_only: Option<Box<Inertial>>,
+    /// The file's tensor (kg·m², in the inertial's axes), when only the tensor is impossible.
+    tensor: Option<Matrix3<f64>>,
 }
 
 impl From<String> for ImpossibleInertial {
@@ -494,6 +513,7 @@ impl From<String> for ImpossibleInertial {
         Self {
             message,
             mass_only: None,
+            tensor: None,
         }
     }
 }
@@ -708,14 +728,15 @@ fn link_of(
     }
     // An impossible inertial matters only on a body that moves: the model refuses it there and
     // leaves it out, with a warning, on the fixed base.
-    let (inertial, impossible_inertial) = match inertial_of(l, warnings) {
-        Ok(inertial) => (inertial, None),
-        Err(e) => (e.mass_only.map(|i| *i), Some(e.message)),
+    let (inertial, impossible_inertial, impossible_tensor) = match inertial_of(l, warnings) {
+        Ok(inertial) => (inertial, None, None),
+        Err(e) => (e.mass_only.map(|i| *i), Some(e.message), e.tensor),
     };
     Ok(Link {
         name: l.name.clone(),
         inertial,
         impossible_inertial,
+        impossible_tensor,
         collisions,
         visuals,
     })

@@ -360,10 +360,11 @@ fn srdf_pairs_are_not_checked_and_a_wrong_srdf_is_refused() {
 }
 
 /// Two full robots whose files break a naive reader load as Pinocchio loads them:
-/// PR2, whose `sensor_mount_link` on the torso lift ships principal moments that break the
-/// triangle inequality (kept with its mass: the lift only translates, where no tensor changes
-/// the motion; the same tensor on a turning body stays an error), and Centauro, whose wheel
-/// joints are revolute with limits [0, 0] (held at that angle, and refused if named to drive).
+/// PR2, whose `sensor_mount_link` on the head ships principal moments that break the triangle
+/// inequality (fused into the head's body, a real one, it is simulated as the URDF gives it, as
+/// Pinocchio combines it; alone on a turning body the same tensor stays an error, a unit test of
+/// the model), and Centauro, whose wheel joints are revolute with limits [0, 0] (held at that
+/// angle, and refused if named to drive).
 #[test]
 fn pr2_and_centauro_load_as_shipped() {
     let Some(data) = robot_data() else { return };
@@ -381,16 +382,18 @@ fn pr2_and_centauro_load_as_shipped() {
         .position(|l| l.name == "r_gripper_palm_link")
         .unwrap();
     let pr2 = RobotModel::compile(&spec, Drive::ChainTo(palm), None).expect("PR2's arm loads");
-    // Driving every joint, the head turns the sensor mount: its impossible tensor is refused.
-    let all = RobotModel::compile(&spec, Drive::All, None).unwrap_err();
-    assert!(all.to_string().contains("sensor_mount_link"), "{all}");
-    assert!(
-        pr2.warnings()
-            .iter()
-            .any(|w| w.contains("sensor_mount_link") && w.contains("only translates")),
-        "{:?}",
-        pr2.warnings()
-    );
+    // Driving every joint, the head turns the sensor mount, within the head's body.
+    let all = RobotModel::compile(&spec, Drive::All, None).expect("PR2 loads driving every joint");
+    for model in [&pr2, &all] {
+        assert!(
+            model
+                .warnings()
+                .iter()
+                .any(|w| w.contains("sensor_mount_link") && w.contains("fused into the body of")),
+            "{:?}",
+            model.warnings()
+        );
+    }
     let mount = pr2.link_index("sensor_mount_link").unwrap();
     assert!(pr2.links()[mount].inertial.as_ref().unwrap().mass > 0.0);
     let centauro_urdf = data.join("robots/centauro_description/urdf/centauro.urdf");
