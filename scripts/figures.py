@@ -489,7 +489,7 @@ def render_urdf_corpus(d: dict) -> str:
             + table(["package", "outcome", "files"], rows) + f"\n\nnac-sim's own refusals: {classes}.\n")
 
 
-@figure("urdf_corpus", "every .urdf of four PyPI robot packages against urdfdom through Pinocchio (about 1 min; not re-run in CI)",
+@figure("urdf_corpus", "every .urdf of four PyPI robot packages against urdfdom through Pinocchio (about 1 min; CI runs the comparison, not this count)",
         needs=("corpus", "python"))(render_urdf_corpus)
 def make_urdf_corpus(ctx: Context) -> dict:
     out = ctx.work / "corpus.json"
