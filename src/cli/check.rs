@@ -112,6 +112,24 @@ fn print_report(r: &RobotReport) {
     if !r.bounded.is_empty() {
         println!("mass bounded: {}", r.bounded.join(", "));
     }
+    if !r.end_links.is_empty() {
+        let shown: Vec<String> = r
+            .end_links
+            .iter()
+            .take(8)
+            .map(|e| format!("{} ({} joints)", e.link, e.joints))
+            .collect();
+        let more = r.end_links.len().saturating_sub(shown.len());
+        println!(
+            "end links: {}{}",
+            shown.join(", "),
+            if more > 0 {
+                format!(", … ({more} more)")
+            } else {
+                String::new()
+            }
+        );
+    }
 }
 
 fn print_children(r: &RobotReport, link: &str, depth: usize) {

@@ -112,6 +112,41 @@ pub struct RobotReport {
     pub warnings: Vec<String>,
     /// Seeded configurations.
     pub probes: Vec<Probe>,
+    /// Links that end a chain (no joint below them), the ones with the most joints that could
+    /// drive them first: the candidates for `--end-link`.
+    pub end_links: Vec<EndLink>,
+}
+
+/// A link that ends a chain, and how many joints from the root could drive it.
+#[derive(Clone, Debug, Serialize)]
+pub struct EndLink {
+    /// Link name.
+    pub link: String,
+    /// Revolute and continuous joints with an actuator on the chain from the root to it.
+    pub joints: usize,
+}
+
+/// The leaves of `model`'s tree, by the joints with an actuator that drive their chain (most
+/// first, then in the tree's order).
+fn end_links(model: &RobotModel) -> Vec<EndLink> {
+    let spec = model.spec();
+    let mut leaves: Vec<EndLink> = (0..spec.links().len())
+        .filter(|&l| spec.joints().iter().all(|j| j.parent != l))
+        .map(|l| EndLink {
+            link: spec.links()[l].name.clone(),
+            joints: model
+                .chain_to(l)
+                .into_iter()
+                .filter(|&j| {
+                    let joint = &spec.joints()[j];
+                    joint.is_actuated() && joint.effort > 0.0 && joint.velocity > 0.0
+                })
+                .count(),
+        })
+        .filter(|e| e.joints > 0)
+        .collect();
+    leaves.sort_by(|a, b| b.joints.cmp(&a.joints));
+    leaves
 }
 
 fn kind_name(kind: JointKind) -> &'static str {
@@ -260,6 +295,7 @@ impl RobotReport {
                 .collect(),
             warnings: model.warnings(),
             probes,
+            end_links: end_links(model),
         }
     }
 }

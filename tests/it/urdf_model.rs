@@ -424,3 +424,100 @@ fn a_y_up_model_stands_upright_with_up_axis_y() {
         common::stderr(&out)
     );
 }
+
+/// `nac-sim check` says what is read: the tree with joints driven or held and why, the candidates
+/// for the end link, the report as JSON; and refuses a bad file in one line with exit code 2.
+#[test]
+fn check_prints_what_is_read_and_refuses_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::nac_sim(dir.path(), &["check", "--urdf", "urdf/arm7.urdf"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("7 movable, 7 driven"), "{text}");
+    assert!(
+        text.contains(
+            "elbow (revolute, [-2.4000, 0.0500], effort 58 velocity 37, driven) → forearm"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("end links: hand (7 joints)"), "{text}");
+    // A mobile base (a planar joint to the world) under an arm joint without an actuator.
+    let arm = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    let base = arm
+        .replacen(
+            r#"<link name="torso">"#,
+            r#"<link name="world"/>
+  <joint name="base_planar" type="planar"><parent link="world"/><child link="torso"/><axis xyz="0 0 1"/></joint>
+  <link name="torso">"#,
+            1,
+        )
+        .replace(
+            r#"<limit lower="-1.6" upper="1.6" effort="14.7" velocity="37"/>"#,
+            r#"<limit lower="-1.6" upper="1.6" effort="0" velocity="0"/>"#,
+        );
+    std::fs::write(dir.path().join("base.urdf"), base).unwrap();
+    let out = common::nac_sim(dir.path(), &["check", "--urdf", "base.urdf", "--json", "-"]);
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let held = |name: &str| {
+        report["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|j| j["name"] == name)
+            .unwrap()["held"]
+            .clone()
+    };
+    assert_eq!(held("base_planar"), "a virtual joint to the world");
+    assert_eq!(
+        held("wrist_roll"),
+        "no effort or velocity limit in the URDF"
+    );
+    assert_eq!(report["driven"].as_array().unwrap().len(), 6);
+    // Given limits, the joint is driven again; named without them, it is refused.
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "check",
+            "--urdf",
+            "base.urdf",
+            "--joint-limit",
+            "wrist_roll=14.7,37",
+            "--json",
+            "-",
+        ],
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["driven"].as_array().unwrap().len(), 7);
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "check",
+            "--urdf",
+            "base.urdf",
+            "--joints",
+            "elbow,wrist_roll",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    let err = common::stderr(&out);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("'wrist_roll' is named to be driven but its URDF gives it no effort limit"),
+        "{err}"
+    );
+    // A malformed file: one line naming the file and the element.
+    std::fs::write(
+        dir.path().join("bad.urdf"),
+        arm.replace(r#"velocity="37""#, ""),
+    )
+    .unwrap();
+    let out = common::nac_sim(dir.path(), &["check", "--urdf", "bad.urdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("bad.urdf") && err.contains("<limit> has no velocity attribute"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
