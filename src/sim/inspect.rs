@@ -145,7 +145,7 @@ fn end_links(model: &RobotModel) -> Vec<EndLink> {
         })
         .filter(|e| e.joints > 0)
         .collect();
-    leaves.sort_by(|a, b| b.joints.cmp(&a.joints));
+    leaves.sort_by_key(|e| std::cmp::Reverse(e.joints));
     leaves
 }
 
