@@ -224,11 +224,8 @@ impl RobotReport {
             .zip(model.links())
             .map(|(read, compiled)| {
                 let mut link = read.clone();
-                if compiled.impossible_inertial.is_none()
-                    && let (Some(tensor), Some(inertial)) =
-                        (read.impossible_tensor, link.inertial.as_mut())
-                {
-                    inertial.inertia = tensor;
+                if compiled.impossible_inertial.is_none() {
+                    link.restore_urdf_tensor();
                 }
                 link
             })

@@ -616,11 +616,7 @@ fn impossible_inertials(links: &mut [Link], joints: &[Joint]) -> Result<Vec<Stri
             // The link's tensor alone is impossible, but the body it is fused into (what moves,
             // as Pinocchio and MuJoCo's fusestatic combine it) is a real one: simulated as read.
             for &m in &groups.body_links[body] {
-                if let (Some(tensor), Some(inertial)) =
-                    (links[m].impossible_tensor, links[m].inertial.as_mut())
-                {
-                    inertial.inertia = tensor;
-                }
+                links[m].restore_urdf_tensor();
                 links[m].impossible_inertial = None;
             }
             warnings.push(format!(
@@ -644,17 +640,10 @@ fn fused_as_read(links: &[Link], groups: &BodyGroups, body: usize) -> Option<Str
     if members.len() < 2 {
         return None;
     }
-    let as_read: Vec<Link> = links
-        .iter()
-        .map(|link| {
-            let mut link = link.clone();
-            if let (Some(tensor), Some(inertial)) = (link.impossible_tensor, link.inertial.as_mut())
-            {
-                inertial.inertia = tensor;
-            }
-            link
-        })
-        .collect();
+    let mut as_read = links.to_vec();
+    for &m in members {
+        as_read[m].restore_urdf_tensor();
+    }
     let (mass, _, inertia) = body_mass(&as_read, groups, members);
     (mass > 0.0 && crate::sim::urdf::impossibility(&inertia).is_none())
         .then(|| format!("'{}' ({} links)", links[members[0]].name, members.len()))

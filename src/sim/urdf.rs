@@ -125,6 +125,16 @@ pub struct Link {
     pub visuals: Vec<VisualShape>,
 }
 
+impl Link {
+    /// Gives the link the URDF's own tensor where it is one no body has (see
+    /// [`Self::impossible_tensor`]), in place of the isotropic one it was read with.
+    pub fn restore_urdf_tensor(&mut self) {
+        if let (Some(tensor), Some(inertial)) = (self.impossible_tensor, self.inertial.as_mut()) {
+            inertial.inertia = tensor;
+        }
+    }
+}
+
 /// How a joint moves.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum JointKind {
@@ -431,7 +441,8 @@ fn inertial_of(
     let inertia = Matrix3::new(
         t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
     );
-    let [_, _, c] = principal_moments(&inertia);
+    let moments = principal_moments(&inertia);
+    let c = moments[2];
     if c > MAX_INERTIA {
         return Err(format!(
             "link '{name}' has a principal moment {c:.3e} kg·m², beyond {MAX_INERTIA:e} kg·m²"
@@ -439,7 +450,7 @@ fn inertial_of(
         .into());
     }
     let origin = pose_of(&i.origin, &format!("link '{name}' inertial"))?;
-    let impossible = impossibility(&inertia).map(|why| format!("link '{name}' has {why}"));
+    let impossible = impossibility_of(moments).map(|why| format!("link '{name}' has {why}"));
     if impossible.is_none() && m == 0.0 {
         warnings.push(format!(
             "link '{name}' has an inertia tensor but mass 0: loaded as Pinocchio and MuJoCo load it, as rotational inertia alone"
@@ -482,7 +493,11 @@ fn principal_moments(inertia: &Matrix3<f64>) -> [f64; 3] {
 /// 0, or a triangle inequality a hair short, and an exporter's noise on a zero tensor (iCub's
 /// head: one product of inertia 2.4e-35 kg·m²) has no scale of its own: both are allowed for.
 pub(crate) fn impossibility(inertia: &Matrix3<f64>) -> Option<String> {
-    let [a, b, c] = principal_moments(inertia);
+    impossibility_of(principal_moments(inertia))
+}
+
+/// [`impossibility`] from the principal moments, ascending (kg·m²).
+fn impossibility_of([a, b, c]: [f64; 3]) -> Option<String> {
     let slack = (1e-6 * (a.abs() + b.abs() + c.abs())).max(INERTIA_NOISE);
     if a < -slack {
         Some(format!(
