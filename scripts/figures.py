@@ -417,8 +417,10 @@ def make_pycma(ctx: Context) -> dict:
     return {"runs": runs, "nac_sim_cmaes": cmaes}
 
 
-# --- the ten arms ----------------------------------------------------------------------------
+# --- the arms --------------------------------------------------------------------------------
 
+# (name, URDF in the share folder, end link, further options): the ten arms of tests/it/any_arm.rs,
+# then PR2's right arm with the counterbalance spring its URDF leaves out.
 ARMS = [
     ("UR5", "robots/ur_description/urdf/ur5_robot.urdf", "tool0"),
     ("Panda", "robots/panda_description/urdf/panda.urdf", "panda_hand"),
@@ -430,6 +432,8 @@ ARMS = [
     ("Talos left arm", "robots/talos_data/robots/talos_left_arm.urdf", "gripper_left_base_link"),
     ("human body, pelvis to hand", "robots/human_description/robots/human.urdf", "right_hand"),
     ("Tiago", "robots/tiago_description/robots/tiago.urdf", "arm_tool_link"),
+    ("PR2 right arm, counterbalanced", "robots/pr2_description/urdf/pr2.urdf", "r_gripper_palm_link",
+     ["--counterbalance", "r_shoulder_lift_joint=1"]),
 ]
 
 
@@ -454,16 +458,17 @@ def render_arms(d: dict) -> str:
                   "after 300 episodes", "learned bat speed (bound)"], rows)
 
 
-@figure("arms", "ten arms of example-robot-data, 300 episodes each (about 4 min; not re-run in CI)", needs=("robot_data",))(render_arms)
+@figure("arms", "eleven arms of example-robot-data, 300 episodes each (about 5 min; not re-run in CI)", needs=("robot_data",))(render_arms)
 def make_arms(ctx: Context) -> dict:
     data = ctx.robot_data
     arms = []
-    for name, urdf, end_link in ARMS:
+    for name, urdf, end_link, *options in ARMS:
         stem = name.split(",")[0].replace(" ", "_")
         cwd = ctx.work / "arms"
         out = ctx.run(["baseball", "--urdf", data / urdf, "--end-link", end_link,
                        "--package-path", f"example-robot-data={data}", "--episodes", "300", "--seed", "1", "--no-rrd",
-                       "--run-dir", f"{stem}.run", "--policy-out", f"{stem}.policy.json", "--summary", f"{stem}.json"], cwd=cwd)
+                       "--run-dir", f"{stem}.run", "--policy-out", f"{stem}.policy.json", "--summary", f"{stem}.json",
+                       *(options[0] if options else [])], cwd=cwd)
         bat_line = next(l.strip()[4:].strip() for l in out.splitlines() if l.strip().startswith("bat "))
         bat = {"name": bat_line.split(" (")[0], "length_m": float(bat_line.split("(")[1].split(" ")[0])}
         summary = ctx.json(cwd / f"{stem}.json")

@@ -14,7 +14,9 @@ pinocchio.buildModelFromUrdf (urdfdom parses it; fixed base) and writes, in the 
      "probes": [{"links": {link: [position, rotation row-major]}, "gravity": [torque per driven joint]}]}
 
 The probes are the report's configurations: its driven joints at their angles, held joints at
-their `held_at` (continuous joints as Pinocchio's (cos, sin)), the rest neutral. Units: SI.
+their `held_at`, followers (`<mimic>` of a driven joint) at multiplier · leader + offset
+(continuous joints as Pinocchio's (cos, sin)), the rest neutral. A leader's gravity torque is
+its own plus each follower's times its multiplier (virtual work through the coupling). Units: SI.
 """
 
 import json
@@ -86,6 +88,10 @@ def judge(job: dict) -> dict:
             set_angle(model, q, name, value)
         for name, value in zip(report["driven"], p["q"]):
             set_angle(model, q, name, value)
+        angle = dict(zip(report["driven"], p["q"]))
+        followers = [(j["name"], *j["follows"]) for j in report["joints"] if j.get("follows")]
+        for name, leader, m, o in followers:
+            set_angle(model, q, name, m * angle[leader] + o)
         pin.framesForwardKinematics(model, data, q)
         links = {}
         for f, frame in enumerate(model.frames):
@@ -94,9 +100,15 @@ def judge(job: dict) -> dict:
                 links[frame.name] = [m.translation.tolist(), np.asarray(m.rotation).reshape(-1).tolist()]
         g = pin.computeGeneralizedGravity(model, data, q)
         gravity = []
-        for name in report["driven"]:
+        def torque(name):
             j = model.joints[model.getJointId(name)] if model.existJointName(name) else None
-            gravity.append(float(g[j.idx_v]) if j is not None else None)
+            return float(g[j.idx_v]) if j is not None else None
+        for name in report["driven"]:
+            tau = torque(name)
+            for follower, leader, m, _ in followers:
+                if leader == name and tau is not None:
+                    tau += m * torque(follower)
+            gravity.append(tau)
         out["probes"].append({"links": links, "gravity": gravity})
     return out
 

@@ -145,10 +145,11 @@ fn print_children(r: &RobotReport, link: &str, depth: usize) {
                 show(j.effort),
                 show(j.velocity)
             ));
-            parts.push(match (&j.held, j.driven) {
-                (_, true) => "driven".into(),
-                (Some(why), false) => format!("held: {why}"),
-                (None, false) => "held".into(),
+            parts.push(match (&j.held, j.driven, &j.follows) {
+                (_, true, _) => "driven".into(),
+                (_, false, Some((leader, m, o))) => format!("follows {m} × {leader} + {o} rad"),
+                (Some(why), false, None) => format!("held: {why}"),
+                (None, false, None) => "held".into(),
             });
         }
         let body = r

@@ -135,6 +135,10 @@ pub struct RobotArgs {
     /// (repeatable; scene.joint_limits).
     #[arg(long, value_name = "NAME=EFFORT,VELOCITY", value_parser = parse_joint_limit)]
     pub joint_limit: Vec<(String, nac_sim::sim::urdf::ActuatorLimit)>,
+    /// A counterbalance spring the URDF leaves out, on a driven joint: the share (0–1) of the
+    /// arm's own gravity torque there it gives (repeatable; scene.counterbalance).
+    #[arg(long, value_name = "NAME=SHARE", value_parser = parse_counterbalance)]
+    pub counterbalance: Vec<(String, f64)>,
     /// The axis of the robot's root frame that points up: z (URDF's convention), y or x
     /// (scene.up_axis).
     #[arg(long, value_name = "AXIS", value_parser = parse_up_axis)]
@@ -150,6 +154,7 @@ impl RobotArgs {
             || !self.joints.is_empty()
             || self.srdf.is_some()
             || !self.joint_limit.is_empty()
+            || !self.counterbalance.is_empty()
             || self.up_axis.is_some()
     }
 
@@ -172,6 +177,9 @@ impl RobotArgs {
         }
         for (joint, limit) in &self.joint_limit {
             scene.joint_limits.insert(joint.clone(), *limit);
+        }
+        for (joint, share) in &self.counterbalance {
+            scene.counterbalance.insert(joint.clone(), *share);
         }
         if let Some(up) = self.up_axis {
             scene.up_axis = up;
@@ -266,6 +274,17 @@ pub fn parse_joint_limit(
     }
     limit.validate().map_err(|e| e.to_string())?;
     Ok((name.to_string(), limit))
+}
+
+/// Parses `NAME=SHARE` for `--counterbalance`: a joint and a share in [0, 1].
+pub fn parse_counterbalance(text: &str) -> std::result::Result<(String, f64), String> {
+    let usage = || format!("expected NAME=SHARE with a share in [0, 1], got '{text}'");
+    let (name, share) = text.split_once('=').ok_or_else(usage)?;
+    let share: f64 = share.trim().parse().map_err(|_| usage())?;
+    if name.is_empty() || !(0.0..=1.0).contains(&share) {
+        return Err(usage());
+    }
+    Ok((name.to_string(), share))
 }
 
 /// Learning options every learning command takes.

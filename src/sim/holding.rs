@@ -173,7 +173,7 @@ pub fn holding_shortfall(
         })
         .into_iter()
         .collect();
-    let torques = arm.holding_torques(&rest_pose(arm), root, None, &extra);
+    let torques = arm.actuator_holding_torques(&rest_pose(arm), root, None, &extra);
     let names = arm.actuated_joint_names();
     arm.actuated_joints()
         .iter()
@@ -199,7 +199,7 @@ pub fn worst_lever_shortfall(
 ) -> Option<(String, f64, f64)> {
     let rest = rest_pose(arm);
     let poses = arm.link_poses(&rest);
-    let own = arm.holding_torques(&rest, root, None, &[]);
+    let own = arm.actuator_holding_torques(&rest, root, None, &[]);
     let (b, grip) = bat;
     let com = poses[end] * grip * Point3::new(b.balance_point - b.grip_from_knob(), 0.0, 0.0);
     let names = arm.actuated_joint_names();
@@ -241,7 +241,7 @@ pub fn choose_bat(
         return Err(Error::invalid(
             "bat",
             format!(
-                "the arm cannot hold itself at rest: joint '{joint}' needs {t:.2} N·m against gravity, its effort is {e:.2} N·m"
+                "the arm cannot hold itself at rest: joint '{joint}' needs {t:.2} N·m against gravity, its effort is {e:.2} N·m (a counterbalance spring the URDF leaves out? give it scene.counterbalance)"
             ),
         ));
     }

@@ -40,6 +40,9 @@ pub struct JointReport {
     pub mimics: Option<String>,
     /// Whether the swing drives it.
     pub driven: bool,
+    /// For a joint that follows a driven one by its `<mimic>`: that joint, and its multiplier
+    /// and offset (rad) as composed through mimics of mimics.
+    pub follows: Option<(String, f64, f64)>,
     /// Why it is held, for a movable joint that is not driven.
     pub held: Option<String>,
     /// The position it is held at (rad or m), for a held joint.
@@ -139,7 +142,10 @@ fn end_links(model: &RobotModel) -> Vec<EndLink> {
                 .into_iter()
                 .filter(|&j| {
                     let joint = &spec.joints()[j];
-                    joint.is_actuated() && joint.effort > 0.0 && joint.velocity > 0.0
+                    joint.is_actuated()
+                        && joint.mimic.is_none()
+                        && joint.effort > 0.0
+                        && joint.velocity > 0.0
                 })
                 .count(),
         })
@@ -157,6 +163,7 @@ fn kind_name(kind: JointKind) -> &'static str {
         JointKind::Fixed => "fixed",
         JointKind::Floating => "floating",
         JointKind::Planar => "planar",
+        JointKind::Follower => "follower",
     }
 }
 
@@ -185,6 +192,7 @@ impl RobotReport {
     pub fn of(model: &RobotModel, probes: usize, seed: u64) -> Self {
         let spec: &RobotSpec = model.spec();
         let link_name = |l: usize| spec.links()[l].name.clone();
+        let driven_names = model.actuated_joint_names();
         let joints = spec
             .joints()
             .iter()
@@ -201,11 +209,16 @@ impl RobotReport {
                         .then_some([read.lower, read.upper]),
                     effort: finite(read.effort),
                     velocity: finite(read.velocity),
-                    mimics: read.mimic.clone(),
+                    mimics: read.mimic.as_ref().map(|m| m.joint.clone()),
                     driven: compiled.is_actuated(),
+                    follows: model
+                        .followers()
+                        .iter()
+                        .find(|f| model.joints()[f.joint].name == read.name)
+                        .map(|f| (driven_names[f.leader].clone(), f.multiplier, f.offset)),
                     held: held.map(|h| h.reason.to_string()),
                     held_at: held.map(|h| match h.reason {
-                        HeldReason::Immobile(at) => at,
+                        HeldReason::Immobile(at) | HeldReason::Mimics { at, .. } => at,
                         _ => 0.0,
                     }),
                 }

@@ -36,6 +36,9 @@ pub struct RobotSource<'a> {
     pub package_paths: &'a PackagePaths,
     /// Actuator limits replacing the URDF's, by joint name.
     pub joint_limits: &'a BTreeMap<String, ActuatorLimit>,
+    /// Counterbalance springs' shares (0–1) by driven joint
+    /// ([`RobotModel::with_counterbalance`]).
+    pub counterbalance: &'a BTreeMap<String, f64>,
     /// The link that holds the bat, or is it.
     pub end_link: &'a str,
     /// The bat.
@@ -122,14 +125,19 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
         Drive::Named(source.joints)
     };
     let compile = |attach| {
-        RobotModel::compile(&spec, drive, attach).map_err(|e| match e {
-            ModelError::UnknownJoint(_) | ModelError::NotDrivable(_) => {
-                Error::invalid("joints", format!("URDF {}: {e}", path.display()))
-            }
-            ModelError::Massless
-            | ModelError::ImpossibleInertial(_)
-            | ModelError::NoLimit { .. } => urdf_error(e.to_string()),
-        })
+        RobotModel::compile(&spec, drive, attach)
+            .and_then(|m| m.with_counterbalance(source.counterbalance))
+            .map_err(|e| match e {
+                ModelError::UnknownJoint(_) | ModelError::NotDrivable(_) => {
+                    Error::invalid("joints", format!("URDF {}: {e}", path.display()))
+                }
+                ModelError::NotCounterbalanced(_) => {
+                    Error::invalid("counterbalance", format!("URDF {}: {e}", path.display()))
+                }
+                ModelError::Massless
+                | ModelError::ImpossibleInertial(_)
+                | ModelError::NoLimit { .. } => urdf_error(e.to_string()),
+            })
     };
     let arm = compile(None)?;
     if arm.dof() == 0 {

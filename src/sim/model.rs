@@ -41,8 +41,15 @@ pub const SHIPPED_ARM_JOINTS: [&str; 7] = [
 /// Why a movable joint of the URDF is not driven by the swing.
 #[derive(Clone, Debug, PartialEq)]
 pub enum HeldReason {
-    /// It `<mimic>`s another joint: locked at zero.
-    Mimics(String),
+    /// It `<mimic>`s a joint that does not move in the swing (held, fixed, or absent from the
+    /// URDF): locked where the leader's held position puts it, `multiplier · leader + offset`
+    /// (rad, or m for a slider).
+    Mimics {
+        /// The leader's URDF name.
+        leader: String,
+        /// The follower's locked position (rad or m).
+        at: f64,
+    },
     /// A prismatic joint (a gripper's finger): simulated within its limits, held at zero by a
     /// motor capped at its effort.
     Prismatic,
@@ -73,7 +80,7 @@ pub struct HeldJoint {
 impl std::fmt::Display for HeldReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            HeldReason::Mimics(of) => write!(f, "mimics {of}"),
+            HeldReason::Mimics { leader, at } => write!(f, "mimics {leader}: locked at {at}"),
             HeldReason::Prismatic => write!(f, "prismatic"),
             HeldReason::OffChain => write!(f, "off the chain to the end link"),
             HeldReason::NotNamed => write!(f, "not among the driven joints"),
@@ -192,6 +199,21 @@ pub enum Drive<'a> {
     Named(&'a [String]),
 }
 
+/// A joint that follows a driven joint by its `<mimic>`: at every instant its position is
+/// `multiplier · q[leader] + offset` (rad), held there by the multibody's motor, as a linkage,
+/// gear or tendon holds it (no cap: a mimic is a mechanism, not an actuator).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Follower {
+    /// Index into [`RobotModel::joints`] of the follower (kind [`JointKind::Follower`]).
+    pub joint: usize,
+    /// Index among the driven joints ([`RobotModel::actuated_joints`]' order) of its leader.
+    pub leader: usize,
+    /// Follower per unit of leader (rad/rad).
+    pub multiplier: f64,
+    /// The follower's angle with the leader at 0 (rad).
+    pub offset: f64,
+}
+
 /// A link fixed rigidly to a link of the robot (the bat in the hand).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attachment {
@@ -220,6 +242,11 @@ pub enum ModelError {
     /// A link on a moving body has an inertial no body has.
     #[error("{0}")]
     ImpossibleInertial(String),
+    /// A counterbalance is asked for on a joint that is not driven.
+    #[error(
+        "has no driven joint '{0}' to counterbalance (scene.counterbalance names driven joints only)"
+    )]
+    NotCounterbalanced(String),
     /// A driven joint has no effort or speed limit (0).
     #[error(
         "joint '{joint}' is named to be driven but its URDF gives it no {what} limit (give it <limit effort velocity> in the URDF, or drive other joints with scene.joints)"
@@ -239,6 +266,8 @@ pub struct RobotModel {
     links: Vec<Link>,
     joints: Vec<Joint>,
     held: Vec<HeldJoint>,
+    followers: Vec<Follower>,
+    counterbalance: Vec<f64>,
     attached: Option<usize>,
     regularized: Vec<Regularized>,
     warnings: Vec<String>,
@@ -255,11 +284,37 @@ impl RobotModel {
         let driven = driven_joints(spec, drive)?;
         let mut joints = spec.joints().to_vec();
         let mut held = Vec::new();
+        let mut leaders = Vec::new();
+        let mut mimic_warnings = Vec::new();
         for (k, joint) in joints.iter_mut().enumerate() {
             let reason = match (&joint.mimic, joint.kind) {
                 (_, JointKind::Fixed) => continue,
                 (_, JointKind::Floating | JointKind::Planar) => HeldReason::Virtual,
-                (Some(of), _) => HeldReason::Mimics(of.clone()),
+                (Some(mimic), kind) => {
+                    let leader = mimic.joint.clone();
+                    match coupling(spec.joints(), k, &driven, &mut mimic_warnings) {
+                        Coupling::Follows(l, multiplier, offset)
+                            if matches!(kind, JointKind::Revolute | JointKind::Continuous) =>
+                        {
+                            joint.kind = JointKind::Follower;
+                            leaders.push((k, l, multiplier, offset));
+                            continue;
+                        }
+                        Coupling::Follows(l, _, offset) => {
+                            mimic_warnings.push(format!(
+                                "joint '{}' is a slider that mimics the driven hinge '{}': locked at its offset {offset} m",
+                                joint.name,
+                                spec.joints()[l].name
+                            ));
+                            lock_at(joint, offset);
+                            HeldReason::Mimics { leader, at: offset }
+                        }
+                        Coupling::LockedAt(at) => {
+                            lock_at(joint, at);
+                            HeldReason::Mimics { leader, at }
+                        }
+                    }
+                }
                 (None, JointKind::Revolute) if joint.is_immobile() => {
                     // Locked at its one angle: the turn goes into the joint's frame.
                     joint.origin *=
@@ -296,15 +351,29 @@ impl RobotModel {
                 joint.kind = JointKind::Fixed;
             }
         }
+        let dof_of = |j: usize| joints[..j].iter().filter(|x| x.is_actuated()).count();
+        let followers = leaders
+            .into_iter()
+            .map(|(joint, leader, multiplier, offset)| Follower {
+                joint,
+                leader: dof_of(leader),
+                multiplier,
+                offset,
+            })
+            .collect();
         let mut links = spec.links().to_vec();
         let attached = attach.map(|a| attach_fixed(&mut links, &mut joints, a));
-        let warnings = impossible_inertials(&mut links, &joints)?;
+        let mut warnings = mimic_warnings;
+        warnings.extend(impossible_inertials(&mut links, &joints)?);
         let regularized = bound_masses(&mut links, &joints)?;
+        let counterbalance = vec![0.0; joints.iter().filter(|j| j.is_actuated()).count()];
         Ok(Self {
             spec: spec.clone(),
             links,
             joints,
             held,
+            counterbalance,
+            followers,
             attached,
             regularized,
             warnings,
@@ -363,6 +432,74 @@ impl RobotModel {
     /// The movable joints of the URDF that the swing does not drive.
     pub fn held(&self) -> &[HeldJoint] {
         &self.held
+    }
+
+    /// The model with gravity springs the URDF leaves out: each named driven joint gets a
+    /// passive torque of `fraction` (0–1) of the gravity torque its own links (not what is
+    /// attached: the bat) put on it, at every configuration, as a counterbalance spring does
+    /// (PR2's arm, Wyrobek et al. 2008, ICRA, "Towards a personal robotics development
+    /// platform": a spring counterbalance that makes the arm float in any pose; Baxter's
+    /// gravity-assist spring on its shoulder). The spring is ideal: exact at every pose,
+    /// massless, without friction; the motor still carries the bat and every dynamic torque.
+    pub fn with_counterbalance(
+        mut self,
+        fractions: &std::collections::BTreeMap<String, f64>,
+    ) -> Result<Self, ModelError> {
+        let names = self.actuated_joint_names();
+        for (joint, &fraction) in fractions {
+            let k = names
+                .iter()
+                .position(|n| n == joint)
+                .ok_or_else(|| ModelError::NotCounterbalanced(joint.clone()))?;
+            self.counterbalance[k] = fraction;
+        }
+        Ok(self)
+    }
+
+    /// Per driven joint, the share of its own links' gravity torque a counterbalance spring
+    /// gives (0 without one).
+    pub fn counterbalance(&self) -> &[f64] {
+        &self.counterbalance
+    }
+
+    /// Whether some driven joint has a counterbalance spring.
+    pub fn is_counterbalanced(&self) -> bool {
+        self.counterbalance.iter().any(|&f| f != 0.0)
+    }
+
+    /// The counterbalance springs' torques (N·m) per driven joint at angles `q` (rad), the root
+    /// turned by `root`: positive along the joint's axis, opposing gravity.
+    pub fn spring_torques(&self, q: &[f64], root: &UnitQuaternion<f64>) -> Vec<f64> {
+        if !self.is_counterbalanced() {
+            return vec![0.0; self.counterbalance.len()];
+        }
+        self.holding_torques(q, root, self.attached, &[])
+            .into_iter()
+            .zip(&self.counterbalance)
+            .map(|(t, f)| t * f)
+            .collect()
+    }
+
+    /// [`Self::holding_torques`] less the counterbalance springs' share: what the actuators
+    /// must give to hold the robot still.
+    pub fn actuator_holding_torques(
+        &self,
+        q: &[f64],
+        root: &UnitQuaternion<f64>,
+        skip: Option<usize>,
+        extra: &[(usize, Vector3<f64>, f64)],
+    ) -> Vec<f64> {
+        let springs = self.spring_torques(q, root);
+        self.holding_torques(q, root, skip, extra)
+            .into_iter()
+            .zip(springs)
+            .map(|(t, s)| t - s)
+            .collect()
+    }
+
+    /// The joints that follow a driven joint by their `<mimic>`.
+    pub fn followers(&self) -> &[Follower] {
+        &self.followers
     }
 
     /// What the user should know of the model: the spec's warnings, and impossible inertials
@@ -470,20 +607,24 @@ impl RobotModel {
                     .map(|&(l, p, m)| (l, (poses[l] * nalgebra::Point3::from(p)).coords, m)),
             )
             .collect();
-        self.actuated_joints()
-            .into_iter()
-            .map(|j| {
-                let joint = &self.joints[j];
-                let frame = poses[joint.parent] * joint.origin;
-                let axis = frame.rotation * joint.axis.into_inner();
-                let at = frame.translation.vector;
-                -masses
-                    .iter()
-                    .filter(|(l, _, _)| self.is_below(*l, joint.child))
-                    .map(|(_, c, m)| (c - at).cross(&weight(*m)).dot(&axis))
-                    .sum::<f64>()
-            })
-            .collect()
+        let torque = |j: usize| {
+            let joint = &self.joints[j];
+            let frame = poses[joint.parent] * joint.origin;
+            let axis = frame.rotation * joint.axis.into_inner();
+            let at = frame.translation.vector;
+            -masses
+                .iter()
+                .filter(|(l, _, _)| self.is_below(*l, joint.child))
+                .map(|(_, c, m)| (c - at).cross(&weight(*m)).dot(&axis))
+                .sum::<f64>()
+        };
+        let mut torques: Vec<f64> = self.actuated_joints().into_iter().map(torque).collect();
+        // A follower's torque reaches its leader through the coupling (virtual work: δq_f =
+        // multiplier · δq_leader).
+        for f in &self.followers {
+            torques[f.leader] += f.multiplier * torque(f.joint);
+        }
+        torques
     }
 
     /// An upper bound of the speed (m/s) of the world point `point` carried by link `link` of the
@@ -498,15 +639,22 @@ impl RobotModel {
         point: &Vector3<f64>,
     ) -> f64 {
         let poses = self.link_poses(q);
-        self.actuated_joints()
-            .into_iter()
-            .filter(|&j| self.is_below(link, self.joints[j].child))
-            .map(|j| {
+        let actuated = self.actuated_joints();
+        let followers = self.followers.iter().map(|f| {
+            let leader = &self.joints[actuated[f.leader]];
+            (f.joint, f.multiplier.abs() * leader.velocity)
+        });
+        actuated
+            .iter()
+            .map(|&j| (j, self.joints[j].velocity))
+            .chain(followers)
+            .filter(|&(j, _)| self.is_below(link, self.joints[j].child))
+            .map(|(j, speed)| {
                 let joint = &self.joints[j];
                 let frame = mount * poses[joint.parent] * joint.origin;
                 let axis = frame.rotation * joint.axis.into_inner();
                 let lever = axis.cross(&(point - frame.translation.vector)).norm();
-                joint.velocity * lever
+                speed * lever
             })
             .sum()
     }
@@ -525,18 +673,23 @@ impl RobotModel {
         }
     }
 
-    /// Poses of all links in the root frame for joint angles `q` (one per driven joint, rad), by
-    /// the chain product of joint origins and axis rotations.
+    /// Poses of all links in the root frame for joint angles `q` (one per driven joint, rad;
+    /// followers at their leaders' multiples), by the chain product of joint origins and axis
+    /// rotations.
     pub fn link_poses(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
-        let mut poses = vec![Isometry3::identity(); self.links.len()];
+        let mut angles = vec![0.0; self.joints.len()];
         let mut dof = 0;
-        for joint in &self.joints {
-            let angle = if joint.is_actuated() {
+        for (j, joint) in self.joints.iter().enumerate() {
+            if joint.is_actuated() {
+                angles[j] = q.get(dof).copied().unwrap_or(0.0);
                 dof += 1;
-                q.get(dof - 1).copied().unwrap_or(0.0)
-            } else {
-                0.0
-            };
+            }
+        }
+        for f in &self.followers {
+            angles[f.joint] = f.multiplier * q.get(f.leader).copied().unwrap_or(0.0) + f.offset;
+        }
+        let mut poses = vec![Isometry3::identity(); self.links.len()];
+        for (joint, angle) in self.joints.iter().zip(angles) {
             let motion = UnitQuaternion::from_axis_angle(&joint.axis, angle);
             poses[joint.child] = poses[joint.parent] * joint.origin * motion;
         }
@@ -586,7 +739,10 @@ pub(crate) fn body_mass(
 fn can_turn(l: usize, joints: &[Joint]) -> bool {
     let mut link = l;
     while let Some(joint) = joints.iter().find(|j| j.child == link) {
-        if matches!(joint.kind, JointKind::Revolute | JointKind::Continuous) {
+        if matches!(
+            joint.kind,
+            JointKind::Revolute | JointKind::Continuous | JointKind::Follower
+        ) {
             return true;
         }
         link = joint.parent;
@@ -740,6 +896,70 @@ fn chain(joints: &[Joint], link: usize) -> Vec<usize> {
     }
     chain.reverse();
     chain
+}
+
+/// Where a `<mimic>` puts its joint: following a driven joint (index into the spec's joints,
+/// multiplier, offset), or locked at one position (rad or m).
+enum Coupling {
+    Follows(usize, f64, f64),
+    LockedAt(f64),
+}
+
+/// How joint `j` of `joints`, which mimics another, moves: mimics of mimics compose
+/// (`m₁·(m₂·q + o₂) + o₁`) down to a joint that mimics none, the leader; a driven leader is
+/// followed, a held one gives its held position (its one angle if immobile, else 0). A leader the
+/// URDF does not have, or a loop of mimics, counts as held at 0, with a warning.
+fn coupling(joints: &[Joint], j: usize, driven: &[usize], warnings: &mut Vec<String>) -> Coupling {
+    let (mut multiplier, mut offset) = (1.0, 0.0);
+    let mut seen = vec![j];
+    let mut at = j;
+    while let Some(mimic) = &joints[at].mimic {
+        offset += multiplier * mimic.offset;
+        multiplier *= mimic.multiplier;
+        match joints.iter().position(|x| x.name == mimic.joint) {
+            Some(l) if !seen.contains(&l) => {
+                seen.push(l);
+                at = l;
+            }
+            found => {
+                let why = if found.is_some() {
+                    "a loop of mimics"
+                } else {
+                    "a joint the URDF does not have"
+                };
+                warnings.push(format!(
+                    "joint '{}' mimics '{}', {why}: locked as though its leader were at 0",
+                    joints[j].name, mimic.joint
+                ));
+                return Coupling::LockedAt(offset);
+            }
+        }
+    }
+    if driven.contains(&at) {
+        return Coupling::Follows(at, multiplier, offset);
+    }
+    let held_at = if joints[at].is_immobile() {
+        joints[at].lower
+    } else {
+        0.0
+    };
+    Coupling::LockedAt(multiplier * held_at + offset)
+}
+
+/// Locks a hinge or slider at `at` (rad or m): the motion goes into its frame.
+fn lock_at(joint: &mut Joint, at: f64) {
+    if at == 0.0 {
+        return;
+    }
+    joint.origin *= match joint.kind {
+        JointKind::Prismatic => {
+            Isometry3::translation(joint.axis.x * at, joint.axis.y * at, joint.axis.z * at)
+        }
+        _ => Isometry3::from_parts(
+            Default::default(),
+            UnitQuaternion::from_axis_angle(&joint.axis, at),
+        ),
+    };
 }
 
 /// Whether the URDF gives `joint` an actuator: effort and velocity limits above 0.
@@ -1000,6 +1220,113 @@ mod tests {
             spec.with_actuator_limits(&unknown).unwrap_err(),
             "has no joint 'nope'"
         );
+    }
+
+    /// A hand `h` on a driven joint, two fingers that mimic it (one through the other), a
+    /// finger that mimics the held wrist `w` and one that mimics a joint the file lacks.
+    const MIMICS: &str = r#"<robot name="r">
+      <link name="a"/>
+      <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+      <link name="f1"><inertial origin="0 0 0.1"><mass value="0.2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+      <link name="f2"><inertial origin="0 0 0.1"><mass value="0.2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+      <link name="c"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+      <link name="f3"/><link name="f4"/>
+      <joint name="h" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-2" upper="2" effort="10" velocity="3"/></joint>
+      <joint name="m1" type="revolute"><origin xyz="0.3 0 0"/><parent link="b"/><child link="f1"/><axis xyz="0 1 0"/>
+        <limit lower="-2" upper="2" effort="1" velocity="3"/><mimic joint="h" multiplier="0.5" offset="0.1"/></joint>
+      <joint name="m2" type="revolute"><origin xyz="0.1 0 0"/><parent link="f1"/><child link="f2"/><axis xyz="0 1 0"/>
+        <limit lower="-2" upper="2" effort="1" velocity="3"/><mimic joint="m1" multiplier="-2"/></joint>
+      <joint name="w" type="revolute"><origin xyz="0 0.5 0"/><parent link="a"/><child link="c"/><axis xyz="1 0 0"/>
+        <limit lower="0.4" upper="0.4" effort="10" velocity="3"/></joint>
+      <joint name="m3" type="continuous"><parent link="c"/><child link="f3"/><axis xyz="0 0 1"/>
+        <mimic joint="w" multiplier="2" offset="0.2"/></joint>
+      <joint name="m4" type="prismatic"><parent link="c"/><child link="f4"/><axis xyz="0 0 1"/>
+        <limit lower="-0.1" upper="0.1" effort="1" velocity="1"/><mimic joint="absent" offset="0.05"/></joint>
+    </robot>"#;
+
+    #[test]
+    fn mimics_follow_a_driven_leader_and_lock_where_a_held_one_puts_them() {
+        let model = RobotModel::of(&spec(MIMICS)).unwrap();
+        assert_eq!(model.actuated_joint_names(), ["h"]);
+        // m1 = 0.5·h + 0.1; m2 = −2·m1 = −h − 0.2.
+        let follows: Vec<(String, usize, f64, f64)> = model
+            .followers()
+            .iter()
+            .map(|f| {
+                let name = model.joints()[f.joint].name.clone();
+                (name, f.leader, f.multiplier, f.offset)
+            })
+            .collect();
+        assert_eq!(
+            follows,
+            [("m1".into(), 0, 0.5, 0.1), ("m2".into(), 0, -1.0, -0.2)]
+        );
+        // w is held at its one angle 0.4; m3 = 2·0.4 + 0.2; m4's leader is absent: its offset.
+        let held: Vec<String> = model.held().iter().map(ToString::to_string).collect();
+        assert_eq!(
+            held,
+            [
+                "w (limits [0.4, 0.4] rad: cannot move)",
+                "m3 (mimics w: locked at 1)",
+                "m4 (mimics absent: locked at 0.05)"
+            ]
+        );
+        assert!(
+            model
+                .warnings()
+                .iter()
+                .any(|w| w.contains("'absent', a joint the URDF does not have")),
+            "{:?}",
+            model.warnings()
+        );
+        // Forward kinematics puts each follower where its mimic says.
+        let q = 0.7;
+        let poses = model.link_poses(&[q]);
+        let (b, f1, f2) = (
+            model.link_index("b").unwrap(),
+            model.link_index("f1").unwrap(),
+            model.link_index("f2").unwrap(),
+        );
+        let turn = |pose: &Isometry3<f64>, axis: Vector3<f64>| {
+            let (angle_axis, angle) = pose.rotation.axis_angle().unwrap();
+            angle * angle_axis.dot(&axis).signum()
+        };
+        assert!(
+            (turn(&(poses[b].inverse() * poses[f1]), Vector3::y()) - (0.5 * q + 0.1)).abs() < 1e-12
+        );
+        assert!(
+            (turn(&(poses[f1].inverse() * poses[f2]), Vector3::y()) - (-q - 0.2)).abs() < 1e-12
+        );
+        let (c, f3, f4) = (
+            model.link_index("c").unwrap(),
+            model.link_index("f3").unwrap(),
+            model.link_index("f4").unwrap(),
+        );
+        assert!((turn(&(poses[c].inverse() * poses[f3]), Vector3::z()) - 1.0).abs() < 1e-12);
+        assert!(((poses[c].inverse() * poses[f4]).translation.z - 0.05).abs() < 1e-12);
+        // The fingers' weight reaches the hand's joint through the coupling: the holding torque
+        // is the potential energy's slope (the root tilted so that gravity works on every joint).
+        let root = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 1.0);
+        let energy = |q: f64| {
+            let poses = model.link_poses(&[q]);
+            model
+                .links()
+                .iter()
+                .enumerate()
+                .filter_map(|(l, link)| {
+                    let i = link.inertial.as_ref()?;
+                    let c = root * (poses[l] * i.origin).translation.vector;
+                    Some(i.mass * crate::sim::flight::GRAVITY * c.z)
+                })
+                .sum::<f64>()
+        };
+        for q in [-1.0, 0.3, 1.2] {
+            let held = model.holding_torques(&[q], &root, None, &[])[0];
+            let h = 1e-6;
+            let dv = (energy(q + h) - energy(q - h)) / (2.0 * h);
+            assert!((held - dv).abs() < 1e-6, "q {q}: {held} against dV/dq {dv}");
+        }
     }
 
     #[test]

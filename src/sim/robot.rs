@@ -55,6 +55,8 @@ pub struct Robot {
     pub damping: Vec<f64>,
     /// The multibody.
     pub multibody: MultibodyIndex,
+    /// The joints that follow a driven joint (`<mimic>`), by their multibody link ids.
+    pub followers: Vec<FollowerLink>,
     /// Every collision shape of the robot.
     pub shapes: Vec<RobotShape>,
     /// Indices into `shapes` of the end (bat) link's shapes.
@@ -64,6 +66,27 @@ pub struct Robot {
     /// The bat (end) link.
     pub end_link: usize,
 }
+
+/// A follower ([`model::Follower`]) as it lives in the multibody.
+#[derive(Clone, Copy, Debug)]
+pub struct FollowerLink {
+    /// Multibody link id of the body it moves.
+    pub link: usize,
+    /// Index among the actuated joints of its leader.
+    pub leader: usize,
+    /// Follower per unit of leader (rad/rad).
+    pub multiplier: f64,
+    /// Its angle with the leader at 0 (rad).
+    pub offset: f64,
+    /// Its URDF viscous damping (N·m·s/rad).
+    pub damping: f64,
+}
+
+/// Natural frequency (rad/s) of the motor that holds a follower on its leader: 2π·400 Hz, an
+/// acceleration-based motor critically damped (its gains scale with the follower's effective
+/// inertia, so it is as stiff for a fingertip as for a forearm); at a 1 kHz step it keeps a
+/// follower within 2 mrad of its place through a fast swing (tested below).
+const FOLLOWER_OMEGA: f64 = 2.0 * std::f64::consts::PI * 400.0;
 
 /// Distance from a position limit (rad) within which a joint driven by
 /// [`Robot::set_implicit_drives`] keeps its limit row, before the step's own travel is added.
@@ -90,13 +113,14 @@ impl Robot {
         let groups = BodyGroups::of(model);
         let bodies = insert_bodies(world, model, &groups, mount, q0);
         let (shapes, end_shapes) = collision_shapes(model, &groups, end_link);
-        // The hinges first, then the sliders (their order sets the multibody's coordinates).
+        // The hinges first, then the sliders, then the followers (their order sets the
+        // multibody's coordinates).
         let hinges = model.joints().iter().filter(|j| j.is_actuated());
-        let sliders = model
-            .joints()
-            .iter()
-            .filter(|j| j.kind == JointKind::Prismatic);
-        for joint in hinges.chain(sliders) {
+        let of_kind = |kind| model.joints().iter().filter(move |j| j.kind == kind);
+        for joint in hinges
+            .chain(of_kind(JointKind::Prismatic))
+            .chain(of_kind(JointKind::Follower))
+        {
             let (parent_body, parent_in_body) = groups.link_in_body[joint.parent];
             let child_body = groups.link_in_body[joint.child].0;
             let frame = parent_in_body * joint.origin;
@@ -111,8 +135,27 @@ impl Robot {
                 })?;
         }
         let (multibody, joint_links) = locate_joints(world, model, &bodies, &groups)?;
+        let followers = model
+            .followers()
+            .iter()
+            .map(|f| {
+                let body = bodies[groups.link_in_body[model.joints()[f.joint].child].0];
+                let link = world
+                    .multibody_joints
+                    .rigid_body_link(body)
+                    .map(|id| id.id)
+                    .ok_or_else(|| Error::Internal("a follower lost".into()))?;
+                Ok(FollowerLink {
+                    link,
+                    leader: f.leader,
+                    multiplier: f.multiplier,
+                    offset: f.offset,
+                    damping: model.joints()[f.joint].damping,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
         let actuated: Vec<&Joint> = model.joints().iter().filter(|j| j.is_actuated()).collect();
-        set_start_state(world, multibody, &joint_links, &actuated, q0)?;
+        set_start_state(world, multibody, &joint_links, &actuated, &followers, q0)?;
         Ok(Robot {
             base: bodies[0],
             end_body: groups.link_in_body[end_link].0,
@@ -125,6 +168,7 @@ impl Robot {
             limits: actuated.iter().map(|j| (j.lower, j.upper)).collect(),
             damping: actuated.iter().map(|j| j.damping).collect(),
             multibody,
+            followers,
             shapes,
             end_shapes,
         })
@@ -193,6 +237,28 @@ impl Robot {
                     .set_motor_max_force(JointAxis::AngX, c.max_torque as f32);
             }
         }
+        self.drive_followers(mb);
+    }
+
+    /// Sets each follower's motor to its leader's angle and speed now, times its multiplier,
+    /// plus its offset.
+    fn drive_followers(&self, mb: &mut Multibody) {
+        for f in &self.followers {
+            let Some(leader) = mb.link(self.joint_links[f.leader]) else {
+                continue;
+            };
+            let q = leader.joint().coords()[3] as f64;
+            let qd = mb.joint_velocity(leader)[0] as f64;
+            if let Some(link) = mb.link_mut(f.link) {
+                link.joint.data.set_motor(
+                    JointAxis::AngX,
+                    (f.multiplier * q + f.offset) as f32,
+                    (f.multiplier * qd) as f32,
+                    (FOLLOWER_OMEGA * FOLLOWER_OMEGA) as f32,
+                    (2.0 * FOLLOWER_OMEGA) as f32,
+                );
+            }
+        }
     }
 
     /// Drives each joint for the next physics step of `dt` seconds by its [`ImplicitDrive`], with
@@ -258,6 +324,36 @@ impl Robot {
                 if let Some(rb) = parent.and_then(|p| bodies.get_mut(p)) {
                     rb.add_torque(-axis * torque as f32, false);
                 }
+            }
+        }
+        self.drive_followers(mb);
+    }
+
+    /// Adds `torques` (N·m, one per actuated joint, along its axis) to what the next physics step
+    /// applies: each acts on its joint's body and, reversed, on the parent's (a counterbalance
+    /// spring's, [`RobotModel::spring_torques`]). Call it after [`Self::set_motors`] or
+    /// [`Self::set_implicit_drives`], which clear the torques of the step before.
+    pub fn add_joint_torques(&self, world: &mut PhysicsWorld, torques: &[f64]) {
+        let Some((mb, bodies)) = self.multibody_and_bodies(world) else {
+            return;
+        };
+        for (&id, &torque) in self.joint_links.iter().zip(torques) {
+            let Some(link) = mb.link(id) else { continue };
+            if torque == 0.0 {
+                continue;
+            }
+            let child = link.rigid_body_handle();
+            let parent = link
+                .parent_id()
+                .and_then(|p| mb.link(p))
+                .map(|p| p.rigid_body_handle());
+            let axis = link.local_to_world().rotation
+                * (link.joint.data.local_frame2.rotation * Vector::X);
+            if let Some(rb) = bodies.get_mut(child) {
+                rb.add_torque(axis * torque as f32, false);
+            }
+            if let Some(rb) = parent.and_then(|p| bodies.get_mut(p)) {
+                rb.add_torque(-axis * torque as f32, false);
             }
         }
     }
@@ -429,6 +525,10 @@ fn joint_for(joint: &Joint, frame: &Isometry3<f64>) -> GenericJointBuilder {
             .local_frame2(to_pose(&align))
             .contacts_enabled(false)
     };
+    if joint.kind == JointKind::Follower {
+        return builder(JointAxesMask::LOCKED_REVOLUTE_AXES)
+            .motor_model(JointAxis::AngX, MotorModel::AccelerationBased);
+    }
     if joint.kind == JointKind::Prismatic {
         let stiffness = (joint.effort / 1e-3) as f32;
         let slider = builder(JointAxesMask::LOCKED_PRISMATIC_AXES);
@@ -484,6 +584,7 @@ fn set_start_state(
     multibody: MultibodyIndex,
     joint_links: &[usize],
     actuated: &[&Joint],
+    followers: &[FollowerLink],
     q0: &[f64],
 ) -> Result<()> {
     let PhysicsWorld {
@@ -503,6 +604,12 @@ fn set_start_state(
         disp[a] = q0[k] as f32;
         mb.damping_mut()[a] = actuated[k].damping as f32;
         mb.frictions_mut()[a] = actuated[k].friction as f32;
+    }
+    for f in followers {
+        let Some(l) = mb.link(f.link) else { continue };
+        let a = l.assembly_id();
+        disp[a] = (f.multiplier * q0[f.leader] + f.offset) as f32;
+        mb.damping_mut()[a] = f.damping as f32;
     }
     mb.apply_displacements(&disp);
     mb.forward_kinematics(rb_set, true);
@@ -613,5 +720,127 @@ mod tests {
             );
         }
         assert!((props.local_com.x - 0.01).abs() < 1e-7);
+    }
+
+    /// A forearm `h` swung through a full second by its motor, a finger `m` that mimics it
+    /// (−0.5·h + 0.2) with a heavy tip off its axis: the finger stays on its leader while the
+    /// arm accelerates, at 1 kHz with 4 substeps (the swing's settings).
+    #[test]
+    fn a_follower_stays_on_its_leader_through_a_swing() {
+        let text = r#"<robot name="r">
+          <link name="base"/>
+          <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+            <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.03"/></inertial></link>
+          <link name="finger"><inertial><origin xyz="0.05 0 0.02"/><mass value="0.3"/>
+            <inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial></link>
+          <joint name="h" type="revolute"><parent link="base"/><child link="arm"/>
+            <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="200" velocity="20"/></joint>
+          <joint name="m" type="revolute"><origin xyz="0.4 0 0"/><parent link="arm"/>
+            <child link="finger"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/>
+            <mimic joint="h" multiplier="-0.5" offset="0.2"/></joint>
+        </robot>"#;
+        let model = RobotModel::parse(text, Path::new("t.urdf"), &PackagePaths::default()).unwrap();
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = 1e-3;
+        world.integration_parameters.num_solver_iterations = 4;
+        let robot = Robot::insert(&mut world, &model, &Isometry3::identity(), &[0.3], 1).unwrap();
+        assert_eq!(robot.followers.len(), 1);
+        let finger = |world: &PhysicsWorld| {
+            let mb = world
+                .multibody_joints
+                .get_multibody(robot.multibody)
+                .unwrap();
+            mb.link(robot.followers[0].link).unwrap().joint().coords()[3] as f64
+        };
+        assert!((finger(&world) - (-0.5 * 0.3 + 0.2)).abs() < 1e-6);
+        let (mut q, mut qd) = ([0.0], [0.0]);
+        let mut worst: f64 = 0.0;
+        let mut travel: f64 = 0.0;
+        for step in 0..1000 {
+            let t = step as f64 * 1e-3;
+            let command = MotorCommand {
+                target_pos: 0.3 + 1.5 * (std::f64::consts::PI * t).sin(),
+                target_vel: 1.5 * std::f64::consts::PI * (std::f64::consts::PI * t).cos(),
+                stiffness: 2000.0,
+                damping: 60.0,
+                max_torque: 200.0,
+            };
+            robot.set_motors(&mut world, &[command]);
+            world.step();
+            robot.joint_state(&world, &mut q, &mut qd);
+            travel = travel.max((q[0] - 0.3).abs());
+            worst = worst.max((finger(&world) - (-0.5 * q[0] + 0.2)).abs());
+        }
+        assert!(travel > 1.0, "the arm swung {travel} rad");
+        assert!(
+            worst < 2e-3,
+            "the finger left its leader's multiple by {worst} rad"
+        );
+    }
+
+    /// A two-link arm held out horizontally with its motors off (no torque): alone it falls; with
+    /// counterbalance springs of its whole weight on both joints it floats where it was left.
+    #[test]
+    fn a_full_counterbalance_holds_the_arm_in_any_pose_without_its_motors() {
+        let text = r#"<robot name="r">
+          <link name="base"/>
+          <link name="upper"><inertial><origin xyz="0.15 0 0"/><mass value="2"/>
+            <inertia ixx="0.002" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+          <link name="fore"><inertial><origin xyz="0.12 0.01 0"/><mass value="1"/>
+            <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.008" iyz="0" izz="0.008"/></inertial></link>
+          <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
+            <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="5"/></joint>
+          <joint name="elbow" type="revolute"><origin xyz="0.3 0 0"/><parent link="upper"/>
+            <child link="fore"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="5"/></joint>
+        </robot>"#;
+        let model = RobotModel::parse(text, Path::new("t.urdf"), &PackagePaths::default()).unwrap();
+        let balanced = model
+            .clone()
+            .with_counterbalance(&[("shoulder".into(), 1.0), ("elbow".into(), 1.0)].into())
+            .unwrap();
+        let root = UnitQuaternion::identity();
+        let drift = |model: &RobotModel| {
+            let mut world = PhysicsWorld::new();
+            world.gravity = Vector::new(0.0, 0.0, -9.81);
+            world.integration_parameters.dt = 1e-3;
+            world.integration_parameters.num_solver_iterations = 4;
+            let q0 = [0.2, -0.7];
+            let robot = Robot::insert(&mut world, model, &Isometry3::identity(), &q0, 2).unwrap();
+            let off = MotorCommand {
+                target_pos: 0.0,
+                target_vel: 0.0,
+                stiffness: 0.0,
+                damping: 0.0,
+                max_torque: 0.0,
+            };
+            let (mut q, mut qd) = (q0, [0.0; 2]);
+            for _ in 0..1000 {
+                robot.set_motors(&mut world, &[off, off]);
+                robot.add_joint_torques(&mut world, &model.spring_torques(&q, &root));
+                world.step();
+                robot.joint_state(&world, &mut q, &mut qd);
+            }
+            (q[0] - q0[0]).abs().max((q[1] - q0[1]).abs())
+        };
+        let falls = drift(&model);
+        let floats = drift(&balanced);
+        assert!(falls > 0.5, "without springs the arm moved {falls} rad");
+        assert!(floats < 1e-3, "with springs the arm moved {floats} rad");
+        // What the actuators must hold is what the springs leave.
+        let q = [0.4, 0.3];
+        let half = model
+            .clone()
+            .with_counterbalance(&[("shoulder".into(), 0.5)].into())
+            .unwrap();
+        let all = model.holding_torques(&q, &root, None, &[]);
+        let left = half.actuator_holding_torques(&q, &root, None, &[]);
+        assert!((left[0] - 0.5 * all[0]).abs() < 1e-12 && (left[1] - all[1]).abs() < 1e-12);
+        assert!(
+            model
+                .clone()
+                .with_counterbalance(&[("nope".into(), 1.0)].into())
+                .is_err()
+        );
     }
 }

@@ -103,6 +103,13 @@ pub struct SceneConfig {
     /// on the chain and refused when named in `joints`. Default none.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub joint_limits: BTreeMap<String, ActuatorLimit>,
+    /// Counterbalance springs the URDF leaves out, by driven joint: the share (0–1) of the
+    /// gravity torque of the arm's own links (not the bat) that an ideal spring gives at every
+    /// pose (`{"r_shoulder_lift_joint": 1.0}`; [`RobotModel::with_counterbalance`]): for an arm
+    /// such as PR2's or Baxter's, whose motors are sized for a spring-balanced arm. Opt-in;
+    /// default none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub counterbalance: BTreeMap<String, f64>,
     /// A MoveIt SRDF whose `<disable_collisions>` link pairs are not checked for self-collision
     /// (pairs touching in the rest pose never are). Default none.
     pub srdf: Option<PathBuf>,
@@ -163,6 +170,7 @@ impl Default for SceneConfig {
             grip: None,
             package_paths: PackagePaths::default(),
             joint_limits: BTreeMap::new(),
+            counterbalance: BTreeMap::new(),
             srdf: None,
             mount_position: [0.0, 1.05, 1.40],
             auto_mount: None,
@@ -214,6 +222,9 @@ impl SceneConfig {
         for (joint, limit) in &self.joint_limits {
             limit.validate().within(&format!("joint_limits.{joint}"))?;
         }
+        for (joint, &share) in &self.counterbalance {
+            check_range(&format!("counterbalance.{joint}"), share, 0.0, 1.0)?;
+        }
         self.bat.validate().within("bat")?;
         self.actuators.validate().within("actuators")?;
         self.impact.validate().within("impact")?;
@@ -234,6 +245,7 @@ impl SceneConfig {
             urdf: &self.urdf,
             package_paths: &self.package_paths,
             joint_limits: &self.joint_limits,
+            counterbalance: &self.counterbalance,
             end_link: &self.end_link,
             joints: &self.joints,
             bat: &self.bat,

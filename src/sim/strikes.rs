@@ -86,10 +86,12 @@ pub struct Obstacle {
 /// Which links are never tested against each other for self-contact: a link and itself, links
 /// on one rigid body, links on two bodies joined directly by a joint (as MuJoCo excludes a body's
 /// contacts with its parent: a wrist sensor fixed to the last link touches the link before it
-/// across their joint by design); a link on a prismatic joint (a finger) counts as part of its
-/// parent, since fingers touch what the hand holds by design.
+/// across their joint by design); a link on a prismatic joint (a finger) or on a follower (a
+/// finger coupled to the hand's joint) counts as part of its parent, since fingers touch what the
+/// hand holds by design.
 pub struct LinkAdjacency {
-    /// Per link: the link it counts as (itself, or the nearest ancestor not on a prismatic joint).
+    /// Per link: the link it counts as (itself, or the nearest ancestor on neither a prismatic
+    /// joint nor a follower).
     group: Vec<usize>,
     /// Per link: its rigid body.
     body: Vec<usize>,
@@ -103,7 +105,10 @@ impl LinkAdjacency {
         let group = (0..model.links().len())
             .map(|mut l| {
                 while let Some(j) = model.parent_joint(l) {
-                    if model.joints()[j].kind != JointKind::Prismatic {
+                    if !matches!(
+                        model.joints()[j].kind,
+                        JointKind::Prismatic | JointKind::Follower
+                    ) {
                         break;
                     }
                     l = model.joints()[j].parent;

@@ -640,6 +640,15 @@ impl SwingSim {
                 .robot
                 .set_motors(&mut self.scene.world, &self.commands);
         }
+        if self.scene.model.is_counterbalanced() {
+            let springs = self
+                .scene
+                .model
+                .spring_torques(&self.q, &self.scene.mount.rotation);
+            self.scene
+                .robot
+                .add_joint_torques(&mut self.scene.world, &springs);
+        }
         let resting = implicit && self.rests_on_a_stop();
         let params = &mut self.scene.world.integration_parameters;
         params.num_solver_iterations = if strike {

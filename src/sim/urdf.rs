@@ -149,6 +149,10 @@ pub enum JointKind {
     Prismatic,
     /// Six degrees of freedom (a base's virtual joint to the world): held at its zero pose.
     Floating,
+    /// A hinge that follows a driven joint by its `<mimic>` (a finger coupled to a hand's
+    /// joint, a parallelogram's second link): made by [`crate::sim::model::RobotModel::compile`]
+    /// only, never read from a URDF; not driven by the swing.
+    Follower,
     /// Motion in the plane normal to the axis (a mobile base's virtual joint): held at its zero
     /// pose.
     Planar,
@@ -161,8 +165,9 @@ pub struct Joint {
     pub name: String,
     /// How it moves.
     pub kind: JointKind,
-    /// The joint it `<mimic>`s, if any (a mimic joint is held, see [`crate::sim::model`]).
-    pub mimic: Option<String>,
+    /// The joint it `<mimic>`s, if any (see [`crate::sim::model`]: it follows a driven leader
+    /// and is locked where a held one puts it).
+    pub mimic: Option<Mimic>,
     /// Index of the parent link in the links of the spec (or model) that holds it.
     pub parent: usize,
     /// Index of the child link in the same links.
@@ -184,6 +189,18 @@ pub struct Joint {
     pub damping: f64,
     /// Dry (Coulomb) friction (N·m).
     pub friction: f64,
+}
+
+/// A joint's `<mimic>`: its position is `multiplier · leader + offset`, as urdfdom reads it
+/// (multiplier 1 and offset 0 when absent).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mimic {
+    /// The leader's URDF name.
+    pub joint: String,
+    /// Follower per unit of leader (rad/rad, m/m, or m/rad).
+    pub multiplier: f64,
+    /// The follower's position when the leader is at 0 (rad or m).
+    pub offset: f64,
 }
 
 impl Joint {
@@ -789,10 +806,24 @@ fn joint_of(
     };
     let (effort, velocity) = joint_effort_and_speed(joint, kind)?;
     let (damping, friction) = joint_dynamics(joint)?;
+    let mimic = joint.mimic.as_ref().map(|m| Mimic {
+        joint: m.joint.clone(),
+        multiplier: m.multiplier.unwrap_or(1.0),
+        offset: m.offset.unwrap_or(0.0),
+    });
+    if let Some(m) = &mimic {
+        for (what, v) in [("multiplier", m.multiplier), ("offset", m.offset)] {
+            if !(v.is_finite() && v.abs() <= MAX_JOINT_VALUE) {
+                return Err(format!(
+                    "joint '{name}' has <mimic {what}=\"{v}\">; it must be a finite number within ±{MAX_JOINT_VALUE:e}"
+                ));
+            }
+        }
+    }
     Ok(Joint {
         name: name.clone(),
         kind,
-        mimic: joint.mimic.as_ref().map(|m| m.joint.clone()),
+        mimic,
         parent: tree.position_of(&joint.parent.link),
         child: tree.position_of(&joint.child.link),
         origin,

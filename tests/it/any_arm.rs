@@ -110,6 +110,62 @@ fn every_arm_as_shipped_loads_stands_holds_a_bat_and_hits_on_the_sweet_spot() {
     }
 }
 
+/// PR2's arm is sized for its spring counterbalance, which its URDF leaves out: as shipped the
+/// shoulder cannot hold the arm up (refused in one line that names the option); with the spring
+/// modelled it stands, holds a bat and meets the ball on the sweet spot.
+#[test]
+fn a_counterbalanced_arm_swings_with_its_spring_and_is_refused_without_it() {
+    let Some(data) = robot_data() else { return };
+    let mut config = config(
+        &data,
+        "robots/pr2_description/urdf/pr2.urdf",
+        "r_gripper_palm_link",
+    );
+    let refused = config
+        .scene
+        .load_robot()
+        .expect_err("PR2 holds its arm unbalanced");
+    let message = refused.to_string();
+    assert!(
+        message.contains("r_shoulder_lift_joint") && message.contains("scene.counterbalance"),
+        "{message}"
+    );
+    config
+        .scene
+        .counterbalance
+        .insert("r_shoulder_lift_joint".into(), 1.0);
+    let robot = config.scene.load_robot().unwrap_or_else(|e| panic!("{e}"));
+    assert!(robot.held.is_some(), "no bat attached");
+    let generated = load_and_generate(&config).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        generated.on_the_sweet_spot(),
+        "the demonstration meets the ball {:.3} m from the sweet spot",
+        generated.from_sweet_spot_m
+    );
+    assert!(generated.outcome.flight_distance_m > 0.0);
+    // A share outside [0, 1] and a joint that is not driven are refused by name.
+    config
+        .scene
+        .counterbalance
+        .insert("r_shoulder_lift_joint".into(), 1.5);
+    let e = config.scene.validate().expect_err("share 1.5").to_string();
+    assert!(e.contains("counterbalance.r_shoulder_lift_joint"), "{e}");
+    config.scene.counterbalance.clear();
+    config
+        .scene
+        .counterbalance
+        .insert("head_pan_joint".into(), 1.0);
+    let e = config
+        .scene
+        .load_robot()
+        .expect_err("off the chain")
+        .to_string();
+    assert!(
+        e.contains("head_pan_joint") && e.contains("counterbalance"),
+        "{e}"
+    );
+}
+
 #[test]
 fn robot_software_inertials_load_where_they_ship() {
     let Some(data) = robot_data() else { return };

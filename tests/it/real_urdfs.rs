@@ -280,7 +280,7 @@ fn an_arm_of_meshes_through_a_package_path_loads_swings_and_hits_the_ball() {
         held,
         [
             "finger_left_joint (prismatic)",
-            "finger_right_joint (mimics finger_left_joint)"
+            "finger_right_joint (mimics finger_left_joint: locked at 0)"
         ]
     );
     let finger = &model.links()[model.link_index("finger_left").unwrap()];
