@@ -6,7 +6,10 @@
 //!
 //! ## Layout, by concept
 //! Data flows one way: configuration → [`experiment`] (task, policy, learner) → [`train`]
-//! (rollouts in parallel, update) → observers ([`record`], checkpoints, progress).
+//! (rollouts in parallel, update) → observers ([`record`], checkpoints, progress). Modules are
+//! layered, and a module names only modules below it (checked by `tests/it/layers.rs`): error,
+//! json, rng, files, assets, control, policy, dmp, sim, rollout, learn, tasks, train, saved,
+//! experiment, compare, record, config; the binary's `cli` above all.
 //! - [`sim`]: the physical world — URDF loading with validation ([`sim::urdf`]) and its meshes
 //!   ([`sim::mesh`]), one Rapier multibody per robot with torque- and speed-limited actuators
 //!   (Hill-type for the shipped arm; [`sim::robot`], [`sim::actuator`]), the T-ball scene
@@ -25,7 +28,8 @@
 //!   observers (start, update, finish) and its serialisable run state.
 //! - [`experiment`]: configured runs of each task behind one trait, checkpointed and resumable.
 //! - [`compare`]: learners over many seeds, sharded and merged; the table and its plot.
-//! - [`files`]: atomic writes and the versioned JSON files (policy, checkpoint, summary).
+//! - [`files`]: atomic writes, the versioned JSON loader, the summary; [`saved`]: the formats
+//!   that know tasks and runs (policy files, checkpoints); [`control`]: the Riccati solution.
 //! - [`record`]: Rerun recordings of swings, runs and comparisons, with their layouts.
 //! - [`error`], [`rng`], [`json`]: the error type with exit codes; seeded streams; JSON helpers.
 //!
@@ -37,8 +41,8 @@
 //! ## Limitations
 //! The shipped arm alone, from a fixed shoulder (no trunk rotation, legs or second arm); no wind;
 //! the arm's recoil from the impact is not applied; concave collision meshes collide as convex
-//! parts (V-HACD); prismatic joints are held at zero by their motors, `<mimic>` joints locked,
-//! floating and planar joints held at their zero pose; the primitive's goal is not learned by default (its
+//! parts (V-HACD); prismatic joints are held at zero by their motors, floating and planar joints
+//! held at their zero pose; the primitive's goal is not learned by default (its
 //! weights and its duration are); the learned swing settles on the tee's edge with the wrists
 //! at their torque caps (docs/learning.md); LSTD-Q's actor steps between batches.
 //!
@@ -51,6 +55,7 @@
 pub mod assets;
 pub mod compare;
 pub mod config;
+pub mod control;
 pub mod dmp;
 pub mod error;
 pub mod experiment;
@@ -62,6 +67,7 @@ pub mod policy;
 pub mod record;
 pub mod rng;
 pub mod rollout;
+pub mod saved;
 pub mod sim;
 pub mod tasks;
 pub mod train;

@@ -11,11 +11,10 @@ use nac_sim::experiment::{
     self, Built, CheckpointOf, CheckpointTarget, Experiment, Finished, RunOptions, load_checkpoint,
 };
 use nac_sim::files::outputs::{OutputKind, ResumeCheck, record_written};
-use nac_sim::files::{
-    self, PolicyFile, RunLock, RunOutputs, Summary, VersionedFile, checkpoint_path,
-};
+use nac_sim::files::{self, RunLock, RunOutputs, Summary, VersionedFile, checkpoint_path};
 use nac_sim::record::{Recorder, RecordingTarget};
 use nac_sim::rollout::Task;
+use nac_sim::saved::PolicyFile;
 use nac_sim::train::{
     CurvePoint, FinishContext, Observer, Observers, StartContext, StopRequest, UpdateContext,
     thread_pool,

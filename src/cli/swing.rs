@@ -7,8 +7,9 @@ use clap::Args;
 
 use nac_sim::Error;
 use nac_sim::error::Within;
-use nac_sim::files::{self, PolicyFile, Summary};
+use nac_sim::files::{self, Summary};
 use nac_sim::record::{Recorder, RecordingTarget, log_single_swing, paths, send_swing_layout};
+use nac_sim::saved::PolicyFile;
 use nac_sim::sim::swing::SwingOutcome;
 use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, mean_swing, run_swing};
 

@@ -6,9 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, Within, check_range};
 use crate::experiment::{Experiment, Finished, StatsOf, validate_learning};
-use crate::files::{PolicyFile, PrimitiveFile};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
+use crate::saved::{PolicyFile, PrimitiveFile};
 use crate::sim::swing::SwingOutcome;
 use crate::tasks::baseball::{Baseball, BaseballStats, SwingConfig, SwingSetup, mean_swing};
 use crate::train::{CurvePoint, TrainConfig};

@@ -3,12 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::discrete_riccati;
 use crate::error::{Error, Result, Within, check_range};
 use crate::experiment::{
     Experiment, ExperimentResult, Figures, Finished, NoPreset, learner_and_train_accessors,
     validate_learning,
 };
-use crate::learn::analytic_lqr::{FieldPoint, ScalarLqr, discrete_riccati};
+use crate::learn::analytic_lqr::{FieldPoint, ScalarLqr};
 use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
 use crate::tasks::lqr::{Lqr, LqrConfig};

@@ -19,10 +19,11 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::error::{Error, Result, Within};
-use crate::files::{self, Checkpoint, RunOutputs, checkpoint_path};
+use crate::files::{self, RunOutputs, checkpoint_path};
 use crate::learn::{Algorithm, LearnerConfig};
 use crate::policy::Policy;
 use crate::rollout::Task;
+use crate::saved::Checkpoint;
 use crate::train::{CurvePoint, Observer, Observers, Run, TrainConfig, UpdateContext};
 
 /// The statistics type of an experiment's task.

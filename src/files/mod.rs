@@ -2,11 +2,10 @@
 //! beside the target, then renamed), so a failed or interrupted run never leaves a half-written or
 //! clobbered file; every JSON document that is read back (policies, checkpoints, summaries) is a
 //! [`VersionedFile`] that starts with `"format"` and `"version"` and goes through one loader,
-//! [`load`], which names the file in every error.
+//! [`load`], which names the file in every error. The bottom layer: it knows no task, learner or
+//! run; the formats that do (policy files, checkpoints) are [`crate::saved`]'s.
 
-mod checkpoint;
 pub mod outputs;
-mod policy;
 mod run_lock;
 mod summary;
 
@@ -18,8 +17,7 @@ use serde::de::DeserializeOwned;
 
 use crate::error::{Error, Result};
 
-pub use checkpoint::{Checkpoint, RunOutputs, checkpoint_path};
-pub use policy::{PolicyFile, PrimitiveFile};
+pub use outputs::{RunOutputs, checkpoint_path};
 pub use run_lock::RunLock;
 pub use summary::Summary;
 

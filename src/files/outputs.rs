@@ -5,13 +5,38 @@
 //! else is refused before the run starts, naming the field and the path. Outputs named on the
 //! command line (or by the Python call) go where they say.
 
+use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::error::{Error, Result};
-use crate::files::RunOutputs;
+
+/// The outputs of a run, kept in its checkpoints so that a resumed run writes where the original
+/// would have (absolute paths), within the rule of this module.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunOutputs {
+    /// The `.rrd` recording (none: not recorded to a file).
+    pub recording: Option<PathBuf>,
+    /// The Rerun viewer the run streamed to, if any.
+    pub viewer: Option<String>,
+    /// The JSON summary.
+    pub summary: Option<PathBuf>,
+    /// The learned policy file (baseball).
+    pub policy: Option<PathBuf>,
+    /// The SHA-256 (hex) of each output file as this run last wrote it, by path: what a resumed
+    /// run may overwrite outside its run directory. Empty in checkpoints of nac-sim 0.1.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub written: BTreeMap<PathBuf, String>,
+}
+
+/// The checkpoint file of a run folder.
+pub fn checkpoint_path(run_dir: &Path) -> PathBuf {
+    run_dir.join("checkpoint.json")
+}
 
 /// The SHA-256 of the regular file at `path` (hex); `None` when nothing is there. A symbolic
 /// link or a special file is an error: an output is a regular file.

@@ -4,7 +4,6 @@
 //!   `u ~ N(k x, σ²)`, θ = (k, σ): the expected return J over a horizon H (or infinite, γ < 1), its
 //!   gradient, the Fisher matrix `F = Σₜ γᵗ E[∇log π ∇log πᵀ]` and the natural gradient F⁻¹∇J.
 //!   With γ = 1 this F is eNAC's regression matrix in expectation, so eNAC estimates F⁻¹∇J.
-//! - [`discrete_riccati`]: the optimal gain of a discounted LQR (u = K x).
 //! - [`DeterministicLq`]: a deterministic n-state LQR under u = K x from a fixed start, with the
 //!   exact gradient of its return with respect to K (forward sensitivities).
 
@@ -188,43 +187,6 @@ impl ScalarLqr {
     }
 }
 
-/// The optimal gain K (u = K x) and value matrix P (V = −xᵀPx) of the discounted LQR
-/// `x' = A x + B u`, cost `xᵀQx + uᵀRu`, by iterating the discrete Riccati equation.
-pub fn discrete_riccati(
-    a: &DMatrix<f64>,
-    b: &DMatrix<f64>,
-    q: &DMatrix<f64>,
-    r: &DMatrix<f64>,
-    gamma: f64,
-) -> Result<(DMatrix<f64>, DMatrix<f64>)> {
-    let mut p = q.clone();
-    let gain = |p: &DMatrix<f64>| -> Result<DMatrix<f64>> {
-        let lhs = r + b.transpose() * p * b * gamma;
-        let rhs = b.transpose() * p * a * gamma;
-        lhs.lu()
-            .solve(&rhs)
-            .map(|k| -k)
-            .ok_or_else(|| Error::invalid("lqr", "R + γ BᵀPB is singular"))
-    };
-    for _ in 0..1_000_000 {
-        let k = gain(&p)?;
-        let closed = a + b * &k;
-        let next = q + k.transpose() * r * &k + closed.transpose() * &p * &closed * gamma;
-        if !next.iter().all(|v| v.is_finite()) {
-            break;
-        }
-        let change = (&next - &p).abs().max();
-        p = next;
-        if change <= 1e-12 * p.abs().max().max(1.0) {
-            return Ok((gain(&p)?, p));
-        }
-    }
-    Err(Error::invalid(
-        "lqr",
-        "the Riccati iteration does not converge (no stabilising gain?)",
-    ))
-}
-
 /// A deterministic LQR `x' = A x + B u` under u = K x from a fixed x₀; reward −(xᵀQx + uᵀRu).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeterministicLq {
@@ -347,7 +309,7 @@ mod tests {
         let b = DMatrix::from_row_slice(1, 1, &[1.0]);
         let q = DMatrix::from_row_slice(1, 1, &[1.0]);
         let r = DMatrix::from_row_slice(1, 1, &[0.1]);
-        let (k, _) = discrete_riccati(&a, &b, &q, &r, 0.9).unwrap();
+        let (k, _) = crate::control::discrete_riccati(&a, &b, &q, &r, 0.9).unwrap();
         let lqr = ScalarLqr {
             horizon: None,
             gamma: 0.9,

@@ -17,8 +17,8 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use crate::control::discrete_riccati;
 use crate::error::{Error, Result, check_range};
-use crate::learn::analytic_lqr::discrete_riccati;
 use crate::rng::{Rng, uniform};
 use crate::tasks::lqr::quadratic_features;
 use crate::tasks::{NoStats, Step, Task};

@@ -12,8 +12,9 @@ use crate::fuzz_loaders::{cases, mutate_json, mutate_text};
 
 use nac_sim::experiment::Experiment as _;
 use nac_sim::experiment::baseball::BaseballExperiment;
-use nac_sim::files::{self, PolicyFile};
+use nac_sim::files;
 use nac_sim::rng::{Purpose, Rng, stream};
+use nac_sim::saved::PolicyFile;
 use rand::RngExt as _;
 use serde_json::Value;
 use std::path::{Path, PathBuf};

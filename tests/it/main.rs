@@ -17,6 +17,7 @@ mod fuzz_files;
 mod fuzz_loaders;
 mod hostile_files;
 mod kinematics;
+mod layers;
 mod learners;
 mod paper_claims;
 mod passive_dynamics;
