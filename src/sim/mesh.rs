@@ -1,7 +1,7 @@
 //! Meshes of real robot descriptions: resolving a URDF's mesh URI (`package://NAME/…` through
 //! package paths and `ROS_PACKAGE_PATH`, `file://…`, or a path relative to the URDF) and loading
-//! STL, OBJ and COLLADA files with mesh-loader into one triangle mesh, scaled by the URDF's
-//! `scale`.
+//! STL, OBJ and COLLADA files with mesh-loader, and glTF (`.glb`, `.gltf`) with the `gltf` crate
+//! ([`crate::sim::gltf_mesh`]), into one triangle mesh, scaled by the URDF's `scale`.
 //!
 //! Collisions use the convex hull of a mesh's vertices (parry's quickhull, computed once per
 //! mesh when the scene is built), exact for convex links; a concave mesh (volume under
@@ -287,7 +287,7 @@ fn binary_stl_headed_solid(path: &Path) -> Option<Vec<u8>> {
     Some(bytes)
 }
 
-/// Loads the mesh file at `path` (STL, OBJ or COLLADA, by extension) as one triangle mesh scaled
+/// Loads the mesh file at `path` (STL, OBJ, COLLADA or glTF, by extension) as one triangle mesh scaled
 /// by `scale`, with its convex hull (empty when the mesh spans less than [`MIN_HULL_VOLUME`]:
 /// such a mesh can be drawn but not collide).
 pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
@@ -311,21 +311,12 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
             "mesh {shown}: scale {scale:?} must be finite and non-zero"
         ));
     }
-    let binary_stl = binary_stl_headed_solid(path);
-    let scene = crate::panic_guard::catch_quietly(|| {
-        let loader = mesh_loader::Loader::default().merge_meshes(true);
-        match &binary_stl {
-            Some(bytes) => loader.load_stl_from_slice(bytes, path),
-            None => loader.load(path),
-        }
-    })
-    .map_err(|panic| format!("mesh {shown} is malformed (the mesh reader failed: {panic})"))?
-    .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
+    let parts = read_parts(path)?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
-    for mesh in &scene.meshes {
+    for (mesh_vertices, faces) in &parts {
         let base = vertices.len() as u32;
-        for v in &mesh.vertices {
+        for v in mesh_vertices {
             let p = [
                 f64::from(v[0]) * scale[0],
                 f64::from(v[1]) * scale[1],
@@ -336,8 +327,8 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
             }
             vertices.push(p);
         }
-        for f in &mesh.faces {
-            if f.iter().any(|i| *i as usize >= mesh.vertices.len()) {
+        for f in faces {
+            if f.iter().any(|i| *i as usize >= mesh_vertices.len()) {
                 return Err(format!(
                     "mesh {shown} has a face with a vertex index out of range"
                 ));
@@ -361,6 +352,32 @@ pub fn load(path: &Path, scale: [f64; 3]) -> Result<MeshData, String> {
         Vec::new()
     };
     Ok(MeshData::new(path.to_path_buf(), vertices, triangles, hull))
+}
+
+/// The meshes of the file at `path`, each as vertices (in the file's units) and triangles.
+fn read_parts(path: &Path) -> Result<Vec<crate::sim::gltf_mesh::Triangles>, String> {
+    let shown = path.display();
+    let malformed = |panic| format!("mesh {shown} is malformed (the mesh reader failed: {panic})");
+    if crate::sim::gltf_mesh::is_gltf(path) {
+        return crate::panic_guard::catch_quietly(|| crate::sim::gltf_mesh::read(path))
+            .map_err(malformed)?
+            .map_err(|e| format!("mesh {shown} {e}"));
+    }
+    let binary_stl = binary_stl_headed_solid(path);
+    let scene = crate::panic_guard::catch_quietly(|| {
+        let loader = mesh_loader::Loader::default().merge_meshes(true);
+        match &binary_stl {
+            Some(bytes) => loader.load_stl_from_slice(bytes, path),
+            None => loader.load(path),
+        }
+    })
+    .map_err(malformed)?
+    .map_err(|e| format!("mesh {shown} cannot be read: {e}"))?;
+    Ok(scene
+        .meshes
+        .into_iter()
+        .map(|m| (m.vertices, m.faces))
+        .collect())
 }
 
 #[cfg(test)]

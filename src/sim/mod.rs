@@ -9,6 +9,7 @@ pub mod actuator;
 pub mod bat;
 pub mod convert;
 pub mod flight;
+pub mod gltf_mesh;
 pub mod holding;
 pub mod ik;
 pub mod impact;
