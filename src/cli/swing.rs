@@ -98,12 +98,15 @@ pub fn run(args: SwingArgs) -> Result<()> {
         .transpose()?;
     let record = recorder.is_some() || args.joints_csv.is_some();
     let result = match &policy {
-        Some(file) => mean_swing(&setup, &file.policy, record)?,
+        Some(file) => mean_swing(&setup, &file.layout(&setup)?, &file.policy, record)?,
         None => run_swing(&setup, &setup.dmp.param_vector(), record)?,
     };
     print_report(&setup, &source, &result.outcome);
     if let (Some(path), Some(trace)) = (&args.joints_csv, &result.trace) {
-        files::write_atomically(path, trace.joints_csv(&setup.joint_names).as_bytes())?;
+        files::write_atomically(
+            path,
+            nac_sim::record::swing_report::joints_csv(trace, &setup.joint_names).as_bytes(),
+        )?;
         println!("  joint angles     {}", path.display());
     }
     if let Some(recorder) = recorder {
@@ -136,7 +139,7 @@ fn print_report(setup: &SwingSetup, source: &str, outcome: &SwingOutcome) {
         setup.dof()
     );
     super::print_robot(&setup.robot, &setup.config.scene.actuators);
-    for (label, value) in outcome.report() {
+    for (label, value) in nac_sim::record::swing_report::outcome_lines(outcome) {
         println!("  {label:<16} {value}");
     }
 }

@@ -17,7 +17,7 @@ use crate::record::layouts::send_baseball_layout;
 use crate::record::paths;
 use crate::record::recorder::recording_error;
 use crate::record::swing_log::{log_field, log_swing};
-use crate::tasks::baseball::{Baseball, BaseballStats, SwingSetup, mean_swing};
+use crate::tasks::baseball::{Baseball, BaseballStats, SwingSetup, ThetaLayout, mean_swing};
 use crate::train::{CurvePoint, FinishContext, Observer, StartContext, UpdateContext};
 
 /// How far the field map of a baseball run reaches (m).
@@ -27,7 +27,8 @@ const BASEBALL_MAP_REACH_M: f64 = 25.0;
 pub struct BaseballRecorder {
     stream: RecordingStream,
     curve: CurveLogger,
-    setup: Option<Arc<SwingSetup>>,
+    /// The run's swing and its θ's layout, from its start.
+    setup: Option<(Arc<SwingSetup>, ThetaLayout)>,
     record_every: usize,
     settings: String,
     /// (episodes, mean-swing distance, exploring mean) per curve point, for the chart.
@@ -173,10 +174,10 @@ impl BaseballRecorder {
         self.scalar("batch_distance_m", p.stats.batch_distance_m)?;
         self.chart()?;
         let update = p.update;
-        if let Some(setup) = self.setup.clone()
+        if let Some((setup, layout)) = self.setup.clone()
             && (update == 0 || last || update.is_multiple_of(self.record_every))
         {
-            let result = mean_swing(&setup, evaluated, true)?;
+            let result = mean_swing(&setup, &layout, evaluated, true)?;
             // Only the first and the last landing are labelled: the others crowd them.
             let label = (update == 0 || last)
                 .then(|| format!("update {update}: {:.1} m", result.outcome.flight_distance_m));
@@ -218,7 +219,7 @@ impl Observer<Baseball> for BaseballRecorder {
             ));
         }
         self.text(None)?;
-        self.setup = Some(setup);
+        self.setup = Some((setup, c.task.layout()));
         Ok(())
     }
 
@@ -263,7 +264,7 @@ impl Observer<Baseball> for BaseballRecorder {
         // the start then names a last update the run never reached; name the one it ended at.
         let planned = Self::recorded_updates(c.config.updates(), self.record_every);
         if planned.last() != Some(&p.update)
-            && let Some(setup) = &self.setup
+            && let Some((setup, _)) = &self.setup
         {
             let mut recorded: Vec<usize> = planned.into_iter().filter(|&u| u < p.update).collect();
             recorded.push(p.update);

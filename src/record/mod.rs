@@ -17,6 +17,7 @@ mod lqr_field;
 pub mod paths;
 mod recorder;
 mod swing_log;
+pub mod swing_report;
 
 pub use baseball_log::BaseballRecorder;
 pub use compare_log::log_comparison;

@@ -203,9 +203,7 @@ pub fn log_swing(
     log_joints(rec, &swing, setup, trace)?;
     let summary = std::iter::once(format!("**{}**\n", paths::swing_title(name)))
         .chain(
-            result
-                .outcome
-                .report()
+            super::swing_report::outcome_lines(&result.outcome)
                 .into_iter()
                 .map(|(label, value)| format!("- {label}: {value}")),
         )

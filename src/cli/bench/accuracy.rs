@@ -127,7 +127,7 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
     let run = MujocoRun {
         python,
         urdf: setup.urdf_path(),
-        joints_csv: trace.joints_csv(&setup.joint_names),
+        joints_csv: nac_sim::record::swing_report::joints_csv(trace, &setup.joint_names),
         bat_json: held_bat_json(&setup)?,
         steps,
         repeats: ROLLOUTS_PER_ROUND,
