@@ -10,7 +10,9 @@ use crate::learn::{Algorithm, LearnerConfig, StepRule};
 use crate::policy::{Exploration, Policy, Sigma};
 use crate::saved::{PolicyFile, PrimitiveFile};
 use crate::sim::swing::SwingOutcome;
-use crate::tasks::baseball::{Baseball, BaseballStats, SwingConfig, SwingSetup, mean_swing};
+use crate::tasks::baseball::{
+    Baseball, BaseballStats, SwingConfig, SwingSetup, ThetaLayout, mean_swing,
+};
 use crate::train::{CurvePoint, TrainConfig};
 
 /// Where the exploration noise enters.
@@ -298,7 +300,10 @@ impl BaseballExperiment {
             let at = curve.iter().find(|p| {
                 p.evaluation_return == finished.run.best.as_ref().map_or(f64::NAN, |b| b.1)
             });
-            file.flight_distance_m = mean_swing(setup, policy, false)?.outcome.flight_distance_m;
+            let layout = finished.task.layout();
+            file.flight_distance_m = mean_swing(setup, &layout, policy, false)?
+                .outcome
+                .flight_distance_m;
             file.policy = policy.clone();
             if let Some(p) = at {
                 file.update = p.update;
@@ -320,6 +325,7 @@ impl BaseballExperiment {
             update: run.update,
             episodes: run.episodes,
             flight_distance_m: run.curve.last().map_or(f64::NAN, |p| p.stats.distance_m),
+            episodic: Some(finished.task.layout().episodic()),
         }
     }
 }
@@ -419,14 +425,16 @@ impl Experiment for BaseballExperiment {
     fn build(&self) -> Result<(Baseball, Policy)> {
         let setup = SwingSetup::load(self.swing.clone()).within("swing")?;
         let policy = self.initial_policy(&setup)?;
-        let task = Baseball::for_episodic_dim(setup, false, policy.episodic_dim())?;
+        let layout = ThetaLayout::new(&setup, self.learn_duration, self.learn_goal);
+        let task = Baseball::with_layout(setup, false, &layout);
         Ok((task, policy))
     }
 
     fn summarize(&self, finished: &Finished<Self>) -> Result<BaseballSummary> {
         let setup = finished.task.setup();
-        let initial_swing = mean_swing(setup, &finished.initial, false)?.outcome;
-        let final_swing = mean_swing(setup, &finished.run.policy, false)?.outcome;
+        let layout = finished.task.layout();
+        let initial_swing = mean_swing(setup, &layout, &finished.initial, false)?.outcome;
+        let final_swing = mean_swing(setup, &layout, &finished.run.policy, false)?.outcome;
         let curve: Vec<BaseballPoint> = finished.run.curve.iter().map(BaseballPoint::of).collect();
         let first = curve.first().map_or(f64::NAN, |p| p.stats.distance_m);
         let last = curve.last().map_or(f64::NAN, |p| p.stats.distance_m);

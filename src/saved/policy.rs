@@ -6,7 +6,7 @@ use crate::dmp::{Dmp, DmpConfig};
 use crate::error::Result;
 use crate::files::VersionedFile;
 use crate::policy::Policy;
-use crate::tasks::baseball::SwingConfig;
+use crate::tasks::baseball::{EpisodicParameters, SwingConfig, SwingSetup, ThetaLayout};
 
 /// The primitive's fixed part, as saved with a policy.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,6 +52,20 @@ pub struct PolicyFile {
     pub episodes: usize,
     /// Its mean swing's flight distance when saved (m).
     pub flight_distance_m: f64,
+    /// Which episodic parameters follow the weights in θ; absent in files of nac-sim 0.2,
+    /// whose layout is inferred from their count ([`ThetaLayout::inferred`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub episodic: Option<EpisodicParameters>,
+}
+
+impl PolicyFile {
+    /// How its θ is laid out on the primitive of `setup`: as the file says, or inferred.
+    pub fn layout(&self, setup: &SwingSetup) -> Result<ThetaLayout> {
+        match self.episodic {
+            Some(episodic) => Ok(ThetaLayout::of_episodic(setup, episodic)),
+            None => ThetaLayout::inferred(setup, self.policy.episodic_dim()),
+        }
+    }
 }
 
 impl VersionedFile for PolicyFile {

@@ -177,6 +177,32 @@ fn short_run_improves_the_swing_deterministically_and_replays_exactly() {
         replay["flight_distance_m"].as_f64().unwrap().to_bits(),
         last.to_bits()
     );
+    // The file says which episodic parameters it has; one written before it did (no
+    // "episodic") replays alike, its layout inferred from their count.
+    let mut policy = json(&dir.path().join("one_policy.json"));
+    assert_eq!(
+        policy["episodic"],
+        serde_json::json!({"log_duration": true, "goal_offsets": false})
+    );
+    policy.as_object_mut().unwrap().remove("episodic");
+    fs::write(dir.path().join("old_policy.json"), policy.to_string()).unwrap();
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "swing",
+            "--policy",
+            "old_policy.json",
+            "--no-rrd",
+            "--summary",
+            "old.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    let old = json(&dir.path().join("old.json"));
+    assert_eq!(
+        old["flight_distance_m"].as_f64().unwrap().to_bits(),
+        last.to_bits()
+    );
 }
 
 #[test]
@@ -297,8 +323,12 @@ fn policy_files_of_the_wrong_size_or_another_arm_are_rejected() {
 /// takes is refused, naming it.
 #[test]
 fn a_learned_goal_offset_moves_where_that_joint_ends() {
-    use nac_sim::tasks::baseball::{mean_swing, weights_policy};
+    use nac_sim::tasks::baseball::{ThetaLayout, mean_swing, weights_policy};
     let setup = common::default_setup();
+    let (plain, goal) = (
+        ThetaLayout::new(&setup, false, false),
+        ThetaLayout::new(&setup, false, true),
+    );
     let dof = setup.dof();
     let params = setup.dmp.param_vector();
     let base = weights_policy(&setup, &params).unwrap();
@@ -308,8 +338,14 @@ fn a_learned_goal_offset_moves_where_that_joint_ends() {
         .unwrap()
         .with_episodic(offsets, vec![0.02; dof])
         .unwrap();
-    let a = mean_swing(&setup, &base, true).unwrap().trace.unwrap();
-    let b = mean_swing(&setup, &moved, true).unwrap().trace.unwrap();
+    let a = mean_swing(&setup, &plain, &base, true)
+        .unwrap()
+        .trace
+        .unwrap();
+    let b = mean_swing(&setup, &goal, &moved, true)
+        .unwrap()
+        .trace
+        .unwrap();
     let (qa, qb) = (a.q_des.last().unwrap(), b.q_des.last().unwrap());
     let shift = qb[1] - qa[1];
     assert!(
@@ -326,8 +362,20 @@ fn a_learned_goal_offset_moves_where_that_joint_ends() {
         .unwrap()
         .with_episodic(vec![0.0; 3], vec![0.1; 3])
         .unwrap();
-    let err = mean_swing(&setup, &odd, false).err().unwrap().to_string();
+    let err = mean_swing(&setup, &goal, &odd, false)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("3 episodic parameters"), "{err}");
+    // A file that does not say which episodic parameters it has: inferred from their count,
+    // refused where the count does not fit.
+    let err = ThetaLayout::inferred(&setup, 3).err().unwrap().to_string();
+    assert!(err.contains("3 episodic parameters"), "{err}");
+    assert_eq!(
+        ThetaLayout::inferred(&setup, 1).unwrap(),
+        ThetaLayout::new(&setup, true, false)
+    );
+    assert_eq!(ThetaLayout::inferred(&setup, dof).unwrap(), goal);
 }
 
 /// Learning the goal with the duration (the ridge regression, so that eNAC steps within a few

@@ -84,28 +84,18 @@ impl Baseball {
         self
     }
 
-    /// The task that runs a policy with `episodic_dim` episodic parameters: none; 1, the
-    /// log-duration; the arm's dof, the goal offsets; one more, the log-duration and then them.
-    pub fn for_episodic_dim(
-        setup: Arc<SwingSetup>,
-        record: bool,
-        episodic_dim: usize,
-    ) -> Result<Self> {
-        let dof = setup.dof();
-        let task = Self::new(setup, record);
-        match episodic_dim {
-            0 => Ok(task),
-            1 => Ok(task.learning_duration()),
-            d if d == dof => Ok(task.learning_goal()),
-            d if d == dof + 1 => Ok(task.learning_duration().learning_goal()),
-            d => Err(Error::invalid(
-                "policy",
-                format!(
-                    "{d} episodic parameters: a swing of {dof} joints takes 0, 1 (the log-duration), {dof} (goal offsets) or {} (both)",
-                    dof + 1
-                ),
-            )),
-        }
+    /// The task whose policies' θ is laid out by `layout` (its episodic parameters: the
+    /// log-duration, the goal offsets).
+    pub fn with_layout(setup: Arc<SwingSetup>, record: bool, layout: &ThetaLayout) -> Self {
+        let mut task = Self::new(setup, record);
+        task.learns_duration = layout.duration;
+        task.learns_goal = layout.goal;
+        task
+    }
+
+    /// How this task lays out a policy's θ.
+    pub fn layout(&self) -> ThetaLayout {
+        ThetaLayout::new(&self.setup, self.learns_duration, self.learns_goal)
     }
 
     /// The task with the primitive's duration an episodic parameter too: its logarithm relative
@@ -344,10 +334,25 @@ impl Task for Baseball {
     }
 }
 
-/// The mean swing of `policy` (no exploration), run exactly as the learning loop evaluates it;
-/// `record` keeps its trace. A policy with an episodic parameter learns the duration.
-pub fn mean_swing(setup: &Arc<SwingSetup>, policy: &Policy, record: bool) -> Result<SwingResult> {
-    let task = Baseball::for_episodic_dim(setup.clone(), record, policy.episodic_dim())?;
+/// The mean swing of `policy`, its θ laid out by `layout` (no exploration), run exactly as the
+/// learning loop evaluates it; `record` keeps its trace.
+pub fn mean_swing(
+    setup: &Arc<SwingSetup>,
+    layout: &ThetaLayout,
+    policy: &Policy,
+    record: bool,
+) -> Result<SwingResult> {
+    if policy.episodic_dim() != layout.episodic_dim() {
+        return Err(Error::invalid(
+            "policy",
+            format!(
+                "{} episodic parameters where its layout has {}",
+                policy.episodic_dim(),
+                layout.episodic_dim()
+            ),
+        ));
+    }
+    let task = Baseball::with_layout(setup.clone(), record, layout);
     // The swing draws nothing without exploration; the evaluation stream is passed for form.
     let mut rng = stream(0, Purpose::Evaluation, &[0]);
     Ok(run_episode(&task, policy, &mut rng, false)?.outcome)
@@ -371,6 +376,17 @@ pub fn weights_policy(setup: &SwingSetup, params: &[f64]) -> Result<Policy> {
 /// [`crate::dmp::Dmp::param_vector`]); `record` keeps its trace.
 pub fn run_swing(setup: &Arc<SwingSetup>, params: &[f64], record: bool) -> Result<SwingResult> {
     Ok(scored_swing(setup, params, record)?.0)
+}
+
+/// Which episodic parameters follow a swing policy's weights in θ, as a policy file records
+/// them (`"episodic": {"log_duration": true, "goal_offsets": false}`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EpisodicParameters {
+    /// The log-duration relative to the demonstration's.
+    pub log_duration: bool,
+    /// One goal offset per joint (rad).
+    pub goal_offsets: bool,
 }
 
 /// How the learners' θ of a swing is laid out: the primitive's weights (joint-major, see
@@ -397,6 +413,49 @@ impl ThetaLayout {
             basis: setup.basis_count(),
             duration,
             goal,
+        }
+    }
+
+    /// The layout whose episodic parameters `episodic` names.
+    pub fn of_episodic(setup: &SwingSetup, episodic: EpisodicParameters) -> Self {
+        Self::new(setup, episodic.log_duration, episodic.goal_offsets)
+    }
+
+    /// The layout of a policy with `episodic_dim` episodic parameters on the primitive of
+    /// `setup`, for files that do not say which they are (policy files of nac-sim 0.2): none; 1,
+    /// the log-duration; the arm's dof, the goal offsets; one more, both. A one-joint arm's
+    /// single parameter could be either, and is refused.
+    pub fn inferred(setup: &SwingSetup, episodic_dim: usize) -> Result<Self> {
+        let dof = setup.dof();
+        let (duration, goal) = match episodic_dim {
+            0 => (false, false),
+            1 if dof == 1 => {
+                return Err(Error::invalid(
+                    "policy",
+                    "one episodic parameter on a one-joint swing: the log-duration or the goal offset? The file does not say (give it \"episodic\")",
+                ));
+            }
+            1 => (true, false),
+            d if d == dof => (false, true),
+            d if d == dof + 1 => (true, true),
+            d => {
+                return Err(Error::invalid(
+                    "policy",
+                    format!(
+                        "{d} episodic parameters: a swing of {dof} joints takes 0, 1 (the log-duration), {dof} (goal offsets) or {} (both)",
+                        dof + 1
+                    ),
+                ));
+            }
+        };
+        Ok(Self::new(setup, duration, goal))
+    }
+
+    /// Its episodic parameters, as a policy file records them.
+    pub fn episodic(&self) -> EpisodicParameters {
+        EpisodicParameters {
+            log_duration: self.duration,
+            goal_offsets: self.goal,
         }
     }
 
@@ -498,9 +557,7 @@ pub fn scored_theta(
     record: bool,
 ) -> Result<(SwingResult, f64)> {
     let policy = layout.policy(setup, theta)?;
-    let mut task = Baseball::new(setup.clone(), record);
-    task.learns_duration = layout.duration;
-    task.learns_goal = layout.goal;
+    let task = Baseball::with_layout(setup.clone(), record, layout);
     let mut rng = stream(0, Purpose::Evaluation, &[0]);
     let rollout = run_episode(&task, &policy, &mut rng, false)?;
     let ret = rollout.trajectory.rewards.iter().sum();
