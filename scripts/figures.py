@@ -85,6 +85,20 @@ class Context:
             raise SystemExit(f"figures: `{shown}` failed ({out.returncode}):\n{out.stderr[-2000:]}")
         return out.stdout.replace(str(cwd) + "/", "")
 
+    def attempt(self, args: list[str], cwd: Path) -> tuple[int, str, str]:
+        """Runs `nac-sim ARGS` in `cwd` like `run`, but returns (exit code, stdout, stderr)
+        instead of failing on a non-zero exit."""
+        cwd.mkdir(parents=True, exist_ok=True)
+        shown = " ".join(["nac-sim"] + [str(a) for a in args])
+        for path, name in ((self.robot_data, "$ROBOT_DATA"), (self.corpus, "$CORPUS")):
+            if path:
+                shown = shown.replace(str(path), name)
+        self.commands.append(shown.replace(str(self.work) + "/", ""))
+        print(f"  $ {shown}", file=sys.stderr)
+        out = subprocess.run([str(self.nac_sim)] + [str(a) for a in args], cwd=cwd, capture_output=True, text=True)
+        clean = lambda t: t.replace(str(cwd) + "/", "").replace(str(self.corpus), "$CORPUS") if self.corpus else t
+        return out.returncode, clean(out.stdout), clean(out.stderr)
+
     def json(self, path: Path) -> Any:
         return json.loads(path.read_text(encoding="utf-8"))
 
@@ -475,6 +489,64 @@ def make_arms(ctx: Context) -> dict:
         summary.pop("curve", None)
         arms.append({"name": name, "end_link": end_link, "bat": bat, "summary": summary,
                      "policy": {"swing": {"scene": ctx.json(cwd / f"{stem}.policy.json")["swing"]["scene"]}}})
+    return {"arms": arms}
+
+
+# --- the corpus's other arms -------------------------------------------------------------------
+
+CORPUS_ARMS = ROOT / "tests" / "fixtures" / "corpus_arms.json"
+LEARNED_RATIO = 1.5
+
+
+def arm_outcome(arm: dict) -> str:
+    """`learns`, `refused` or `short` (ran, but below LEARNED_RATIO or off the sweet spot)."""
+    if arm["exit"] != 0:
+        return "refused"
+    s = arm["summary"]
+    a, b = s["initial_swing"], s["final_swing"]
+    ratio = b["flight_distance_m"] / a["flight_distance_m"] if a["flight_distance_m"] > 0 else 0.0
+    return "learns" if ratio >= LEARNED_RATIO else "short"
+
+
+def render_corpus_arms(d: dict) -> str:
+    rows, counts = [], {"learns": 0, "refused": 0, "short": 0}
+    for arm in d["arms"]:
+        outcome = arm_outcome(arm)
+        counts[outcome] += 1
+        if arm["exit"] != 0:
+            rows.append([f"{arm['name']} (`{arm['end_link']}`)", "", "refused", arm["refusal"].replace("|", "\\|")])
+            continue
+        a, b = arm["summary"]["initial_swing"], arm["summary"]["final_swing"]
+        ratio = b["flight_distance_m"] / a["flight_distance_m"] if a["flight_distance_m"] > 0 else 0.0
+        rows.append([f"{arm['name']} (`{arm['end_link']}`)", str(len(a["joints"])),
+                     "learns" if outcome == "learns" else f"below {LEARNED_RATIO}×",
+                     f"{a['flight_distance_m']:.2f} → {b['flight_distance_m']:.2f} m ({ratio:.2f}×), bat {b['bat_speed_mps']:.2f} m/s"])
+    total = len(d["arms"])
+    summary = (f"{total} arms: {counts['learns']} learn (≥ {LEARNED_RATIO}× in 300 episodes), "
+               f"{counts['refused']} refused in one line, {counts['short']} below {LEARNED_RATIO}×.\n\n")
+    return summary + table(["arm (end link)", "joints", "outcome", "300 episodes of the defaults, seed 1"], rows)
+
+
+@figure("corpus_arms", "the URDF corpus's other arms, 300 episodes each (about 15 min; not re-run in CI)",
+        needs=("corpus",))(render_corpus_arms)
+def make_corpus_arms(ctx: Context) -> dict:
+    arms = []
+    for arm in json.loads(CORPUS_ARMS.read_text(encoding="utf-8"))["arms"]:
+        stem = "".join(c if c.isalnum() else "_" for c in arm["name"])
+        cwd = ctx.work / "corpus_arms"
+        code, out, err = ctx.attempt(["baseball", "--urdf", ctx.corpus / arm["urdf"], "--end-link", arm["end_link"],
+                                      "--episodes", "300", "--seed", "1", "--no-rrd", "--run-dir", f"{stem}.run",
+                                      "--policy-out", f"{stem}.policy.json", "--summary", f"{stem}.json",
+                                      *arm.get("options", [])], cwd)
+        entry = {"name": arm["name"], "end_link": arm["end_link"], "exit": code}
+        if code == 0:
+            summary = ctx.json(cwd / f"{stem}.json")
+            summary.pop("curve", None)
+            entry["summary"] = summary
+        else:
+            lines = [l for l in err.strip().splitlines() if l.strip()]
+            entry["refusal"] = lines[-1].removeprefix("error: ") if lines else f"exit {code}"
+        arms.append(entry)
     return {"arms": arms}
 
 

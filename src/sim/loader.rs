@@ -18,10 +18,16 @@ use crate::sim::bat::{BatChoice, BatModel, BatSpec};
 use crate::sim::holding::{automatic_grip, choose_bat, grip_pose};
 use crate::sim::ik::LinkPoints;
 use crate::sim::mesh::PackagePaths;
-use crate::sim::model::{Attachment, Drive, ModelError, RobotModel};
+use crate::sim::model::{Attachment, Drive, HeldReason, ModelError, RobotModel};
 use crate::sim::srdf::{Unchecked, UncheckedPair, srdf_pairs, touching_at_rest};
 use crate::sim::strikes::LinkAdjacency;
 use crate::sim::urdf::{ActuatorLimit, RobotSpec};
+
+/// The fastest a driven joint may be limited to (rad/s): above the fastest human joint, a
+/// baseball pitcher's shoulder in internal rotation (about 7,000°/s, 122 rad/s: Fleisig et al.
+/// 1995, Am J Sports Med 23(2):233–239), and far above robot arms' (UR10 2.1–3.1, Panda 2.6
+/// rad/s); descriptions written for simulators carry placeholders beyond it (icub-models' 50,000).
+pub const MAX_JOINT_SPEED: f64 = 200.0;
 
 /// The name of an attached bat's link and of the joint that fixes it to the end link.
 const BAT_LINK: &str = "bat";
@@ -141,9 +147,33 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
     };
     let arm = compile(None)?;
     if arm.dof() == 0 {
+        let unactuated: Vec<&str> = arm
+            .held()
+            .iter()
+            .filter(|h| h.reason == HeldReason::NoActuator)
+            .map(|h| h.name.as_str())
+            .collect();
+        let why = if unactuated.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " with an actuator: the URDF gives {} no effort or velocity limit (give them with --joint-limit NAME=EFFORT,VELOCITY, scene.joint_limits)",
+                unactuated.join(", ")
+            )
+        };
         return Err(urdf_error(format!(
-            "has no revolute or continuous joint between its root and '{}' to drive",
+            "has no revolute or continuous joint between its root and '{}' to drive{why}",
             source.end_link
+        )));
+    }
+    if let Some(joint) = arm
+        .joints()
+        .iter()
+        .find(|j| j.is_actuated() && j.velocity > MAX_JOINT_SPEED)
+    {
+        return Err(urdf_error(format!(
+            "joint '{}' has a velocity limit of {} rad/s, beyond any actuator's or limb's (at most {MAX_JOINT_SPEED} rad/s: a pitcher's shoulder turns at about 120): a placeholder, which would let the swing outrun any real arm; give the joint's real limits with --joint-limit {}=EFFORT,VELOCITY (scene.joint_limits)",
+            joint.name, joint.velocity, joint.name
         )));
     }
     let grip_for = |bat: &BatSpec| match source.grip {

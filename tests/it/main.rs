@@ -7,6 +7,7 @@ mod as_dependency;
 mod baseball;
 mod common;
 mod compare;
+mod corpus_arms;
 mod credible_physics;
 mod docs_figures;
 mod driven_dynamics;

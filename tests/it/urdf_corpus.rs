@@ -67,7 +67,9 @@ const EXTENSIONS: [(&str, &str); 1] = [("capsule", "<capsule> geometry")];
 const TOLERANCE: f64 = 1e-9;
 const GRAVITY_TOLERANCE: f64 = 1e-6;
 
-fn corpus() -> Option<PathBuf> {
+/// The corpus folder (`NAC_SIM_URDF_CORPUS`), or `None` with a note where it was not fetched; a
+/// failure instead where `NAC_SIM_REQUIRE_URDF_CORPUS` is set.
+pub fn corpus() -> Option<PathBuf> {
     let dir = std::env::var_os("NAC_SIM_URDF_CORPUS").map(PathBuf::from);
     match dir {
         Some(dir) if dir.join(".complete-1").exists() => Some(dir),

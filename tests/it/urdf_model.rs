@@ -306,6 +306,75 @@ fn another_arm_with_a_differently_named_end_link_swings() {
     assert_eq!(summary["contact"], true);
 }
 
+/// A placeholder speed limit (descriptions for simulators write 50,000 rad/s) is refused before
+/// any swing, naming the joint and the option that gives real limits; with them it swings. Joints
+/// without any actuator limit are named too.
+#[test]
+fn placeholder_and_missing_actuator_limits_are_refused_naming_the_joints() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    let real = r#"effort="58" velocity="37""#;
+    assert!(good.contains(real));
+    std::fs::write(
+        dir.path().join("fast.urdf"),
+        good.replace(real, r#"effort="58" velocity="50000""#),
+    )
+    .unwrap();
+    let out = common::nac_sim(dir.path(), &["swing", "--urdf", "fast.urdf", "--no-rrd"]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = common::stderr(&out);
+    assert!(
+        e.contains("'elbow'") && e.contains("50000 rad/s") && e.contains("--joint-limit elbow="),
+        "{e}"
+    );
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "swing",
+            "--urdf",
+            "fast.urdf",
+            "--joint-limit",
+            "elbow=58,37",
+            "--no-rrd",
+            "--summary",
+            "s.json",
+        ],
+    );
+    assert!(out.status.success(), "{}", common::stderr(&out));
+    // No actuator on the chain (effort and velocity 0, as rtb-data's PUMA 560 ships them):
+    // every joint named.
+    let bare = zero_actuator_limits(&good);
+    std::fs::write(dir.path().join("bare.urdf"), bare).unwrap();
+    let out = common::nac_sim(dir.path(), &["swing", "--urdf", "bare.urdf", "--no-rrd"]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = common::stderr(&out);
+    assert!(
+        e.contains("shoulder_yaw, shoulder_pitch") && e.contains("--joint-limit"),
+        "{e}"
+    );
+}
+
+/// `text` with every `effort="…"` and `velocity="…"` attribute set to 0.
+fn zero_actuator_limits(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    loop {
+        let next = ["effort=\"", "velocity=\""]
+            .iter()
+            .filter_map(|k| rest.find(k).map(|i| (i, k.len())))
+            .min();
+        let Some((i, len)) = next else {
+            out.push_str(rest);
+            return out;
+        };
+        out.push_str(&rest[..i + len]);
+        out.push_str("0\"");
+        let after = &rest[i + len..];
+        rest = &after[after.find('"').unwrap() + 1..];
+    }
+}
+
 #[test]
 fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings_them_together() {
     use nac_sim::sim::srdf::{Unchecked, srdf_pairs};
