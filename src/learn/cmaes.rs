@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::learn::power::require_parameter_draws;
-use crate::learn::{Diagnostics, Learner, Update, check_batch};
+use crate::learn::{Diagnostics, Learner, LearnerState, Update, check_batch};
 use crate::policy::{Exploration, Policy};
 use crate::rollout::Trajectory;
 
@@ -25,8 +25,9 @@ pub struct Cmaes {
 }
 
 /// CMA-ES's state between updates.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-struct CmaState {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CmaState {
     /// Global step size σ.
     sigma: f64,
     /// Diagonal of C.
@@ -105,13 +106,24 @@ impl Learner for Cmaes {
         Ok(())
     }
 
-    fn state(&self) -> Result<serde_json::Value> {
-        crate::learn::encode_state("cmaes", &self.state)
+    fn state(&self) -> LearnerState {
+        self.state
+            .clone()
+            .map_or(LearnerState::None, LearnerState::Cmaes)
     }
 
-    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
-        self.state = crate::learn::decode_state("cmaes", state)?;
-        Ok(())
+    fn restore(&mut self, state: LearnerState) -> Result<()> {
+        match state {
+            LearnerState::Cmaes(s) => {
+                self.state = Some(s);
+                Ok(())
+            }
+            LearnerState::None => {
+                self.state = None;
+                Ok(())
+            }
+            other => Err(other.not_for("cmaes")),
+        }
     }
 
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {

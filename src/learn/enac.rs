@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
-use crate::learn::{Diagnostics, Learner, StepRule, Update, angle_deg, check_batch};
+use crate::learn::{Diagnostics, Learner, LearnerState, StepRule, Update, angle_deg, check_batch};
 use crate::rollout::Trajectory;
 
 /// The regression's sufficient statistics.
@@ -95,8 +95,9 @@ pub struct Enac {
 }
 
 /// eNAC's statistics between batches.
-#[derive(serde::Serialize, serde::Deserialize)]
-struct EnacState {
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnacState {
     statistics: EnacStatistics,
     history: Vec<DVector<f64>>,
 }
@@ -355,21 +356,23 @@ impl Learner for Enac {
         }
     }
 
-    fn state(&self) -> Result<serde_json::Value> {
-        crate::learn::encode_state(
-            "enac",
-            &EnacState {
-                statistics: self.statistics.clone(),
-                history: self.history.iter().cloned().collect(),
-            },
-        )
+    fn state(&self) -> LearnerState {
+        LearnerState::Enac(EnacState {
+            statistics: self.statistics.clone(),
+            history: self.history.iter().cloned().collect(),
+        })
     }
 
-    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
-        let s: EnacState = crate::learn::decode_state("enac", state)?;
-        self.statistics = s.statistics;
-        self.history = s.history.into();
-        Ok(())
+    fn restore(&mut self, state: LearnerState) -> Result<()> {
+        match state {
+            LearnerState::Enac(s) => {
+                self.statistics = s.statistics;
+                self.history = s.history.into();
+                Ok(())
+            }
+            LearnerState::None => Ok(()),
+            other => Err(other.not_for("enac")),
+        }
     }
 
     /// Drops the regression's rows: they were taken at policies the run has left.

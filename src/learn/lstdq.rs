@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
 use crate::learn::{
-    Diagnostics, Learner, StepRule, Update, angle_deg, check_batch, fisher_estimate,
+    Diagnostics, Learner, LearnerState, StepRule, Update, angle_deg, check_batch, fisher_estimate,
 };
 use crate::rollout::Trajectory;
 
@@ -81,8 +81,9 @@ impl LstdQ {
 }
 
 /// LSTD-Q's statistics between batches.
-#[derive(serde::Serialize, serde::Deserialize)]
-struct LstdState {
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LstdState {
     a: Option<DMatrix<f64>>,
     b: Option<DVector<f64>>,
     previous: Option<DVector<f64>>,
@@ -93,23 +94,25 @@ impl Learner for LstdQ {
         "lstdq"
     }
 
-    fn state(&self) -> Result<serde_json::Value> {
-        crate::learn::encode_state(
-            "lstdq",
-            &LstdState {
-                a: self.a.clone(),
-                b: self.b.clone(),
-                previous: self.previous.clone(),
-            },
-        )
+    fn state(&self) -> LearnerState {
+        LearnerState::Lstdq(LstdState {
+            a: self.a.clone(),
+            b: self.b.clone(),
+            previous: self.previous.clone(),
+        })
     }
 
-    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
-        let s: LstdState = crate::learn::decode_state("lstdq", state)?;
-        self.a = s.a;
-        self.b = s.b;
-        self.previous = s.previous;
-        Ok(())
+    fn restore(&mut self, state: LearnerState) -> Result<()> {
+        match state {
+            LearnerState::Lstdq(s) => {
+                self.a = s.a;
+                self.b = s.b;
+                self.previous = s.previous;
+                Ok(())
+            }
+            LearnerState::None => Ok(()),
+            other => Err(other.not_for("lstdq")),
+        }
     }
 
     fn min_batch(&self, _dim: usize) -> usize {

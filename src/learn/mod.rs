@@ -316,35 +316,61 @@ pub trait Learner: Send {
     }
     /// Digests a batch; `gamma` is the task's discount.
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update>;
-    /// The statistics it carries between batches, for a checkpoint (null when none).
-    fn state(&self) -> Result<serde_json::Value> {
-        Ok(serde_json::Value::Null)
+    /// The statistics it carries between batches, for a checkpoint. Default: none.
+    fn state(&self) -> LearnerState {
+        LearnerState::None
     }
-    /// Restores statistics saved by [`Learner::state`].
-    fn restore(&mut self, _state: serde_json::Value) -> Result<()> {
-        Ok(())
+    /// Restores statistics saved by [`Learner::state`]; none leaves it as new, another
+    /// learner's are refused. Default: none carried.
+    fn restore(&mut self, state: LearnerState) -> Result<()> {
+        match state {
+            LearnerState::None => Ok(()),
+            other => Err(other.not_for(self.name())),
+        }
     }
 }
 
-/// Encodes a learner's statistics for a checkpoint; a failure is an internal error, never a
-/// silent `null`.
-pub fn encode_state<T: serde::Serialize>(
-    learner: &'static str,
-    state: &T,
-) -> Result<serde_json::Value> {
-    serde_json::to_value(state)
-        .map_err(|e| Error::Internal(format!("{learner} cannot save its statistics: {e}")))
+/// What a learner carries between batches, as a checkpoint holds it: its own statistics, or
+/// none. Written without a tag, as the learner's fields (null for none), as checkpoints always
+/// held them; no two learners' statistics have the same fields, so reading one back finds its
+/// learner's variant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum LearnerState {
+    /// Nothing carried (REINFORCE, GPOMDP; CMA-ES before its first generation).
+    None,
+    /// eNAC's regression statistics and recent estimates.
+    Enac(enac::EnacState),
+    /// LSTD-Q(λ)'s A, b and last estimate.
+    Lstdq(lstdq::LstdState),
+    /// PoWER's kept rollouts.
+    Power(power::PowerState),
+    /// CMA-ES's step size, covariance and evolution paths.
+    Cmaes(cmaes::CmaState),
 }
 
-/// Decodes a learner's saved statistics.
-pub fn decode_state<T: serde::de::DeserializeOwned>(
-    learner: &'static str,
-    state: serde_json::Value,
-) -> Result<T> {
-    serde_json::from_value(state).map_err(|e| Error::Learner {
-        learner,
-        message: format!("cannot restore its statistics: {e}"),
-    })
+impl LearnerState {
+    /// The learner whose statistics these are (`none` for none).
+    pub fn learner(&self) -> &'static str {
+        match self {
+            LearnerState::None => "none",
+            LearnerState::Enac(_) => "enac",
+            LearnerState::Lstdq(_) => "lstdq",
+            LearnerState::Power(_) => "power",
+            LearnerState::Cmaes(_) => "cmaes",
+        }
+    }
+
+    /// The error of restoring these statistics into `learner`, whose they are not.
+    pub fn not_for(&self, learner: &'static str) -> Error {
+        Error::Learner {
+            learner,
+            message: format!(
+                "cannot restore its statistics: the checkpoint holds {}'s",
+                self.learner()
+            ),
+        }
+    }
 }
 
 /// The update of a vanilla learner: step `rule` along the gradient estimate `g`.
@@ -411,4 +437,51 @@ pub fn check_batch(learner: &'static str, batch: &[&Trajectory], min: usize) -> 
         });
     }
     Ok(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::{Exploration, Policy};
+
+    /// Every learner's statistics, new and (CMA-ES) after its start, read back from their JSON
+    /// as the same learner's: no two learners' fields overlap. Another learner's are refused.
+    #[test]
+    fn each_learners_statistics_read_back_as_its_own() {
+        let policy = Policy::new(
+            2,
+            3,
+            vec![0.5; 6],
+            Exploration::Parameter { sigma: vec![0.1] },
+            0.1,
+        )
+        .unwrap();
+        for &algorithm in Algorithm::ALL {
+            let config = LearnerConfig {
+                algorithm,
+                ..LearnerConfig::default()
+            };
+            let mut learner = config.build().unwrap();
+            learner.start(&policy).unwrap();
+            let state = learner.state();
+            let json = serde_json::to_string(&state).unwrap();
+            let back: LearnerState = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, state, "{}: {json}", learner.name());
+            let expected = match algorithm {
+                Algorithm::Reinforce | Algorithm::Gpomdp => "none",
+                other => other.name(),
+            };
+            assert_eq!(back.learner(), expected, "{json}");
+            learner.restore(back).unwrap();
+        }
+        let mut enac = LearnerConfig::default().build().unwrap();
+        let cmaes = LearnerConfig {
+            algorithm: Algorithm::Cmaes,
+            ..LearnerConfig::default()
+        };
+        let mut cma = cmaes.build().unwrap();
+        cma.start(&policy).unwrap();
+        let e = enac.restore(cma.state()).unwrap_err().to_string();
+        assert!(e.contains("enac") && e.contains("cmaes's"), "{e}");
+    }
 }

@@ -15,7 +15,7 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::learn::{Diagnostics, Learner, Update, check_batch};
+use crate::learn::{Diagnostics, Learner, LearnerState, Update, check_batch};
 use crate::rollout::Trajectory;
 
 /// Rollouts PoWER keeps for its importance sampling (Kober & Peters keep the best 10).
@@ -30,8 +30,9 @@ pub struct Power {
 }
 
 /// PoWER's statistics between updates.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-struct PowerState {
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PowerState {
     /// Σ of the steps taken so far: a rollout's draw is kept as `offset + ε`, so that it can be
     /// measured from any later mean.
     offset: Option<DVector<f64>>,
@@ -73,13 +74,19 @@ impl Learner for Power {
         1
     }
 
-    fn state(&self) -> Result<serde_json::Value> {
-        crate::learn::encode_state("power", &self.state)
+    fn state(&self) -> LearnerState {
+        LearnerState::Power(self.state.clone())
     }
 
-    fn restore(&mut self, state: serde_json::Value) -> Result<()> {
-        self.state = crate::learn::decode_state("power", state)?;
-        Ok(())
+    fn restore(&mut self, state: LearnerState) -> Result<()> {
+        match state {
+            LearnerState::Power(s) => {
+                self.state = s;
+                Ok(())
+            }
+            LearnerState::None => Ok(()),
+            other => Err(other.not_for("power")),
+        }
     }
 
     fn update(&mut self, batch: &[&Trajectory], gamma: f64) -> Result<Update> {

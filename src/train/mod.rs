@@ -19,7 +19,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, Within, check_range};
-use crate::learn::{Diagnostics, Learner, Update};
+use crate::learn::{Diagnostics, Learner, LearnerState, Update};
 use crate::policy::Policy;
 use crate::rng::{Purpose, stream};
 use crate::rollout::{Rollout, Task, TaskStats, Trajectory, run_episode};
@@ -234,7 +234,7 @@ pub struct RunState<S> {
     /// The policy after `update` updates.
     pub policy: Policy,
     /// The learner's statistics ([`Learner::state`]).
-    pub learner: serde_json::Value,
+    pub learner: LearnerState,
     /// Updates applied.
     pub update: usize,
     /// Exploring episodes so far.
@@ -355,7 +355,7 @@ impl<S: TaskStats> Run<S> {
     pub fn state(&self) -> Result<RunState<S>> {
         Ok(RunState {
             policy: self.policy.clone(),
-            learner: self.learner.state()?,
+            learner: self.learner.state(),
             update: self.update,
             episodes: self.episodes,
             steps: self.steps,
