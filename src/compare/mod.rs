@@ -75,6 +75,11 @@ impl CompareTask {
         with_experiment!(self, E => E::SCORE_LABEL)
     }
 
+    /// Whether the score is a distance in metres (its experiment's `SCORE_IN_METRES`).
+    pub fn score_in_metres(self) -> bool {
+        with_experiment!(self, E => E::SCORE_IN_METRES)
+    }
+
     /// The default length of a comparison of `algorithms` (exploring episodes): the longest of
     /// their default runs, so that each learner gets at least its own default budget.
     pub fn default_episodes(self, algorithms: &[Algorithm]) -> usize {

@@ -338,6 +338,7 @@ impl Experiment for BaseballExperiment {
     const DEFAULT_ALGORITHM: Algorithm = Algorithm::Enac;
 
     const SCORE_LABEL: &'static str = "flight distance (m)";
+    const SCORE_IN_METRES: bool = true;
     type Preset = BaseballPreset;
 
     fn defaults_for(algorithm: Algorithm, preset: &BaseballPreset) -> Self {

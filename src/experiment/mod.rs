@@ -51,6 +51,9 @@ pub trait Experiment: Clone + Serialize + DeserializeOwned {
     type Preset: DeserializeOwned + Default;
     /// What the summary's curve reports as the score, with its unit, e.g. `flight distance (m)`.
     const SCORE_LABEL: &'static str = "return";
+    /// Whether the score is a distance in metres, never below 0 for a run that went anywhere
+    /// (drawn as a distance: on a field, with a metre axis). Default false: a return.
+    const SCORE_IN_METRES: bool = false;
 
     /// Defaults with the learner tuned for `algorithm` and `preset`.
     fn defaults_for(algorithm: Algorithm, preset: &Self::Preset) -> Self;

@@ -29,7 +29,7 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
     send_compare_layout(
         rec,
         &names,
-        table.best_of_all >= 0.0 && table.score.contains("(m)"),
+        table.best_of_all >= 0.0 && table.spec.task.score_in_metres(),
     )?;
     let mut series = Vec::new();
     for (k, row) in table.rows.iter().enumerate() {
@@ -92,7 +92,7 @@ pub fn log_comparison(rec: &RecordingStream, table: &CompareTable, command: &str
                 })
         })
         .collect();
-    if table.score.contains("(m)") {
+    if table.spec.task.score_in_metres() {
         log_chart(
             rec,
             "median and interquartile range over seeds",

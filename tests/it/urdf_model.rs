@@ -375,6 +375,30 @@ fn zero_actuator_limits(text: &str) -> String {
     }
 }
 
+/// An arm brought along is mounted automatically: the setup keeps the configuration as given
+/// (no mount chosen) beside the effective one (the mount placed), and the effective one is what
+/// replays.
+#[test]
+fn the_setup_keeps_the_configuration_as_given_beside_what_it_derived() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(common::arm_urdf()).unwrap();
+    // Another arm: the shipped one with its elbow renamed, so its mount is placed for it.
+    std::fs::write(
+        dir.path().join("other.urdf"),
+        good.replace(r#"name="elbow""#, r#"name="elbow_joint""#),
+    )
+    .unwrap();
+    let mut config = nac_sim::tasks::baseball::SwingConfig::default();
+    config.scene.urdf = dir.path().join("other.urdf");
+    let given = config.clone();
+    let setup = nac_sim::tasks::baseball::SwingSetup::load(config).unwrap();
+    assert_eq!(setup.given, given);
+    assert_ne!(
+        setup.config.scene.mount_position, given.scene.mount_position,
+        "the mount was placed for the arm"
+    );
+}
+
 #[test]
 fn an_srdf_names_pairs_left_unchecked_without_changing_a_swing_that_never_brings_them_together() {
     use nac_sim::sim::srdf::{Unchecked, srdf_pairs};

@@ -78,7 +78,11 @@ impl SwingConfig {
 /// Everything a swing episode needs, loaded and checked once, shared by all rollouts.
 #[derive(Clone, Debug)]
 pub struct SwingSetup {
-    /// The configuration it was built from.
+    /// The configuration as given, before anything was derived from it.
+    pub given: SwingConfig,
+    /// The effective configuration: as given, with what loading derived (the mount placed for
+    /// an arm brought along, [`crate::tasks::baseball::mount`]); what a policy file saves, so
+    /// that a replay swings from the same stance.
     pub config: SwingConfig,
     /// The robot.
     pub robot: LoadedRobot,
@@ -101,11 +105,12 @@ impl SwingSetup {
     pub fn load(config: SwingConfig) -> Result<Arc<Self>> {
         config.validate()?;
         let robot = config.scene.load_robot().within("scene")?;
+        let given = config.clone();
         let mut config = config;
         let joint_names = robot.model.actuated_joint_names();
         let (dmp, generated_demo) =
             primitive_for(&mut config, &robot, &joint_names).map_err(|e| robot.annotate(e))?;
-        Self::build(config, robot, joint_names, dmp, generated_demo)
+        Self::build(given, config, robot, joint_names, dmp, generated_demo)
     }
 
     /// A setup with a given primitive (start, goal, duration and weights as given); the robot's
@@ -116,10 +121,11 @@ impl SwingSetup {
         joint_names: Vec<String>,
         dmp: Dmp,
     ) -> Result<Arc<Self>> {
-        Self::build(config, robot, joint_names, dmp, false)
+        Self::build(config.clone(), config, robot, joint_names, dmp, false)
     }
 
     fn build(
+        given: SwingConfig,
         config: SwingConfig,
         robot: LoadedRobot,
         joint_names: Vec<String>,
@@ -139,6 +145,7 @@ impl SwingSetup {
         let control_period = 1.0 / config.control.rate_hz;
         let episode_steps = (config.episode_length * dmp.tau / control_period).ceil() as usize;
         Ok(Arc::new(Self {
+            given,
             config,
             robot,
             joint_names,
