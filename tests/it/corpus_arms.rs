@@ -1,13 +1,17 @@
 //! The URDF corpus's arms beyond the ten of `any_arm.rs` (`tests/fixtures/corpus_arms.json`: each
 //! with the end link a user would pick and only the options its description needs), as shipped,
 //! 300 episodes of the defaults, seed 1. Each must end as its entry expects: `learns` (the carry
-//! up at least 1.5×), `refused` (exit code 2 with a one-line reason before any swing), or `short`
+//! up at least 1.5×, the demonstration meeting the ball within 0.1 m of the sweet spot),
+//! `refused` (exit code 2 with a one-line reason before any swing), or `short`
 //! (it swings and hits, below 1.5×; the entry says why). The table is docs/robots.md's
 //! (`scripts/figures.py run corpus_arms`). With `NAC_SIM_LONG=1` and the corpus
 //! (`NAC_SIM_URDF_CORPUS`); about 20 minutes on 2 cores.
 
 use crate::common;
 use crate::urdf_corpus::corpus;
+
+use nac_sim::tasks::baseball::SwingConfig;
+use nac_sim::tasks::baseball::demo::SWEET_SPOT_TOLERANCE;
 
 /// The carry an arm must reach, in multiples of its demonstration's.
 const LEARNED_RATIO: f64 = 1.5;
@@ -58,12 +62,29 @@ fn every_corpus_arm_learns_or_is_refused_as_its_entry_says() {
                 serde_json::from_slice(&std::fs::read(&summary).unwrap()).unwrap();
             let carry = |v: &serde_json::Value| v["flight_distance_m"].as_f64().unwrap();
             let (a, b) = (carry(&s["initial_swing"]), carry(&s["final_swing"]));
+            // The demonstration meets the ball on the bat's sweet spot.
+            let stdout = String::from_utf8_lossy(&out.stdout);
+            let from_tip = bat_length(&stdout)
+                - s["initial_swing"]["impact_from_knob_m"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN);
+            let sweet_spot = SwingConfig::default().scene.impact.sweet_spot_from_tip;
+            assert!(
+                (from_tip - sweet_spot).abs() <= SWEET_SPOT_TOLERANCE,
+                "{name}: the demonstration meets the ball {from_tip:.3} m from the tip, the sweet spot is {sweet_spot} m"
+            );
             let outcome = if b >= LEARNED_RATIO * a {
                 "learns"
             } else {
                 "short"
             };
-            (outcome, format!("{a:.2} → {b:.2} m ({:.2}×)", b / a))
+            (
+                outcome,
+                format!(
+                    "{a:.2} → {b:.2} m ({:.2}×), contact {from_tip:.3} m from the tip",
+                    b / a
+                ),
+            )
         } else {
             let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
             assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
@@ -81,4 +102,15 @@ fn every_corpus_arm_learns_or_is_refused_as_its_entry_says() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// The bat's length (m) from a run's `bat NAME (LENGTH m, …)` line.
+fn bat_length(stdout: &str) -> f64 {
+    stdout
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("bat "))
+        .and_then(|b| b.split('(').nth(1))
+        .and_then(|b| b.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN)
 }
