@@ -88,7 +88,8 @@ impl SwingSim {
     }
 
     /// Whether a joint starts this step within [`LIMIT_RELEASE`] of a position limit: its limit
-    /// row is then solved at [`RESTING_SUBSTEPS`] under [`Drive::ImplicitPd`] (at one substep a
+    /// row is then solved at [`RESTING_SUBSTEPS`] under
+    /// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd) (at one substep a
     /// wrist resting on its stop under the implicit springs chatters off it).
     pub(super) fn rests_on_a_stop(&self) -> bool {
         let robot = &self.scene.robot;

@@ -120,11 +120,14 @@ enum Ball {
 }
 
 /// Speed (rad/s) above which a joint reaching its limit within a step is a strike of the stop
-/// ([`Drive::ImplicitPd`] drives such steps by motor rows, at [`STRIKE_SUBSTEPS`] at least).
+/// ([`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd) drives such steps by motor rows,
+/// at [`STRIKE_SUBSTEPS`] at least).
 pub const LIMIT_STRIKE_SPEED: f64 = 0.5;
-/// Solver substeps of a step in which a joint strikes its stop under [`Drive::ImplicitPd`].
+/// Solver substeps of a step in which a joint strikes its stop under
+/// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd).
 pub const STRIKE_SUBSTEPS: usize = 16;
-/// Solver substeps of a step that starts with a joint on its stop under [`Drive::ImplicitPd`]
+/// Solver substeps of a step that starts with a joint on its stop under
+/// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd)
 /// (of 2, 4, 8, 16: the imitation swing's follow-through departs from the converged one by 2.2,
 /// 1.9, 0.34 and 0.28 rad; motor rows at 4 substeps: 0.37).
 pub const RESTING_SUBSTEPS: usize = 8;
@@ -159,7 +162,7 @@ pub struct SwingSim {
     actuation: ActuatorConfig,
     actuators: Vec<Actuator>,
     commands: Vec<MotorCommand>,
-    /// This step's drives under [`Drive::ImplicitPd`].
+    /// This step's drives under [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd).
     drives: Vec<ImplicitDrive>,
     joints: Vec<JointUse>,
     on_limit: Vec<bool>,
