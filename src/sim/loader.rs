@@ -27,6 +27,7 @@ use crate::sim::urdf::{ActuatorLimit, RobotSpec};
 /// baseball pitcher's shoulder in internal rotation (about 7,000°/s, 122 rad/s: Fleisig et al.
 /// 1995, Am J Sports Med 23(2):233–239), and far above robot arms' (UR10 2.1–3.1, Panda 2.6
 /// rad/s); descriptions written for simulators carry placeholders beyond it (icub-models' 50,000).
+/// A limit given in `scene.joint_limits` is the user's and is not checked against it.
 pub const MAX_JOINT_SPEED: f64 = 200.0;
 
 /// The name of an attached bat's link and of the joint that fixes it to the end link.
@@ -166,11 +167,12 @@ pub fn load(source: &RobotSource<'_>) -> Result<LoadedRobot> {
             source.end_link
         )));
     }
-    if let Some(joint) = arm
-        .joints()
-        .iter()
-        .find(|j| j.is_actuated() && j.velocity > MAX_JOINT_SPEED)
-    {
+    // Limits the user gives (scene.joint_limits) are the user's choice; the file's are checked.
+    if let Some(joint) = arm.joints().iter().find(|j| {
+        j.is_actuated()
+            && j.velocity > MAX_JOINT_SPEED
+            && !source.joint_limits.contains_key(&j.name)
+    }) {
         return Err(urdf_error(format!(
             "joint '{}' has a velocity limit of {} rad/s, beyond any actuator's or limb's (at most {MAX_JOINT_SPEED} rad/s: a pitcher's shoulder turns at about 120): a placeholder, which would let the swing outrun any real arm; give the joint's real limits with --joint-limit {}=EFFORT,VELOCITY (scene.joint_limits)",
             joint.name, joint.velocity, joint.name

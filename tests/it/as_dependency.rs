@@ -107,9 +107,22 @@ fn write_if_changed(path: &Path, bytes: &[u8]) {
 }
 
 /// Copies the repository at `from` to `to`, without its build folders and its git database;
-/// files that are already there unchanged are left alone.
+/// files that are already there unchanged are left alone, and what `from` no longer has (a
+/// file moved since an earlier copy) is removed.
 fn copy_tree(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(to).unwrap() {
+        let entry = entry.unwrap();
+        let name = entry.file_name();
+        if name == "target" || from.join(&name).exists() {
+            continue;
+        }
+        if entry.file_type().unwrap().is_dir() {
+            std::fs::remove_dir_all(entry.path()).unwrap();
+        } else {
+            std::fs::remove_file(entry.path()).unwrap();
+        }
+    }
     for entry in std::fs::read_dir(from).unwrap() {
         let entry = entry.unwrap();
         let name = entry.file_name();

@@ -467,11 +467,21 @@ fn diverging_swings_are_counted_and_never_poison_the_learner() {
     let feather = replace_attr(&feather, "<limit ", "effort", "1000000");
     assert_ne!(feather, text);
     fs::write(p.join("feather.urdf"), feather).unwrap();
-    fs::write(
-        p.join("feather.json"),
-        r#"{"swing": {"scene": {"urdf": "feather.urdf", "bat": {"length": 0.84, "mass": 0.001, "barrel_radius": 0.033, "balance_point": 0.56, "transverse_moi": 1e-9, "roll_moi": 1e-12}, "actuators": {"torque_velocity": {"kind": "constant"}, "drive": "motor_rows"}, "solver_iterations": 4}}}"#,
-    )
-    .unwrap();
+    // Speeds beyond any actuator's, given as the user's own (the file's would be refused as
+    // placeholders).
+    let mut config: serde_json::Value = serde_json::from_str(r#"{"swing": {"scene": {"urdf": "feather.urdf", "bat": {"length": 0.84, "mass": 0.001, "barrel_radius": 0.033, "balance_point": 0.56, "transverse_moi": 1e-9, "roll_moi": 1e-12}, "actuators": {"torque_velocity": {"kind": "constant"}, "drive": "motor_rows"}, "solver_iterations": 4}}}"#).unwrap();
+    let limits: serde_json::Map<String, serde_json::Value> =
+        nac_sim::sim::model::SHIPPED_ARM_JOINTS
+            .iter()
+            .map(|j| {
+                (
+                    j.to_string(),
+                    serde_json::json!({"effort": 1e6, "velocity": 1e6}),
+                )
+            })
+            .collect();
+    config["swing"]["scene"]["joint_limits"] = limits.into();
+    fs::write(p.join("feather.json"), config.to_string()).unwrap();
     let out = common::nac_sim(
         p,
         &[
