@@ -62,41 +62,43 @@ class Context:
     corpus: Optional[Path] = None
     commands: list = field(default_factory=list)
 
-    def run(self, args: list[str], cwd: Optional[Path] = None, program: Optional[list[str]] = None,
-            env: Optional[dict] = None) -> str:
-        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd` with `env` added to the environment;
-        returns its standard output."""
-        cwd = cwd or self.work
+    def execute(self, args: list[str], cwd: Path, program: Optional[list[str]] = None,
+                env: Optional[dict] = None) -> tuple[subprocess.CompletedProcess, str]:
+        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd` with `env` added to the environment,
+        recording the command with this machine's paths named ($ROBOT_DATA, …); returns the
+        finished process and the command as shown."""
         cwd.mkdir(parents=True, exist_ok=True)
         command = (program or [str(self.nac_sim)]) + [str(a) for a in args]
         shown = " ".join([f"{k}={v}" for k, v in (env or {}).items()]
                          + ["nac-sim" if program is None else Path(program[-1]).name] + [str(a) for a in args])
-        if self.robot_data:
-            shown = shown.replace(str(self.robot_data), "$ROBOT_DATA")
-        if self.corpus:
-            shown = shown.replace(str(self.corpus), "$CORPUS")
-        if self.python:
-            shown = shown.replace(str(self.python), "$PYTHON")
+        for path, name in ((self.robot_data, "$ROBOT_DATA"), (self.corpus, "$CORPUS"), (self.python, "$PYTHON")):
+            if path:
+                shown = shown.replace(str(path), name)
         self.commands.append(shown.replace(str(self.work) + "/", "").replace(str(ROOT) + "/", ""))
         print(f"  $ {shown}", file=sys.stderr)
         out = subprocess.run(command, cwd=cwd, capture_output=True, text=True,
                              env={**os.environ, **{k: str(v) for k, v in (env or {}).items()}})
+        return out, shown
+
+    def run(self, args: list[str], cwd: Optional[Path] = None, program: Optional[list[str]] = None,
+            env: Optional[dict] = None) -> str:
+        """Runs `nac-sim ARGS` (or `program ARGS`) in `cwd` (see `execute`); returns its standard
+        output, and fails the figure on a non-zero exit."""
+        cwd = cwd or self.work
+        out, shown = self.execute(args, cwd, program, env)
         if out.returncode != 0:
             raise SystemExit(f"figures: `{shown}` failed ({out.returncode}):\n{out.stderr[-2000:]}")
         return out.stdout.replace(str(cwd) + "/", "")
 
     def attempt(self, args: list[str], cwd: Path) -> tuple[int, str, str]:
-        """Runs `nac-sim ARGS` in `cwd` like `run`, but returns (exit code, stdout, stderr)
-        instead of failing on a non-zero exit."""
-        cwd.mkdir(parents=True, exist_ok=True)
-        shown = " ".join(["nac-sim"] + [str(a) for a in args])
-        for path, name in ((self.robot_data, "$ROBOT_DATA"), (self.corpus, "$CORPUS")):
-            if path:
-                shown = shown.replace(str(path), name)
-        self.commands.append(shown.replace(str(self.work) + "/", ""))
-        print(f"  $ {shown}", file=sys.stderr)
-        out = subprocess.run([str(self.nac_sim)] + [str(a) for a in args], cwd=cwd, capture_output=True, text=True)
-        clean = lambda t: t.replace(str(cwd) + "/", "").replace(str(self.corpus), "$CORPUS") if self.corpus else t
+        """Runs `nac-sim ARGS` in `cwd` like `run`, but returns (exit code, stdout, stderr), the
+        corpus's folder shown as $CORPUS, instead of failing on a non-zero exit."""
+        out, _ = self.execute(args, cwd)
+
+        def clean(text: str) -> str:
+            text = text.replace(str(cwd) + "/", "")
+            return text.replace(str(self.corpus), "$CORPUS") if self.corpus else text
+
         return out.returncode, clean(out.stdout), clean(out.stderr)
 
     def json(self, path: Path) -> Any:

@@ -284,11 +284,7 @@ impl Robot {
             let Some(link) = mb.link(self.joint_links[k]) else {
                 continue;
             };
-            let (a, child) = (link.assembly_id(), link.rigid_body_handle());
-            let parent = link
-                .parent_id()
-                .and_then(|p| mb.link(p))
-                .map(|p| p.rigid_body_handle());
+            let a = link.assembly_id();
             let (lower, upper) = self.limits[k];
             let margin = LIMIT_ROW_MARGIN + 4.0 * qd[k].abs() * dt;
             let near_limit = q[k] - lower < margin || upper - q[k] < margin;
@@ -305,8 +301,6 @@ impl Robot {
             let Some(link) = mb.link_mut(self.joint_links[k]) else {
                 continue;
             };
-            let axis = link.local_to_world().rotation
-                * (link.joint.data.local_frame2.rotation * Vector::X);
             let data = &mut link.joint.data;
             data.motor_axes.remove(JointAxesMask::ANG_X);
             if near_limit {
@@ -315,16 +309,7 @@ impl Robot {
                 data.limit_axes.remove(JointAxesMask::ANG_X);
             }
             link.joint.set_spring(3, stiffness as f32, rest as f32);
-            // The joint's torque acts on its body and, reversed, on its parent's: together a
-            // generalized force on this joint's coordinate only.
-            if torque != 0.0 {
-                if let Some(rb) = bodies.get_mut(child) {
-                    rb.add_torque(axis * torque as f32, false);
-                }
-                if let Some(rb) = parent.and_then(|p| bodies.get_mut(p)) {
-                    rb.add_torque(-axis * torque as f32, false);
-                }
-            }
+            add_joint_torque(mb, bodies, self.joint_links[k], torque);
         }
         self.drive_followers(mb);
     }
@@ -338,23 +323,7 @@ impl Robot {
             return;
         };
         for (&id, &torque) in self.joint_links.iter().zip(torques) {
-            let Some(link) = mb.link(id) else { continue };
-            if torque == 0.0 {
-                continue;
-            }
-            let child = link.rigid_body_handle();
-            let parent = link
-                .parent_id()
-                .and_then(|p| mb.link(p))
-                .map(|p| p.rigid_body_handle());
-            let axis = link.local_to_world().rotation
-                * (link.joint.data.local_frame2.rotation * Vector::X);
-            if let Some(rb) = bodies.get_mut(child) {
-                rb.add_torque(axis * torque as f32, false);
-            }
-            if let Some(rb) = parent.and_then(|p| bodies.get_mut(p)) {
-                rb.add_torque(-axis * torque as f32, false);
-            }
+            add_joint_torque(mb, bodies, id, torque);
         }
     }
 
@@ -441,6 +410,23 @@ fn insert_bodies(
             world.insert_body(builder.pose(pose))
         })
         .collect()
+}
+
+/// Adds `torque` (N·m) about the joint of multibody link `id`: on its body and, reversed, on its
+/// parent's, together a generalized force on that joint's coordinate only. Nothing for 0.
+fn add_joint_torque(mb: &Multibody, bodies: &mut RigidBodySet, id: usize, torque: f64) {
+    let Some(link) = mb.link(id) else { return };
+    if torque == 0.0 {
+        return;
+    }
+    let axis = link.local_to_world().rotation * (link.joint.data.local_frame2.rotation * Vector::X);
+    if let Some(rb) = bodies.get_mut(link.rigid_body_handle()) {
+        rb.add_torque(axis * torque as f32, false);
+    }
+    let parent = link.parent_id().and_then(|p| mb.link(p));
+    if let Some(rb) = parent.and_then(|p| bodies.get_mut(p.rigid_body_handle())) {
+        rb.add_torque(-axis * torque as f32, false);
+    }
 }
 
 /// Clears the joint torques [`Robot::set_implicit_drives`] left on the bodies of `mb`; only

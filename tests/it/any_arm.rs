@@ -317,7 +317,7 @@ fn mount_distance(policy: &Path) -> f64 {
 }
 
 /// The bat's length from the report's `bat` line (m).
-fn bat_length(stdout: &str) -> f64 {
+pub fn bat_length(stdout: &str) -> f64 {
     stdout
         .lines()
         .find_map(|l| l.trim().strip_prefix("bat "))

@@ -7,6 +7,7 @@
 //! (`scripts/figures.py run corpus_arms`). With `NAC_SIM_LONG=1` and the corpus
 //! (`NAC_SIM_URDF_CORPUS`); about 20 minutes on 2 cores.
 
+use crate::any_arm::bat_length;
 use crate::common;
 use crate::urdf_corpus::corpus;
 
@@ -102,15 +103,4 @@ fn every_corpus_arm_learns_or_is_refused_as_its_entry_says() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
-}
-
-/// The bat's length (m) from a run's `bat NAME (LENGTH m, …)` line.
-fn bat_length(stdout: &str) -> f64 {
-    stdout
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("bat "))
-        .and_then(|b| b.split('(').nth(1))
-        .and_then(|b| b.split(' ').next())
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(f64::NAN)
 }
