@@ -72,6 +72,13 @@ pub trait Task: Sync {
     fn dt(&self) -> f64;
     /// A start state.
     fn reset(&self, rng: &mut Rng) -> Result<Self::State>;
+    /// Puts `state`, an earlier episode's, back to a start state in place, reusing its storage:
+    /// the same state, bit for bit and with the same draws from `rng`, as [`Self::reset`].
+    /// Default: `*state = self.reset(rng)?`.
+    fn reset_in_place(&self, state: &mut Self::State, rng: &mut Rng) -> Result<()> {
+        *state = self.reset(rng)?;
+        Ok(())
+    }
     /// Number of episodic parameters the task takes once per episode (see
     /// [`crate::policy`]). Default 0.
     fn episodic_dim(&self) -> usize {
@@ -88,8 +95,8 @@ pub trait Task: Sync {
     fn critic_features(&self, _state: &Self::State, _out: &mut [f64]) {}
     /// Applies `action`.
     fn step(&self, state: &mut Self::State, action: &[f64], rng: &mut Rng) -> Result<Step>;
-    /// Ends the episode.
-    fn finish(&self, state: Self::State) -> Result<Self::Outcome>;
+    /// Ends the episode, leaving `state` to [`Self::reset_in_place`].
+    fn finish(&self, state: &mut Self::State) -> Result<Self::Outcome>;
     /// Whether `outcome`'s return is a penalty standing in for a measurement the episode did not
     /// give (a swing that struck the tee before the ball: −strike cost, whatever the swing was
     /// like). A learner fitting the return as a smooth function of the policy may leave such
@@ -244,6 +251,19 @@ pub fn run_episode<T: Task>(
     rng: &mut Rng,
     noise: bool,
 ) -> Result<Rollout<T::Outcome>> {
+    run_episode_in(task, policy, rng, noise, &mut None)
+}
+
+/// [`run_episode`] in the state `slot` holds, an earlier episode's, reset in place
+/// ([`Task::reset_in_place`]); an empty slot gets a new one and keeps it for the next episode.
+/// The rollout is the same, bit for bit, either way.
+pub fn run_episode_in<T: Task>(
+    task: &T,
+    policy: &Policy,
+    rng: &mut Rng,
+    noise: bool,
+    slot: &mut Option<T::State>,
+) -> Result<Rollout<T::Outcome>> {
     if policy.feature_dim != task.feature_dim()
         || policy.action_dim != task.action_dim()
         || policy.episodic_dim() != task.episodic_dim()
@@ -269,13 +289,19 @@ pub fn run_episode<T: Task>(
         task.critic_dim(),
     );
     let horizon = task.horizon();
-    let mut state = task.reset(rng)?;
+    let state = match slot {
+        Some(state) => {
+            task.reset_in_place(state, rng)?;
+            state
+        }
+        None => slot.insert(task.reset(rng)?),
+    };
     let draw = if noise {
         policy.begin_episode(rng)
     } else {
         policy.mean_draw()
     };
-    task.begin(&mut state, &draw.episodic)?;
+    task.begin(state, &draw.episodic)?;
     let action_noise = noise && policy.has_action_noise();
     let mut tr = Trajectory::start(policy, &draw, horizon, (k, m, c), action_noise);
     let mut phi = vec![0.0; k];
@@ -283,9 +309,9 @@ pub fn run_episode<T: Task>(
     let mut score = vec![0.0; d];
     let mut critic = vec![0.0; c];
     for _ in 0..horizon {
-        task.features(&state, &mut phi);
+        task.features(state, &mut phi);
         if c > 0 {
-            task.critic_features(&state, &mut critic);
+            task.critic_features(state, &mut critic);
             tr.critic_features.extend_from_slice(&critic);
         }
         if action_noise {
@@ -294,7 +320,7 @@ pub fn run_episode<T: Task>(
         } else {
             Policy::mean_action(&draw.gains, &phi, &mut u);
         }
-        let step = task.step(&mut state, &u, rng)?;
+        let step = task.step(state, &u, rng)?;
         if !step.reward.is_finite() {
             return Err(Error::Divergence(format!(
                 "task {} gave reward {} at step {}",
@@ -312,7 +338,7 @@ pub fn run_episode<T: Task>(
         }
     }
     if c > 0 {
-        task.critic_features(&state, &mut critic);
+        task.critic_features(state, &mut critic);
         tr.critic_features.extend_from_slice(&critic);
     }
     let outcome = task.finish(state)?;

@@ -269,7 +269,7 @@ impl Task for CartPole {
             terminal: false,
         })
     }
-    fn finish(&self, state: CartPoleState) -> Result<usize> {
+    fn finish(&self, state: &mut CartPoleState) -> Result<usize> {
         Ok(state.failures)
     }
 }

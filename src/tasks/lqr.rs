@@ -183,7 +183,7 @@ impl Task for Lqr {
             terminal: false,
         })
     }
-    fn finish(&self, _state: LqrState) -> Result<()> {
+    fn finish(&self, _state: &mut LqrState) -> Result<()> {
         Ok(())
     }
 }

@@ -180,7 +180,7 @@ impl Task for MotorToy {
             terminal: false,
         })
     }
-    fn finish(&self, _state: DmpState) -> Result<()> {
+    fn finish(&self, _state: &mut DmpState) -> Result<()> {
         Ok(())
     }
 }

@@ -22,7 +22,7 @@ use crate::error::{Error, Result, Within, check_range};
 use crate::learn::{Diagnostics, Learner, LearnerState, Update};
 use crate::policy::Policy;
 use crate::rng::{Purpose, stream};
-use crate::rollout::{Rollout, Task, TaskStats, Trajectory, run_episode};
+use crate::rollout::{Rollout, Task, TaskStats, Trajectory, run_episode_in};
 
 pub use observer::{FinishContext, Observer, Observers, StartContext, UpdateContext};
 pub use stop::StopRequest;
@@ -291,12 +291,16 @@ pub fn rollouts<T: Task>(
     pool.install(|| {
         (0..count)
             .into_par_iter()
-            .map(|i| {
-                let mut indices = streams.prefix.to_vec();
-                indices.push(i as u64);
-                let mut rng = stream(streams.seed, streams.purpose, &indices);
-                run_episode(task, policy, &mut rng, noise)
-            })
+            // Each worker's episodes run in one state, reset in place (the same bits as new).
+            .map_init(
+                || None,
+                |slot, i| {
+                    let mut indices = streams.prefix.to_vec();
+                    indices.push(i as u64);
+                    let mut rng = stream(streams.seed, streams.purpose, &indices);
+                    run_episode_in(task, policy, &mut rng, noise, slot)
+                },
+            )
             .collect()
     })
 }
@@ -575,10 +579,13 @@ impl<S: TaskStats> Run<S> {
         let evaluations = pool.install(|| {
             (0..candidates.len() * per)
                 .into_par_iter()
-                .map(|k| {
-                    let mut rng = stream(config.seed, Purpose::Evaluation, &[(k % per) as u64]);
-                    run_episode(task, &candidates[k / per], &mut rng, false)
-                })
+                .map_init(
+                    || None,
+                    |slot, k| {
+                        let mut rng = stream(config.seed, Purpose::Evaluation, &[(k % per) as u64]);
+                        run_episode_in(task, &candidates[k / per], &mut rng, false, slot)
+                    },
+                )
                 .collect::<Result<Vec<_>>>()
         })?;
         let means: Vec<f64> = evaluations

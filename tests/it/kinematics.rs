@@ -4,9 +4,11 @@
 use crate::common;
 
 use nac_sim::rng::{Purpose, stream, uniform};
+use nac_sim::sim::robot::Robot;
 use nac_sim::sim::scene::{Scene, SceneConfig};
 use nac_sim::sim::swing::{ControlConfig, SwingSim};
 use nalgebra::{Matrix3, Matrix4, Vector3};
+use rapier3d::prelude::PhysicsWorld;
 
 /// Homogeneous transform of a URDF `<origin>`: translation, then R = Rz(yaw) Ry(pitch) Rx(roll).
 fn origin(xyz: [f64; 3], rpy: [f64; 3]) -> Matrix4<f64> {
@@ -67,12 +69,18 @@ fn mount_matrix(config: &SceneConfig) -> Matrix4<f64> {
     )
 }
 
-fn assert_matches(scene: &Scene, q: &[f64], config: &SceneConfig, tolerance: f64) {
+fn assert_matches(
+    robot: &Robot,
+    world: &PhysicsWorld,
+    q: &[f64],
+    config: &SceneConfig,
+    tolerance: f64,
+) {
     let model =
         nac_sim::sim::model::RobotModel::load(&common::arm_urdf(), &Default::default()).unwrap();
     for (name, expected) in chain_product(q, mount_matrix(config)) {
         let link = model.link_index(&name).unwrap();
-        let pose = scene.robot.link_pose(&scene.world, link).to_homogeneous();
+        let pose = robot.link_pose(world, link).to_homogeneous();
         let position_error =
             (pose.fixed_view::<3, 1>(0, 3) - expected.fixed_view::<3, 1>(0, 3)).norm();
         // Orientation as the displacement of a point 1 m along each axis.
@@ -119,7 +127,7 @@ fn start_poses_match_the_chain_product() {
     for q in configurations() {
         let scene = Scene::build(&config, &robot, &q).unwrap();
         // f32 physics: 1e-4 m leaves room for single-precision rounding over a 2 m chain.
-        assert_matches(&scene, &q, &config, 1e-4);
+        assert_matches(&scene.robot, &scene.world, &q, &config, 1e-4);
     }
 }
 
@@ -140,7 +148,7 @@ fn measured_angles_after_motion_match_the_chain_product() {
     assert!(!sim.ball_resolved(), "the motion struck nothing");
     let q = sim.q().to_vec();
     assert!((q[0] - qs[1][0]).abs() > 0.5, "the arm moved: {q:?}");
-    assert_matches(sim.scene(), &q, &config, 1e-4);
+    assert_matches(&sim.scene().robot, sim.world(), &q, &config, 1e-4);
 }
 
 #[test]

@@ -20,6 +20,7 @@ mod hostile_files;
 mod kinematics;
 mod layers;
 mod learners;
+mod model_data;
 mod paper_claims;
 mod passive_dynamics;
 mod real_robots;

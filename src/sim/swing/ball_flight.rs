@@ -12,7 +12,7 @@ impl SwingSim {
     /// if the bat had hit it there: its flight is integrated at once. For tests of the flight.
     pub fn launch_ball(&mut self, velocity: Vector3<f64>, spin: Vector3<f64>) {
         let start = FlightState {
-            position: self.scene.ball_rest,
+            position: self.model.scene.ball_rest,
             velocity,
             spin,
         };
@@ -23,7 +23,7 @@ impl SwingSim {
                 velocity,
                 spin,
             },
-            impulse: velocity * self.projectile.mass,
+            impulse: velocity * self.model.projectile.mass,
             cor: 0.0,
             approach_speed: 0.0,
             bat_speed: 0.0,
@@ -59,7 +59,7 @@ impl SwingSim {
     /// The batted ball's flight from `start` to the ground (integrated at once).
     pub(super) fn fly(&self, start: FlightState) -> Landing {
         fly_adaptive(
-            &self.projectile,
+            &self.model.projectile,
             start,
             MAX_FLIGHT_TIME,
             FLIGHT_SAMPLE_INTERVAL,

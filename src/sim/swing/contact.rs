@@ -14,27 +14,11 @@ use crate::sim::impact::{self, BallState, BatState, ContactGeometry};
 use crate::sim::motion::{Interpolated, segment_distance};
 
 impl SwingSim {
-    /// Each bat shape's bounding sphere: centre (end body's frame, m) and radius (m).
-    pub(super) fn bat_spheres(&self) -> Vec<(Vector3<f64>, f64)> {
-        let robot = &self.scene.robot;
-        robot
-            .end_shapes
-            .iter()
-            .map(|&i| {
-                let s = &robot.shapes[i];
-                let sphere = s.shape.compute_local_bounding_sphere();
-                let c = sphere.center;
-                let centre = s.in_body * Point3::new(c.x as f64, c.y as f64, c.z as f64);
-                (centre.coords, sphere.radius as f64)
-            })
-            .collect()
-    }
-
     /// The bat's centre-of-mass velocity and angular velocity now (m/s, rad/s).
     pub(super) fn bat_velocity(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let robot = &self.scene.robot;
-        let body = &self.scene.world.bodies[robot.bodies[robot.end_body]];
-        let com = self.after[robot.end_body] * Point3::from(self.scene.bat.com);
+        let robot = &self.model.scene.robot;
+        let body = &self.world.bodies[robot.bodies[robot.end_body]];
+        let com = self.after[robot.end_body] * Point3::from(self.model.scene.bat.com);
         let v = body.velocity_at_point(to_vec(&com.coords));
         let w = body.angvel();
         (
@@ -46,24 +30,33 @@ impl SwingSim {
     /// After a step with the ball on the tee: the impact (at its exact time in the step), or a
     /// strike, or the closest approach so far.
     pub(super) fn meet_the_ball(&mut self) {
-        let e = self.scene.robot.end_body;
-        let bat_motion =
-            Interpolated::between(&self.before[e], &self.after[e], self.scene.bat.com, self.dt);
+        let e = self.model.scene.robot.end_body;
+        let bat_motion = Interpolated::between(
+            &self.before[e],
+            &self.after[e],
+            self.model.scene.bat.com,
+            self.model.dt,
+        );
         // Every bat point stays within `bat_reach` of its centre of mass, which moves along a
         // segment over the step: beyond that the ball cannot be touched, and the closest gap can
         // only shrink where this bound is below it.
-        let (c0, c1) = bat_motion.center_path(self.dt);
-        let bound = segment_distance(&self.scene.ball_rest, &c0, &c1)
-            - self.bat_reach
-            - self.projectile.radius;
+        let (c0, c1) = bat_motion.center_path(self.model.dt);
+        let bound = segment_distance(&self.model.scene.ball_rest, &c0, &c1)
+            - self.model.bat_reach
+            - self.model.projectile.radius;
         let first = if bound <= 0.0 {
             self.first_contact(&bat_motion)
         } else {
             None
         };
-        let (robot, model) = (&self.scene.robot, &self.scene.model);
+        let (robot, model) = (&self.model.scene.robot, &self.model.scene.model);
         let Some((tau, shape_index)) = first else {
-            if let Some(strike) = self.scene.strikes.check(model, &robot.shapes, &self.after) {
+            if let Some(strike) = self
+                .model
+                .scene
+                .strikes
+                .check(model, &robot.shapes, &self.after)
+            {
                 self.ball = Ball::Struck(strike);
             } else if bound < self.closest_gap {
                 self.closest_gap = self.closest_gap.min(self.bat_gap());
@@ -75,9 +68,14 @@ impl SwingSim {
             .before
             .iter()
             .zip(&self.after)
-            .map(|(p0, p1)| Interpolated::between(p0, p1, Vector3::zeros(), self.dt).at(tau))
+            .map(|(p0, p1)| Interpolated::between(p0, p1, Vector3::zeros(), self.model.dt).at(tau))
             .collect();
-        if let Some(strike) = self.scene.strikes.check(model, &robot.shapes, &at_impact) {
+        if let Some(strike) = self
+            .model
+            .scene
+            .strikes
+            .check(model, &robot.shapes, &at_impact)
+        {
             self.ball = Ball::Struck(strike);
             return;
         }
@@ -86,11 +84,11 @@ impl SwingSim {
             return;
         };
         let landing = self.fly(FlightState {
-            position: self.scene.ball_rest,
+            position: self.model.scene.ball_rest,
             velocity: result.ball.velocity,
             spin: result.ball.spin,
         });
-        let scene = &self.scene;
+        let scene = &self.model.scene;
         let speed_bound = scene.model.point_speed_bound(
             &self.q,
             &scene.mount,
@@ -98,7 +96,7 @@ impl SwingSim {
             &scene.ball_rest,
         );
         self.set_hit(Hit {
-            time: self.time() - self.dt + tau,
+            time: self.time() - self.model.dt + tau,
             launch: Launch::of(&result.ball.velocity, &result.ball.spin),
             result,
             from_knob,
@@ -110,23 +108,23 @@ impl SwingSim {
     /// The earliest time in the step (s from its start) at which a bat shape moving by
     /// `bat_motion` touches the resting ball, and that shape's index.
     pub(super) fn first_contact(&self, bat_motion: &Interpolated) -> Option<(f64, usize)> {
-        let robot = &self.scene.robot;
-        let ball_shape = Sphere::new(self.projectile.radius as f32);
+        let robot = &self.model.scene.robot;
+        let ball_shape = Sphere::new(self.model.projectile.radius as f32);
         let ball_pose = Isometry3::translation(
-            self.scene.ball_rest.x,
-            self.scene.ball_rest.y,
-            self.scene.ball_rest.z,
+            self.model.scene.ball_rest.x,
+            self.model.scene.ball_rest.y,
+            self.model.scene.ball_rest.z,
         );
         let ball_motion = NonlinearRigidMotion::constant_position(to_pose(&ball_pose));
         let mut first: Option<(f64, usize)> = None;
-        for (&i, (centre, radius)) in robot.end_shapes.iter().zip(&self.bat_spheres) {
+        for (&i, (centre, radius)) in robot.end_shapes.iter().zip(&self.model.bat_spheres) {
             // The shape's bounding sphere stays within `stray` of the segment its centre's ends
             // span: when that keeps it clear of the ball, the cast cannot meet it.
-            if let Some((a, b, stray)) = bat_motion.point_path(centre, self.dt) {
-                let clearance = segment_distance(&self.scene.ball_rest, &a, &b)
+            if let Some((a, b, stray)) = bat_motion.point_path(centre, self.model.dt) {
+                let clearance = segment_distance(&self.model.scene.ball_rest, &a, &b)
                     - stray
                     - radius
-                    - self.projectile.radius;
+                    - self.model.projectile.radius;
                 if clearance > CAST_SKIP_MARGIN {
                     continue;
                 }
@@ -138,11 +136,11 @@ impl SwingSim {
                 &ball_motion,
                 &ball_shape,
                 0.0,
-                self.dt as f32,
+                self.model.dt as f32,
                 true,
             );
             if let Ok(Some(hit)) = hit {
-                let t = (hit.time_of_impact as f64).clamp(0.0, self.dt);
+                let t = (hit.time_of_impact as f64).clamp(0.0, self.model.dt);
                 if first.is_none_or(|(best, _)| t < best) {
                     first = Some((t, i));
                 }
@@ -162,8 +160,8 @@ impl SwingSim {
         shape_index: usize,
     ) -> Option<(impact::ImpactResult, f64)> {
         let pose = bat_motion.at(tau);
-        let shape = &self.scene.robot.shapes[shape_index];
-        let centre = self.scene.ball_rest;
+        let shape = &self.model.scene.robot.shapes[shape_index];
+        let centre = self.model.scene.ball_rest;
         let projected =
             shape
                 .shape
@@ -176,13 +174,13 @@ impl SwingSim {
         let normal = (centre - point)
             .try_normalize(1e-9)
             .unwrap_or_else(|| bat_motion.linvel.normalize());
-        let bat = &self.scene.bat;
+        let bat = &self.model.scene.bat;
         let knob = (pose * Point3::from(bat.knob)).coords;
         let tip = (pose * Point3::from(bat.tip)).coords;
         let axis = tip - knob;
         let from_knob = (point - knob).dot(&axis) / axis.norm();
         let r = pose.rotation.to_rotation_matrix();
-        let f = tau / self.dt;
+        let f = tau / self.model.dt;
         let (v0, w0) = self.bat_velocity_before;
         let (v1, w1) = self.bat_velocity_after;
         let bat_state = BatState {
@@ -203,9 +201,9 @@ impl SwingSim {
             from_tip: axis.norm() - from_knob,
         };
         impact::resolve(
-            &self.impact,
-            self.projectile.mass,
-            self.projectile.radius,
+            &self.model.impact,
+            self.model.projectile.mass,
+            self.model.projectile.radius,
             &ball,
             &bat_state,
             &contact,
@@ -215,9 +213,9 @@ impl SwingSim {
 
     /// Distance between the ball's surface and the nearest bat shape (m).
     pub(super) fn bat_gap(&self) -> f64 {
-        let robot = &self.scene.robot;
-        let ball = Sphere::new(self.projectile.radius as f32);
-        let c = self.scene.ball_rest;
+        let robot = &self.model.scene.robot;
+        let ball = Sphere::new(self.model.projectile.radius as f32);
+        let c = self.model.scene.ball_rest;
         let ball_pose = to_pose(&Isometry3::translation(c.x, c.y, c.z));
         robot
             .end_shapes

@@ -12,57 +12,60 @@ impl SwingSim {
     pub(super) fn drive(&mut self, q_des: &[f64], qd_des: &[f64]) {
         self.commands.clear();
         self.drives.clear();
-        for (k, a) in self.actuators.iter().enumerate() {
+        for (k, a) in self.model.actuators.iter().enumerate() {
             // The speed half-way through the step, from the last step's change (`qd0` still holds
             // the last step's start speed here).
             let mid = self.qd[k] + 0.5 * (self.qd[k] - self.qd0[k]);
             let c = a.command(
-                &self.actuation,
+                &self.model.actuation,
                 q_des[k],
                 qd_des[k],
                 self.q[k],
                 self.qd[k],
                 mid,
-                self.dt,
+                self.model.dt,
             );
             self.torque0[k] = c.capped_torque(self.q[k], self.qd[k]);
-            if self.actuation.drive == Drive::ImplicitPd {
+            if self.model.actuation.drive == Drive::ImplicitPd {
                 self.drives.push(c.implicit(
-                    self.q[k] + 0.5 * self.dt * self.qd[k],
+                    self.q[k] + 0.5 * self.model.dt * self.qd[k],
                     mid,
-                    self.actuation.saturation_band,
+                    self.model.actuation.saturation_band,
                 ));
             }
             self.commands.push(c);
         }
         self.qd0.copy_from_slice(&self.qd);
-        let substeps = self.substeps;
-        let implicit = self.actuation.drive == Drive::ImplicitPd;
+        let substeps = self.model.substeps;
+        let implicit = self.model.actuation.drive == Drive::ImplicitPd;
         let strike = implicit && self.strikes_a_limit();
         if implicit && !strike {
-            self.scene.robot.set_implicit_drives(
-                &mut self.scene.world,
+            self.model.scene.robot.set_implicit_drives(
+                &mut self.world,
                 &self.drives,
                 &self.q,
                 &self.qd,
-                self.dt,
+                self.model.dt,
             );
         } else {
-            self.scene
+            self.model
+                .scene
                 .robot
-                .set_motors(&mut self.scene.world, &self.commands);
+                .set_motors(&mut self.world, &self.commands);
         }
-        if self.scene.model.is_counterbalanced() {
+        if self.model.scene.model.is_counterbalanced() {
             let springs = self
+                .model
                 .scene
                 .model
-                .spring_torques(&self.q, &self.scene.mount.rotation);
-            self.scene
+                .spring_torques(&self.q, &self.model.scene.mount.rotation);
+            self.model
+                .scene
                 .robot
-                .add_joint_torques(&mut self.scene.world, &springs);
+                .add_joint_torques(&mut self.world, &springs);
         }
         let resting = implicit && self.rests_on_a_stop();
-        let params = &mut self.scene.world.integration_parameters;
+        let params = &mut self.world.integration_parameters;
         params.num_solver_iterations = if strike {
             substeps.max(STRIKE_SUBSTEPS)
         } else if resting {
@@ -77,11 +80,11 @@ impl SwingSim {
     /// other joint with its springs and damping uncapped for the length of the impulse. Such a
     /// step is driven by motor rows instead, whose impulses keep to each joint's cap.
     pub(super) fn strikes_a_limit(&self) -> bool {
-        let robot = &self.scene.robot;
+        let robot = &self.model.scene.robot;
         (0..self.q.len()).any(|k| {
             let (lower, upper) = robot.limits[k];
             let (q, qd) = (self.q[k], self.qd[k]);
-            let ahead = q + qd * self.dt;
+            let ahead = q + qd * self.model.dt;
             qd.abs() > LIMIT_STRIKE_SPEED
                 && ((qd > 0.0 && ahead >= upper) || (qd < 0.0 && ahead <= lower))
         })
@@ -92,7 +95,7 @@ impl SwingSim {
     /// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd) (at one substep a
     /// wrist resting on its stop under the implicit springs chatters off it).
     pub(super) fn rests_on_a_stop(&self) -> bool {
-        let robot = &self.scene.robot;
+        let robot = &self.model.scene.robot;
         (0..self.q.len()).any(|k| {
             let (lower, upper) = robot.limits[k];
             self.q[k] - lower < LIMIT_RELEASE || upper - self.q[k] < LIMIT_RELEASE
@@ -102,8 +105,8 @@ impl SwingSim {
     /// Accumulates what this step asked of the joints: the actuator's torque and power at the
     /// step's start (the state its cap is set from), the speed and limits at its end.
     pub(super) fn record_joints(&mut self) {
-        let robot = &self.scene.robot;
-        for (k, a) in self.actuators.iter().enumerate() {
+        let robot = &self.model.scene.robot;
+        for (k, a) in self.model.actuators.iter().enumerate() {
             let tau = self.torque0[k];
             self.on_limit[k] = self.joints[k].record(
                 a,

@@ -33,17 +33,23 @@ mod ball_flight;
 use ball_flight::position_along;
 mod contact;
 mod drive;
+mod model;
 mod outcome;
 
+pub use model::SwingModel;
 pub use outcome::{SwingOutcome, SwingTrace};
+
+use std::sync::Arc;
+
+use rapier3d::prelude::PhysicsWorld;
 
 use nalgebra::{Isometry3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_range};
-use crate::sim::actuator::{Actuator, ActuatorConfig, ImplicitDrive, JointUse, MotorCommand};
-use crate::sim::flight::{Field, Landing, Launch, Projectile};
-use crate::sim::impact::{self, ImpactConfig};
+use crate::sim::actuator::{ImplicitDrive, JointUse, MotorCommand};
+use crate::sim::flight::{Landing, Launch};
+use crate::sim::impact;
 use crate::sim::scene::{Scene, SceneConfig};
 use crate::sim::strikes::{Strike, StrikeKind};
 
@@ -147,20 +153,12 @@ pub const FLIGHT_SAMPLE_EVERY: usize = 10;
 /// How often the free flight's path is sampled for recordings (s).
 pub const FLIGHT_SAMPLE_INTERVAL: f64 = FLIGHT_DT * FLIGHT_SAMPLE_EVERY as f64;
 
-/// A swing being simulated.
+/// A swing being simulated: the data of one episode, started from a [`SwingModel`] and reset to
+/// it in place.
 pub struct SwingSim {
-    scene: Scene,
-    projectile: Projectile,
-    impact: ImpactConfig,
-    field: Field,
-    dt: f64,
-    /// Physics steps per control period.
-    steps_per_period: usize,
-    /// Rapier's solver substeps per physics step, as configured.
-    substeps: usize,
-    /// The actuators' torque–speed model.
-    actuation: ActuatorConfig,
-    actuators: Vec<Actuator>,
+    model: Arc<SwingModel>,
+    /// The episode's Rapier world, copied from the model's template at the start.
+    world: PhysicsWorld,
     commands: Vec<MotorCommand>,
     /// This step's drives under [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd).
     drives: Vec<ImplicitDrive>,
@@ -175,11 +173,6 @@ pub struct SwingSim {
     torque0: Vec<f64>,
     ball: Ball,
     closest_gap: f64,
-    /// The farthest bat point from the bat's centre of mass (m).
-    bat_reach: f64,
-    /// Per shape of [`Robot::end_shapes`]: its bounding sphere's centre (end body's frame, m)
-    /// and radius (m).
-    bat_spheres: Vec<(Vector3<f64>, f64)>,
     before: Vec<Isometry3<f64>>,
     after: Vec<Isometry3<f64>>,
     /// The bat's velocity (of its centre of mass) and angular velocity at the step's start.
@@ -190,73 +183,88 @@ pub struct SwingSim {
 }
 
 impl SwingSim {
-    /// Starts a swing in `scene` (built from `config`) with the controller `control`; `record`
-    /// keeps a [`SwingTrace`].
+    /// Starts a swing in `scene` (built from `config`, not stepped) with the controller
+    /// `control`; `record` keeps a [`SwingTrace`]. A model compiled for this one swing: many
+    /// swings of one scene share one [`SwingModel`] ([`Self::start`]).
     pub fn new(scene: Scene, config: &SceneConfig, control: &ControlConfig, record: bool) -> Self {
-        let robot = &scene.robot;
-        let actuators: Vec<Actuator> = robot
-            .effort
-            .iter()
-            .zip(&robot.velocity)
-            .map(|(&effort, &speed)| {
-                let kp = control.stiffness_per_effort * effort;
-                Actuator {
-                    effort,
-                    speed,
-                    kp,
-                    kd: control.damping_time * kp,
-                }
-            })
-            .collect();
-        let dof = robot.dof();
+        Self::start(Arc::new(SwingModel::new(scene, config, control)), record)
+    }
+
+    /// Starts a swing of `model` with the arm at rest at the model's start; `record` keeps a
+    /// [`SwingTrace`].
+    pub fn start(model: Arc<SwingModel>, record: bool) -> Self {
+        let dof = model.scene.robot.dof();
         let mut sim = SwingSim {
-            projectile: config.projectile(),
-            impact: config.impact,
-            field: config.field(),
-            dt: config.dt,
-            steps_per_period: control.physics_steps_per_period(config.dt),
-            substeps: config.solver_iterations,
-            actuation: config.actuators.for_model(&scene.model),
+            world: model.fresh_world(),
+            model,
             commands: Vec::with_capacity(dof),
             drives: Vec::with_capacity(dof),
-            joints: vec![JointUse::default(); dof],
-            on_limit: vec![false; dof],
-            actuators,
+            joints: Vec::new(),
+            on_limit: Vec::new(),
             steps: 0,
-            q: vec![0.0; dof],
-            qd: vec![0.0; dof],
-            qd0: vec![0.0; dof],
-            torque0: vec![0.0; dof],
+            q: Vec::new(),
+            qd: Vec::new(),
+            qd0: Vec::new(),
+            torque0: Vec::new(),
             ball: Ball::OnTee,
             closest_gap: f64::INFINITY,
-            bat_reach: 0.0,
-            bat_spheres: Vec::new(),
             before: Vec::new(),
             after: Vec::new(),
             bat_velocity_before: (Vector3::zeros(), Vector3::zeros()),
             bat_velocity_after: (Vector3::zeros(), Vector3::zeros()),
-            trace: record.then(SwingTrace::default),
-            scene,
+            trace: None,
         };
-        sim.scene
-            .robot
-            .joint_state(&sim.scene.world, &mut sim.q, &mut sim.qd);
-        sim.scene.robot.body_poses(&sim.scene.world, &mut sim.after);
-        sim.bat_velocity_after = sim.bat_velocity();
-        sim.bat_spheres = sim.bat_spheres();
-        sim.bat_reach = sim
-            .bat_spheres
-            .iter()
-            .map(|(centre, radius)| (centre - sim.scene.bat.com).norm() + radius)
-            .fold(0.0, f64::max);
-        let unset = vec![f64::NAN; dof];
-        sim.snapshot(&unset, &unset);
+        sim.begin(record);
         sim
+    }
+
+    /// Puts the swing back to its model's start, in place (its storage kept): the same, bit for
+    /// bit, as [`Self::start`] of the same model.
+    pub fn reset(&mut self, record: bool) {
+        self.world = self.model.fresh_world();
+        self.begin(record);
+    }
+
+    /// The episode's state at the start, with `world` just copied from the model.
+    fn begin(&mut self, record: bool) {
+        let dof = self.model.scene.robot.dof();
+        self.commands.clear();
+        self.drives.clear();
+        self.joints.clear();
+        self.joints.resize(dof, JointUse::default());
+        self.on_limit.clear();
+        self.on_limit.resize(dof, false);
+        self.steps = 0;
+        for v in [&mut self.q, &mut self.qd, &mut self.qd0, &mut self.torque0] {
+            v.clear();
+            v.resize(dof, 0.0);
+        }
+        self.ball = Ball::OnTee;
+        self.closest_gap = f64::INFINITY;
+        self.before.clear();
+        self.bat_velocity_before = (Vector3::zeros(), Vector3::zeros());
+        self.trace = record.then(SwingTrace::default);
+        let robot = &self.model.scene.robot;
+        robot.joint_state(&self.world, &mut self.q, &mut self.qd);
+        robot.body_poses(&self.world, &mut self.after);
+        self.bat_velocity_after = self.bat_velocity();
+        let unset = vec![f64::NAN; dof];
+        self.snapshot(&unset, &unset);
+    }
+
+    /// The compiled swing this one runs.
+    pub fn model(&self) -> &Arc<SwingModel> {
+        &self.model
+    }
+
+    /// The episode's Rapier world as it is now.
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
     }
 
     /// The control period (s).
     pub fn control_period(&self) -> f64 {
-        self.dt * self.steps_per_period as f64
+        self.model.control_period()
     }
 
     /// Physics steps so far.
@@ -266,7 +274,7 @@ impl SwingSim {
 
     /// Simulated time so far (s).
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.dt
+        self.steps as f64 * self.model.dt
     }
 
     /// Measured joint angles (rad).
@@ -284,9 +292,10 @@ impl SwingSim {
         !matches!(self.ball, Ball::OnTee)
     }
 
-    /// The scene being simulated.
+    /// The scene being simulated, as it starts (its world is the model's template; the
+    /// episode's is [`Self::world`]).
     pub fn scene(&self) -> &Scene {
-        &self.scene
+        &self.model.scene
     }
 
     /// Simulates one control period tracking `q_des` (rad) and `qd_des` (rad/s). Once the ball's
@@ -295,7 +304,7 @@ impl SwingSim {
         if self.ball_resolved() && self.trace.is_none() {
             return Ok(());
         }
-        for _ in 0..self.steps_per_period {
+        for _ in 0..self.model.steps_per_period {
             self.physics_step(q_des, qd_des)?;
             self.snapshot(q_des, qd_des);
         }
@@ -305,12 +314,12 @@ impl SwingSim {
     fn physics_step(&mut self, q_des: &[f64], qd_des: &[f64]) -> Result<()> {
         self.drive(q_des, qd_des);
         std::mem::swap(&mut self.before, &mut self.after);
-        self.scene.world.step();
+        self.world.step();
         self.steps += 1;
-        let robot = &self.scene.robot;
-        robot.clamp_joint_speeds(&mut self.scene.world);
-        robot.body_poses(&self.scene.world, &mut self.after);
-        robot.joint_state(&self.scene.world, &mut self.q, &mut self.qd);
+        let robot = &self.model.scene.robot;
+        robot.clamp_joint_speeds(&mut self.world);
+        robot.body_poses(&self.world, &mut self.after);
+        robot.joint_state(&self.world, &mut self.q, &mut self.qd);
         self.bat_velocity_before = self.bat_velocity_after;
         self.bat_velocity_after = self.bat_velocity();
         if !self.q.iter().chain(&self.qd).all(|x| x.is_finite()) {
@@ -335,12 +344,12 @@ impl SwingSim {
 
     fn snapshot(&mut self, q_des: &[f64], qd_des: &[f64]) {
         let Some(trace) = &mut self.trace else { return };
-        let t = self.steps as f64 * self.dt;
+        let t = self.steps as f64 * self.model.dt;
         trace.time.push(t);
         trace.bodies.push(self.after.clone());
         let ball = match &self.ball {
             Ball::Hit(hit) if t >= hit.time => position_along(&trace.flight, t),
-            _ => self.scene.ball_rest,
+            _ => self.model.scene.ball_rest,
         };
         trace.ball.push(ball);
         trace.q.push(self.q.clone());
@@ -350,7 +359,12 @@ impl SwingSim {
     }
 
     /// Ends the swing and scores it.
-    pub fn finish(self) -> (SwingOutcome, Option<SwingTrace>) {
+    pub fn finish(mut self) -> (SwingOutcome, Option<SwingTrace>) {
+        self.take_outcome()
+    }
+
+    /// Scores the swing and hands over its trace, leaving the data to [`Self::reset`].
+    pub fn take_outcome(&mut self) -> (SwingOutcome, Option<SwingTrace>) {
         let mut o = SwingOutcome::unhit(self.steps);
         o.max_joint_speed_ratio = self
             .joints
@@ -358,8 +372,9 @@ impl SwingSim {
             .map(|j| j.max_speed_ratio)
             .fold(0.0, f64::max);
         o.joint_limit_hits = self.joints.iter().map(|j| j.limit_hits).sum();
-        o.joints = self.joints;
-        match self.ball {
+        o.joints = self.joints.clone();
+        let field = &self.model.field;
+        match std::mem::replace(&mut self.ball, Ball::OnTee) {
             Ball::OnTee => o.closest_gap_m = self.closest_gap,
             Ball::Struck(strike) => {
                 o.closest_gap_m = self.closest_gap;
@@ -371,14 +386,14 @@ impl SwingSim {
             Ball::Hit(hit) => {
                 let point = Vector2::new(hit.landing.point.x, hit.landing.point.y);
                 o.contact = true;
-                o.fair = self.field.is_fair(&point);
-                o.flight_distance_m = self.field.distance(&point);
+                o.fair = field.is_fair(&point);
+                o.flight_distance_m = field.distance(&point);
                 o.exit_speed_mps = hit.launch.speed_mps;
                 o.launch_angle_deg = hit.launch.launch_angle_deg;
                 o.spray_angle_deg = hit.launch.spray_angle_deg;
                 o.backspin_rpm = hit.launch.backspin_rpm;
                 o.sidespin_rpm = hit.launch.sidespin_rpm;
-                o.landing_spray_angle_deg = self.field.spray_angle_deg(&point);
+                o.landing_spray_angle_deg = field.spray_angle_deg(&point);
                 o.landing_point_m = [point.x, point.y];
                 o.landing_time_s = hit.time + hit.landing.time;
                 o.hang_time_s = hit.landing.time;
@@ -391,6 +406,6 @@ impl SwingSim {
                 o.cor = hit.result.cor;
             }
         }
-        (o, self.trace)
+        (o, self.trace.take())
     }
 }

@@ -223,12 +223,17 @@ impl Task for Baseball {
             (1.0, episodic)
         };
         let offsets: Vec<f64> = offsets.iter().map(|g| Self::goal_offset(*g)).collect();
-        state.episode = Some(SwingEpisode::adjusted(
-            self.setup.clone(),
-            self.record,
-            scale,
-            &offsets,
-        )?);
+        match state.episode.as_mut() {
+            Some(episode) => episode.adjust(scale, &offsets)?,
+            None => {
+                state.episode = Some(SwingEpisode::adjusted(
+                    self.setup.clone(),
+                    self.record,
+                    scale,
+                    &offsets,
+                )?)
+            }
+        }
         Ok(())
     }
     fn discount(&self) -> f64 {
@@ -243,13 +248,23 @@ impl Task for Baseball {
             result: None,
         })
     }
+    /// The last swing's simulation restarted in place; after a swing that diverged (its
+    /// simulation dropped), a new one.
+    fn reset_in_place(&self, state: &mut BaseballState, rng: &mut Rng) -> Result<()> {
+        state.result = None;
+        match state.episode.as_mut() {
+            Some(episode) => episode.restart(self.record),
+            None => *state = self.reset(rng)?,
+        }
+        Ok(())
+    }
     fn features(&self, state: &BaseballState, out: &mut [f64]) {
         if let Some(e) = &state.episode {
             e.features(out);
         }
     }
     fn step(&self, state: &mut BaseballState, action: &[f64], _rng: &mut Rng) -> Result<Step> {
-        let Some(episode) = state.episode.as_mut() else {
+        let Some(episode) = state.episode.as_mut().filter(|_| state.result.is_none()) else {
             return Err(Error::invalid("baseball", "step after the swing ended"));
         };
         let effort = match episode.step(action) {
@@ -271,10 +286,8 @@ impl Task for Baseball {
             Err(e) => return Err(e),
         };
         let mut reward = -self.setup.config.effort_cost * effort;
-        if episode.done()
-            && let Some(episode) = state.episode.take()
-        {
-            let result = episode.finish();
+        if episode.done() {
+            let result = episode.take_result();
             let o = &result.outcome;
             reward += if o.struck() {
                 -self.setup.config.strike_cost
@@ -292,10 +305,10 @@ impl Task for Baseball {
             terminal: state.result.is_some(),
         })
     }
-    fn finish(&self, state: BaseballState) -> Result<SwingResult> {
-        match (state.result, state.episode) {
+    fn finish(&self, state: &mut BaseballState) -> Result<SwingResult> {
+        match (state.result.take(), state.episode.as_mut()) {
             (Some(r), _) => Ok(r),
-            (None, Some(episode)) => Ok(episode.finish()),
+            (None, Some(episode)) => Ok(episode.take_result()),
             (None, None) => Err(Error::invalid("baseball", "no swing to finish")),
         }
     }

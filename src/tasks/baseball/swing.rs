@@ -15,8 +15,8 @@ use serde::{Deserialize, Serialize};
 use crate::dmp::{Demonstration, Dmp, DmpConfig, DmpState, fit_weights};
 use crate::error::{Error, Result, Within, check_range};
 use crate::sim::loader::LoadedRobot;
-use crate::sim::scene::{Scene, SceneConfig};
-use crate::sim::swing::{ControlConfig, SwingOutcome, SwingSim, SwingTrace};
+use crate::sim::scene::SceneConfig;
+use crate::sim::swing::{ControlConfig, SwingModel, SwingOutcome, SwingSim, SwingTrace};
 use crate::tasks::baseball::{demo, mount};
 
 /// How a swing is set up: scene, controller, primitive and timing.
@@ -97,6 +97,9 @@ pub struct SwingSetup {
     /// Whether the demonstration was generated for this arm (the default one names other
     /// joints) rather than read from [`SwingConfig::demonstration`].
     pub generated_demo: bool,
+    /// The swing compiled once, at the primitive's start, for every episode to start from (an
+    /// episode whose setup was changed after loading compiles its own).
+    pub model: Arc<SwingModel>,
 }
 
 impl SwingSetup {
@@ -144,6 +147,12 @@ impl SwingSetup {
         }
         let control_period = 1.0 / config.control.rate_hz;
         let episode_steps = (config.episode_length * dmp.tau / control_period).ceil() as usize;
+        let model = Arc::new(SwingModel::compile(
+            &config.scene,
+            &config.control,
+            &robot,
+            &dmp.start,
+        )?);
         Ok(Arc::new(Self {
             given,
             config,
@@ -153,6 +162,7 @@ impl SwingSetup {
             control_period,
             episode_steps,
             generated_demo,
+            model,
         }))
     }
 
@@ -229,26 +239,60 @@ impl SwingEpisode {
         scale: f64,
         goal_offset: &[f64],
     ) -> Result<Self> {
-        check_range("swing duration scale", scale, 0.01, 100.0)?;
-        let mut dmp = setup.dmp.clone();
-        dmp.tau *= scale;
-        if !goal_offset.is_empty() {
-            if goal_offset.len() != dmp.goal.len() {
-                return Err(Error::invalid(
-                    "goal offset",
-                    format!("{} values for {} joints", goal_offset.len(), dmp.goal.len()),
-                ));
-            }
-            for (g, d) in dmp.goal.iter_mut().zip(goal_offset) {
-                *g += d;
-            }
-        }
+        let dmp = adjusted_primitive(&setup, scale, goal_offset)?;
         Self::start(dmp, setup, record, 0.0)
     }
 
+    /// Makes this swing, not begun yet, [`Self::adjusted`]'s with `scale` and `goal_offset`, in
+    /// place: the same bits as a new one.
+    pub fn adjust(&mut self, scale: f64, goal_offset: &[f64]) -> Result<()> {
+        if self.steps > 0 || self.sim.physics_steps() > 0 {
+            return Err(Error::Internal(
+                "a swing adjusted after its first step".into(),
+            ));
+        }
+        self.dmp = adjusted_primitive(&self.setup, scale, goal_offset)?;
+        self.delay = 0.0;
+        self.rewind();
+        Ok(())
+    }
+
+    /// Puts the swing back to the setup's primitive at rest at its start, in place (the storage
+    /// of its simulation kept): the same bits as [`Self::new`].
+    pub fn restart(&mut self, record: bool) {
+        self.dmp.clone_from(&self.setup.dmp);
+        self.delay = 0.0;
+        self.sim.reset(record);
+        self.rewind();
+    }
+
+    /// The primitive's state, the counters and the episode's length from the start of `dmp`.
+    fn rewind(&mut self) {
+        self.state = self.dmp.initial_state();
+        self.qd_des.iter_mut().for_each(|v| *v = 0.0);
+        self.steps = 0;
+        self.effort = 0.0;
+        self.episode_steps = (self.setup.config.episode_length * self.dmp.tau
+            / self.setup.control_period)
+            .ceil() as usize;
+    }
+
     fn start(dmp: Dmp, setup: Arc<SwingSetup>, record: bool, delay: f64) -> Result<Self> {
-        let scene = Scene::build(&setup.config.scene, &setup.robot, &dmp.start)?;
-        let sim = SwingSim::new(scene, &setup.config.scene, &setup.config.control, record);
+        let (scene, control) = (&setup.config.scene, &setup.config.control);
+        let model = if setup
+            .model
+            .compiled_from(scene, control, &setup.robot, &dmp.start)
+        {
+            setup.model.clone()
+        } else {
+            Arc::new(SwingModel::compile(
+                scene,
+                control,
+                &setup.robot,
+                &dmp.start,
+            )?)
+        };
+        let sim = SwingSim::start(model, record);
         let state = dmp.initial_state();
         let dof = setup.dof();
         let episode_steps =
@@ -317,14 +361,39 @@ impl SwingEpisode {
     }
 
     /// Ends the swing and scores it.
-    pub fn finish(self) -> SwingResult {
-        let (outcome, trace) = self.sim.finish();
+    pub fn finish(mut self) -> SwingResult {
+        self.take_result()
+    }
+
+    /// Scores the swing and hands over its trace, leaving it to [`Self::restart`].
+    pub fn take_result(&mut self) -> SwingResult {
+        let (outcome, trace) = self.sim.take_outcome();
         SwingResult {
             outcome,
             effort: self.effort,
             trace,
         }
     }
+}
+
+/// The setup's primitive retimed by `scale` and its goal moved by `goal_offset` (rad per joint;
+/// empty: the setup's goal).
+fn adjusted_primitive(setup: &SwingSetup, scale: f64, goal_offset: &[f64]) -> Result<Dmp> {
+    check_range("swing duration scale", scale, 0.01, 100.0)?;
+    let mut dmp = setup.dmp.clone();
+    dmp.tau *= scale;
+    if !goal_offset.is_empty() {
+        if goal_offset.len() != dmp.goal.len() {
+            return Err(Error::invalid(
+                "goal offset",
+                format!("{} values for {} joints", goal_offset.len(), dmp.goal.len()),
+            ));
+        }
+        for (g, d) in dmp.goal.iter_mut().zip(goal_offset) {
+            *g += d;
+        }
+    }
+    Ok(dmp)
 }
 
 /// The primitive of `robot` (actuated joints `joint_names`) fitted by imitation, and whether its
