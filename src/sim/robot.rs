@@ -341,13 +341,11 @@ impl Robot {
         let Some(mb) = world.multibody_joints.get_multibody_mut(self.multibody) else {
             return;
         };
-        let ids: Vec<usize> = self
-            .joint_links
-            .iter()
-            .filter_map(|&id| mb.link(id).map(|l| l.assembly_id()))
-            .collect();
-        let mut v = mb.generalized_velocity_mut();
-        for (&a, &limit) in ids.iter().zip(&self.velocity) {
+        for (&id, &limit) in self.joint_links.iter().zip(&self.velocity) {
+            let Some(a) = mb.link(id).map(|l| l.assembly_id()) else {
+                continue;
+            };
+            let mut v = mb.generalized_velocity_mut();
             let limit = limit as f32;
             if v[a].abs() > limit {
                 v[a] = limit.copysign(v[a]);
