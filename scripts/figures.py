@@ -628,6 +628,9 @@ MUJOCO_LABELS = {
     "mujoco.step_us": "MuJoCo: per physics step",
     "mujoco.nac_sim_joint_error_rad": "nac-sim: joint error to the impact against its own converged step",
     "mujoco.joint_error_rad": "MuJoCo: joint error to the impact against a 40× finer step",
+    "mujoco.instruction_ratio": "instructions per rollout, nac-sim / MuJoCo (callgrind; the load does not change it)",
+    "mujoco.nac_sim_rollout_instructions": "nac-sim: instructions per rollout (the episode, flight included)",
+    "mujoco.rollout_instructions": "MuJoCo: instructions per rollout (its `mj_step` calls)",
 }
 
 BASEBALL_LABELS = {
@@ -646,7 +649,9 @@ def render_bench_mujoco(d: dict) -> str:
         fig = figs.get(name)
         if fig:
             spread = f"{f(fig['min'], 3)} … {f(fig['max'], 3)}" if fig["repeats"] > 1 else ""
-            rows.append([label, f"{f(fig['median'], 3)} {fig['unit']}", spread, str(fig["repeats"])])
+            value = (f"{fig['median'] / 1e6:.2f} M" if fig["unit"] == "instructions"
+                     else f"{f(fig['median'], 3)} {fig['unit']}")
+            rows.append([label, value, spread, str(fig["repeats"])])
     return ("```sh\nnac-sim bench mujoco --repeats 40 --python PY\n```\n\n"
             + table(["figure", "median", "range", "samples"], rows))
 
@@ -655,6 +660,38 @@ def render_bench_mujoco(d: dict) -> str:
 def make_bench_mujoco(ctx: Context) -> dict:
     ctx.run(["bench", "mujoco", "--repeats", "40", "--python", ctx.python, "--json", "mujoco.json"])
     return {"mujoco": ctx.json(ctx.work / "mujoco.json")}
+
+
+ARM_NAMES = {
+    "arm7": "arm7 (shipped)",
+    "z1": "Z1",
+    "ur5": "UR5",
+    "panda": "Panda",
+    "xarm7": "xArm7",
+    "human_body": "human body, pelvis to hand",
+}
+
+
+def render_bench_mujoco_arms(d: dict) -> str:
+    figs = {fig["name"]: fig["median"] for fig in d["arms"]["figures"]}
+    rows = []
+    for key, label in ARM_NAMES.items():
+        if f"arms.{key}.joints" not in figs:
+            continue
+        g = lambda what: figs[f"arms.{key}.{what}"]
+        rows.append([label, str(int(g("joints"))), str(int(g("steps"))), str(int(g("limit_hits"))),
+                     f"{g('nac_sim_step_instructions') / 1e3:.1f} k", f"{g('mujoco_step_instructions') / 1e3:.1f} k",
+                     f"{f(g('ratio'), 2)} ×"])
+    return ("```sh\nnac-sim bench mujoco-arms --python PY --robot-data DIR\n```\n\n"
+            + table(["arm", "driven joints", "physics steps", "stops struck", "nac-sim per step",
+                     "MuJoCo per step", "nac-sim / MuJoCo"], rows))
+
+
+@figure("bench_mujoco_arms", "instructions per physics step against driven joints, nac-sim and MuJoCo (callgrind; about 10 min; not re-run in CI)",
+        needs=("mujoco", "robot_data"))(render_bench_mujoco_arms)
+def make_bench_mujoco_arms(ctx: Context) -> dict:
+    ctx.run(["bench", "mujoco-arms", "--python", ctx.python, "--robot-data", str(ctx.robot_data), "--json", "arms.json"])
+    return {"arms": ctx.json(ctx.work / "arms.json")}
 
 
 def accuracy_stable(d: dict) -> Any:

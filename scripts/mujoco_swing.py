@@ -19,7 +19,13 @@ accuracy reference of tests/it/driven_dynamics.rs.
 
 Usage: python3 scripts/mujoco_swing.py JOINTS.csv [--urdf urdf/arm7.urdf] [--bat BAT.json] [--steps 451]
        [--repeats 30] [--integrator euler|implicitfast|rk4] [--horizon-ms 400] [--json OUT.json]
-       [--no-accuracy] [--serve]
+       [--no-accuracy] [--serve] [--mount X Y Z YAW_DEG] [--efforts E1,E2,...] [--bare]
+--mount places the root as nac-sim's scene does (default: the shipped arm's, (0, 1.05, 1.40) m
+turned -90 deg about Z); --efforts gives the driven joints' efforts (N·m, in the CSV's order)
+where MuJoCo's importer keeps none. --bare loads a copy of the URDF without its visual and
+collision elements (a robot package's meshes need not be found; nac-sim's Rapier world has no
+collider either), with every joint nac-sim does not drive made fixed (nac-sim holds them) and
+massless moving links given 1e-6 kg and 1e-10 kg·m² (MuJoCo refuses them).
 With --serve it writes "ready", then for every line N read from standard input times N rollouts
 and writes their times (s) as one JSON list, until its input ends: `bench mujoco` interleaves
 those batches with its own, so that both engines are timed under the same load of the machine.
@@ -77,8 +83,40 @@ def add_bat(spec, bat):
         )
 
 
-def build(urdf, names, dt, integrator, bat=None):
+def bare_copy(urdf, names, folder):
+    """The URDF without visual and collision elements, the joints not in `names` fixed."""
+    import os
+    import xml.etree.ElementTree as ET
+
+    tree = ET.parse(urdf)
+    for link in tree.getroot().findall("link"):
+        for tag in ("visual", "collision"):
+            for e in link.findall(tag):
+                link.remove(e)
+    for joint in tree.getroot().findall("joint"):
+        if joint.get("name") not in names:
+            joint.set("type", "fixed")
+            for e in joint.findall("mimic"):
+                joint.remove(e)
+    out = os.path.join(folder, "bare.urdf")
+    tree.write(out)
+    return out
+
+
+def build(urdf, names, dt, integrator, bat=None, mount=(0.0, 1.05, 1.40, -90.0), efforts=None,
+          bare=False):
+    if bare:
+        import tempfile
+
+        urdf = bare_copy(urdf, names, tempfile.mkdtemp())
     spec = mujoco.MjSpec.from_file(urdf)
+    if bare:
+        # A robot package's end link is often fixed to its parent: it stays a body of its own,
+        # for the held bat to be welded to. Massless links that a joint moves (the human-body
+        # model's chain them between its 3-DOF joints) get MuJoCo's smallest mass and inertia.
+        spec.compiler.fusestatic = False
+        spec.compiler.boundmass = 1e-6
+        spec.compiler.boundinertia = 1e-10
     if bat is not None:
         add_bat(spec, bat)
     spec.option.timestep = dt
@@ -89,9 +127,9 @@ def build(urdf, names, dt, integrator, bat=None):
     }[integrator]
     spec.option.gravity = [0, 0, -9.81]
     root = spec.worldbody.first_body()
-    # nac-sim's mount: the shoulder at (0, 1.05, 1.40) m, the root turned −90° about Z.
-    root.pos = [0.0, 1.05, 1.40]
-    half = math.radians(-90.0) / 2
+    # nac-sim's mount: the root at (x, y, z) m, turned by the yaw about Z.
+    root.pos = list(mount[:3])
+    half = math.radians(mount[3]) / 2
     root.quat = [math.cos(half), 0, 0, math.sin(half)]
     world = spec.worldbody
     # The ground, the tee and the ball touch the arm (contype 1) and the bat (contype 2).
@@ -104,11 +142,11 @@ def build(urdf, names, dt, integrator, bat=None):
     ball.add_freejoint()
     ball.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.0366, 0, 0], mass=0.145, **scene)
     model0 = spec.compile()
-    for name in names:
+    for k, name in enumerate(names):
         j = model0.joint(name)
         effort = float(model0.jnt_actfrcrange[j.id][1]) if model0.jnt_actfrclimited[j.id] else None
         if effort is None or effort <= 0:
-            effort = EFFORT[name]
+            effort = efforts[k] if efforts else EFFORT[name]
         kp, kd = 40.0 * effort, 0.01 * 40.0 * effort
         # force = kp·ctrl − kp·q − kd·q̇ with ctrl = q_des + (kd/kp)·q̇_des: nac-sim's PD law.
         spec.add_actuator(
@@ -192,13 +230,18 @@ def main():
     p.add_argument("--no-accuracy", action="store_true", help="time only (no 40x finer run)")
     p.add_argument("--serve", action="store_true", help="time batches asked for on stdin")
     p.add_argument("--bat", help="JSON of the bat nac-sim holds in the end link (bench mujoco)")
+    p.add_argument("--mount", type=float, nargs=4, default=[0.0, 1.05, 1.40, -90.0],
+                   metavar=("X", "Y", "Z", "YAW_DEG"), help="the root's place (m) and yaw (deg)")
+    p.add_argument("--efforts", help="the driven joints' efforts (N·m), comma-separated")
+    p.add_argument("--bare", action="store_true", help="no meshes; joints not driven fixed")
     a = p.parse_args()
+    efforts = [float(x) for x in a.efforts.split(",")] if a.efforts else None
     names, q_des = load_targets(a.joints_csv)
     bat = None
     if a.bat:
         with open(a.bat) as f:
             bat = json.load(f)
-    model = build(a.urdf, names, 0.001, a.integrator, bat)
+    model = build(a.urdf, names, 0.001, a.integrator, bat, a.mount, efforts, a.bare)
     # Timing: MuJoCo's own C++ rollout of the control sequence, one thread, no Python per step.
     ctrl = controls(names, q_des, a.steps)[None]
     data, state0 = initial_state(model, names, q_des[0])
@@ -222,7 +265,7 @@ def main():
     horizon = min(a.horizon_ms, a.steps)
     error = 0.0
     if not a.no_accuracy:
-        fine = build(a.urdf, names, 0.001 / 40, a.integrator, bat)
+        fine = build(a.urdf, names, 0.001 / 40, a.integrator, bat, a.mount, efforts, a.bare)
         coarse_q = rollout(model, names, q_des, a.steps)
         fine_q = rollout(fine, names, q_des, a.steps)
         error = max(

@@ -159,7 +159,7 @@ impl BaseballExperiment {
                 forgetting,
                 // A tee strike's −10 says the swing failed, not how good it was; fitted as a
                 // return it turns w away from the tee, beside which the best swing lies (w
-                // ascends the mean swing there only without those rows: tests/it/enac_stall.rs).
+                // ascends the mean swing there only without those rows: examples/enac_stall.rs).
                 exclude_penalised: algorithm == Algorithm::Enac,
                 ..LearnerConfig::default()
             },

@@ -124,15 +124,7 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
         .trace
         .as_ref()
         .ok_or_else(|| Error::Internal("a recorded swing has no trace".into()))?;
-    let run = MujocoRun {
-        python,
-        urdf: setup.urdf_path(),
-        joints_csv: nac_sim::record::swing_report::joints_csv(trace, &setup.joint_names),
-        bat_json: held_bat_json(&setup)?,
-        steps,
-        repeats: ROLLOUTS_PER_ROUND,
-        horizon_ms,
-    };
+    let run = MujocoRun::of(python, &setup, trace, steps, ROLLOUTS_PER_ROUND, horizon_ms)?;
     // MuJoCo's version and accuracy from one plain run of the script.
     let mj = run.measure()?;
     let mut server = run.serve()?;
@@ -201,7 +193,113 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
         "×",
         ratios,
     );
+    let swing = ["swing".to_string(), "--no-rrd".into()];
+    match instructions(&run, &swing, "nac_sim::rollout::run_episode_in*")? {
+        Some((ours, theirs)) => {
+            figures.single(
+                "mujoco.nac_sim_rollout_instructions",
+                "nac-sim: instructions per rollout (the episode, flight included)",
+                "instructions",
+                ours,
+            );
+            figures.single(
+                "mujoco.rollout_instructions",
+                "  MuJoCo: instructions per rollout (its mj_step calls)",
+                "instructions",
+                theirs,
+            );
+            figures.single(
+                "mujoco.instruction_ratio",
+                "nac-sim / MuJoCo, instructions per rollout",
+                "×",
+                ours / theirs,
+            );
+        }
+        None => println!("  note: valgrind is not on PATH; instructions per rollout not counted"),
+    }
     Ok(())
+}
+
+/// MuJoCo rollouts whose instructions are counted (after the script's warm-up rollout, also
+/// counted): the count is divided by this plus one.
+const COUNTED_MUJOCO_ROLLOUTS: usize = 2;
+
+/// Instructions per rollout, counted by valgrind's callgrind (`Ir`, the machine's load does not
+/// change them), where valgrind is on PATH: nac-sim's, within the functions matching `within`
+/// of one unrecorded swing run by the command `swing` (the episode: the DMP, the policy, contact
+/// and flight included), and MuJoCo's `mj_step` calls of one rollout of `run`'s script.
+pub(super) fn instructions(
+    run: &MujocoRun,
+    swing: &[String],
+    within: &str,
+) -> Result<Option<(f64, f64)>> {
+    if Command::new("valgrind").arg("--version").output().is_err() {
+        return Ok(None);
+    }
+    let dir = std::env::temp_dir().join(format!("nac-sim-callgrind-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let result = instructions_in(run, swing, within, &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    result.map(Some)
+}
+
+fn instructions_in(
+    run: &MujocoRun,
+    swing: &[String],
+    within: &str,
+    dir: &Path,
+) -> Result<(f64, f64)> {
+    let exe = std::env::current_exe().map_err(|e| Error::environment("nac-sim's own path", e))?;
+    let ours_out = dir.join("nac-sim.callgrind");
+    let mut ours = Command::new("valgrind");
+    ours.args(callgrind_args(&ours_out, within))
+        .arg(exe)
+        .args(swing)
+        .current_dir(dir);
+    let ours = collected(ours, &ours_out)?;
+    let theirs_out = dir.join("mujoco.callgrind");
+    let script = run.command(dir)?;
+    let mut theirs = Command::new("valgrind");
+    theirs
+        .args(callgrind_args(&theirs_out, "mj_step"))
+        .arg(script.get_program())
+        .args(script.get_args())
+        .args([
+            "--no-accuracy",
+            "--repeats",
+            &COUNTED_MUJOCO_ROLLOUTS.to_string(),
+        ]);
+    let theirs = collected(theirs, &theirs_out)? / (COUNTED_MUJOCO_ROLLOUTS + 1) as f64;
+    Ok((ours, theirs))
+}
+
+/// Callgrind's options: its output to `out`, counting only inside functions matching `within`.
+fn callgrind_args(out: &Path, within: &str) -> Vec<String> {
+    vec![
+        "--tool=callgrind".into(),
+        format!("--callgrind-out-file={}", out.display()),
+        format!("--toggle-collect={within}"),
+    ]
+}
+
+/// Runs `command` (a program under callgrind) and reads the instructions it collected from
+/// `out` (the `summary:` line).
+fn collected(mut command: Command, out: &Path) -> Result<f64> {
+    let what = format!("{:?}", command.get_program());
+    let status = command
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .map_err(|e| Error::environment(&what, e))?;
+    if !status.success() {
+        return Err(Error::environment(what, format!("exited with {status}")));
+    }
+    let text = std::fs::read_to_string(out).map_err(|e| Error::io(out, e))?;
+    text.lines()
+        .find_map(|l| l.strip_prefix("summary:"))
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|&n| n > 0.0)
+        .ok_or_else(|| Error::environment(what, "callgrind counted no instructions"))
 }
 
 /// What `scripts/mujoco_swing.py --json` writes.
@@ -262,7 +360,7 @@ fn held_bat_json(setup: &SwingSetup) -> Result<Option<String>> {
 }
 
 /// One run of the MuJoCo script on the same swing.
-struct MujocoRun<'a> {
+pub(super) struct MujocoRun<'a> {
     python: &'a str,
     urdf: &'a Path,
     joints_csv: String,
@@ -271,6 +369,40 @@ struct MujocoRun<'a> {
     steps: usize,
     repeats: usize,
     horizon_ms: usize,
+    /// The root's place (m) and yaw about Z (deg).
+    mount: [f64; 4],
+    /// The driven joints' efforts (N·m).
+    efforts: Vec<f64>,
+    /// Whether MuJoCo loads the URDF without its meshes, the joints nac-sim holds fixed (a
+    /// robot package's URDF).
+    pub(super) bare: bool,
+}
+
+impl<'a> MujocoRun<'a> {
+    /// The run of `setup`'s swing, its targets from `trace`, `steps` physics steps long.
+    pub(super) fn of(
+        python: &'a str,
+        setup: &'a SwingSetup,
+        trace: &nac_sim::sim::swing::SwingTrace,
+        steps: usize,
+        repeats: usize,
+        horizon_ms: usize,
+    ) -> Result<Self> {
+        let scene = &setup.config.scene;
+        let [x, y, z] = scene.mount_position;
+        Ok(Self {
+            python,
+            urdf: setup.urdf_path(),
+            joints_csv: nac_sim::record::swing_report::joints_csv(trace, &setup.joint_names),
+            bat_json: held_bat_json(setup)?,
+            steps,
+            repeats,
+            horizon_ms,
+            mount: [x, y, z, scene.mount_yaw_deg],
+            efforts: setup.model.scene().robot.effort.clone(),
+            bare: false,
+        })
+    }
 }
 
 impl MujocoRun<'_> {
@@ -326,7 +458,20 @@ impl MujocoRun<'_> {
             .arg(&csv)
             .args(["--urdf", &urdf.to_string_lossy()])
             .args(["--steps", &self.steps.to_string()])
-            .args(["--integrator", "implicitfast"]);
+            .args(["--integrator", "implicitfast"])
+            .arg("--mount")
+            .args(self.mount.map(|v| v.to_string()))
+            .arg("--efforts")
+            .arg(
+                self.efforts
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            );
+        if self.bare {
+            command.arg("--bare");
+        }
         if let Some(json) = &self.bat_json {
             let path = dir.join("bat.json");
             std::fs::write(&path, json).map_err(|e| Error::io(&path, e))?;

@@ -5,6 +5,7 @@
 mod accuracy;
 mod figures;
 mod measure;
+mod mujoco_arms;
 
 use std::path::PathBuf;
 
@@ -40,9 +41,15 @@ pub struct BenchArgs {
     /// For `baseball`: only the throughput figures, no learning runs.
     #[arg(long)]
     quick: bool,
-    /// For `mujoco`: the Python interpreter that has the `mujoco` package.
+    /// For `mujoco` and `mujoco-arms`: the Python interpreter that has the `mujoco` package.
     #[arg(long, default_value = "python3")]
     python: String,
+    /// For `mujoco-arms`: example-robot-data's share folder (`scripts/fetch-robot-data.sh`).
+    #[arg(long, value_name = "DIR")]
+    robot_data: Option<PathBuf>,
+    /// For `mujoco-arms`: run only this arm's swing (the one whose instructions it counts).
+    #[arg(long, value_name = "ARM", hide = true)]
+    counted_swing: Option<String>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -64,6 +71,9 @@ enum BenchTarget {
     Accuracy,
     /// The imitation swing in nac-sim and in MuJoCo side by side (needs python3 with mujoco).
     Mujoco,
+    /// Instructions per physics step against driven joints, nac-sim and MuJoCo, on the shipped
+    /// arm and real arms (needs python3 with mujoco, valgrind and `--robot-data`).
+    MujocoArms,
 }
 
 pub fn run(args: BenchArgs) -> Result<()> {
@@ -96,6 +106,20 @@ pub fn run(args: BenchArgs) -> Result<()> {
             println!("the imitation swing in nac-sim and MuJoCo, one thread, 1 ms steps");
             let mut figures = Figures::new("mujoco");
             accuracy::mujoco(repeats, &args.python, &mut figures)?;
+            figures.write(args.json.as_deref())?;
+        }
+        BenchTarget::MujocoArms => {
+            let Some(data) = &args.robot_data else {
+                anyhow::bail!(
+                    "bench mujoco-arms needs --robot-data DIR (scripts/fetch-robot-data.sh)"
+                );
+            };
+            if let Some(arm) = &args.counted_swing {
+                return Ok(mujoco_arms::counted(arm, data)?);
+            }
+            println!("instructions per physics step against driven joints, nac-sim and MuJoCo");
+            let mut figures = Figures::new("mujoco_arms");
+            mujoco_arms::mujoco_arms(&args.python, data, &mut figures)?;
             figures.write(args.json.as_deref())?;
         }
         BenchTarget::Toy => toy(&args)?,
