@@ -47,9 +47,6 @@ pub struct BenchArgs {
     /// For `mujoco-arms`: example-robot-data's share folder (`scripts/fetch-robot-data.sh`).
     #[arg(long, value_name = "DIR")]
     robot_data: Option<PathBuf>,
-    /// For `mujoco-arms`: run only this arm's swing (the one whose instructions it counts).
-    #[arg(long, value_name = "ARM", hide = true)]
-    counted_swing: Option<String>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -114,9 +111,6 @@ pub fn run(args: BenchArgs) -> Result<()> {
                     "bench mujoco-arms needs --robot-data DIR (scripts/fetch-robot-data.sh)"
                 );
             };
-            if let Some(arm) = &args.counted_swing {
-                return Ok(mujoco_arms::counted(arm, data)?);
-            }
             println!("instructions per physics step against driven joints, nac-sim and MuJoCo");
             let mut figures = Figures::new("mujoco_arms");
             mujoco_arms::mujoco_arms(&args.python, data, &mut figures)?;

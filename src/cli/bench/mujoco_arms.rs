@@ -7,8 +7,12 @@
 
 use std::path::Path;
 
+use std::process::Command;
+
+use nac_sim::saved::{PolicyFile, PrimitiveFile};
 use nac_sim::sim::mesh::PackagePaths;
-use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
+use nac_sim::sim::swing::SwingOutcome;
+use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing, weights_policy};
 use nac_sim::{Error, Result};
 
 use super::accuracy::{MujocoRun, instructions};
@@ -58,36 +62,11 @@ fn setup_of(name: &str, robot_data: &Path) -> Result<std::sync::Arc<SwingSetup>>
     SwingSetup::load(config).map_err(|e| Error::environment(format!("the arm {name}"), e))
 }
 
-/// The swing whose instructions are counted (callgrind counts within this function alone: the
-/// setup, whose demonstration generation swings too, is not).
-#[inline(never)]
-fn counted_swing(setup: &std::sync::Arc<SwingSetup>) -> Result<usize> {
-    Ok(run_swing(setup, &setup.dmp.param_vector(), false)?
-        .outcome
-        .physics_steps)
-}
-
-/// The counted swing of arm `name`, run under callgrind by [`mujoco_arms`] (`bench mujoco-arms
-/// --counted-swing NAME`).
-pub fn counted(name: &str, robot_data: &Path) -> Result<()> {
-    let setup = setup_of(name, robot_data)?;
-    counted_swing(&setup)?;
-    Ok(())
-}
-
 /// Measures every arm of [`ARMS`] (the real ones from `robot_data`, example-robot-data's share
 /// folder) with MuJoCo run by `python`.
 pub fn mujoco_arms(python: &str, robot_data: &Path, figures: &mut Figures) -> Result<()> {
     for (name, arm) in ARMS {
         let setup = setup_of(name, robot_data)?;
-        let swing = vec![
-            "bench".to_string(),
-            "mujoco-arms".into(),
-            "--robot-data".into(),
-            robot_data.display().to_string(),
-            "--counted-swing".into(),
-            name.into(),
-        ];
         let params = setup.dmp.param_vector();
         let recorded = run_swing(&setup, &params, true)?;
         let trace = recorded
@@ -96,9 +75,24 @@ pub fn mujoco_arms(python: &str, robot_data: &Path, figures: &mut Figures) -> Re
             .ok_or_else(|| Error::Internal("a recorded swing has no trace".into()))?;
         let outcome = run_swing(&setup, &params, false)?.outcome;
         let steps = outcome.physics_steps;
+        // The counted swing replays the setup from a policy file (`nac-sim swing --policy`), so
+        // that callgrind does not run the demonstration's generation; checked to swing alike.
+        let dir = std::env::temp_dir().join(format!("nac-sim-arm-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let policy = dir.join("policy.json");
+        nac_sim::files::save(&policy, &policy_of(&setup, outcome.flight_distance_m)?)?;
+        let swing = vec![
+            "swing".to_string(),
+            "--no-rrd".into(),
+            "--policy".into(),
+            policy.display().to_string(),
+        ];
+        replays_alike(&swing, &dir, &outcome)?;
         let mut run = MujocoRun::of(python, &setup, trace, steps, 2, steps)?;
         run.bare = arm.is_some();
-        let Some((ours, theirs)) = instructions(&run, &swing, "*counted_swing*")? else {
+        let counted = instructions(&run, &swing, "nac_sim::rollout::run_episode_in*");
+        let _ = std::fs::remove_dir_all(&dir);
+        let Some((ours, theirs)) = counted? else {
             return Err(Error::environment(
                 "valgrind",
                 "not on PATH: bench mujoco-arms counts instructions with callgrind",
@@ -144,4 +138,49 @@ pub fn mujoco_arms(python: &str, robot_data: &Path, figures: &mut Figures) -> Re
         );
     }
     Ok(())
+}
+
+/// The policy file of `setup`'s imitation swing (its weights, its effective configuration).
+fn policy_of(setup: &SwingSetup, distance: f64) -> Result<PolicyFile> {
+    Ok(PolicyFile {
+        joint_names: setup.joint_names.clone(),
+        swing: setup.config.clone(),
+        primitive: PrimitiveFile::of(&setup.dmp),
+        policy: weights_policy(setup, &setup.dmp.param_vector())?,
+        update: 0,
+        episodes: 0,
+        flight_distance_m: distance,
+        episodic: None,
+    })
+}
+
+/// Checks that `nac-sim` run with `swing` in `dir` swings as `outcome` says (the same physics
+/// steps and flight distance, to the bit).
+fn replays_alike(swing: &[String], dir: &Path, outcome: &SwingOutcome) -> Result<()> {
+    let exe = std::env::current_exe().map_err(|e| Error::environment("nac-sim's own path", e))?;
+    let summary = dir.join("replay.json");
+    let status = Command::new(exe)
+        .args(swing)
+        .arg("--summary")
+        .arg(&summary)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::null())
+        .status()
+        .map_err(|e| Error::environment("nac-sim swing --policy", e))?;
+    let text = std::fs::read_to_string(&summary).map_err(|e| Error::io(&summary, e))?;
+    let replay: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Error::Internal(format!("the replay's summary: {e}")))?;
+    let alike = status.success()
+        && replay["physics_steps"].as_u64() == Some(outcome.physics_steps as u64)
+        && replay["flight_distance_m"].as_f64().map(f64::to_bits)
+            == Some(outcome.flight_distance_m.to_bits());
+    if alike {
+        Ok(())
+    } else {
+        Err(Error::Internal(format!(
+            "the replayed swing differs: {} steps, {} m against {} steps, {} m",
+            replay["physics_steps"], replay["flight_distance_m"], outcome.physics_steps,
+            outcome.flight_distance_m
+        )))
+    }
 }
