@@ -191,4 +191,3 @@ fn main() {
     let task = Arc::new(built.task);
     diagnose("default eNAC", &exp, &task);
 }
-

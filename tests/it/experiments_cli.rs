@@ -138,3 +138,30 @@ fn printed_configurations_load_back_unchanged() {
         );
     }
 }
+
+#[test]
+fn bench_mujoco_arms_without_robot_data_names_the_option() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = common::nac_sim(dir.path(), &["bench", "mujoco-arms"]);
+    assert!(!out.status.success());
+    let err = common::stderr(&out);
+    assert!(err.contains("--robot-data"), "{err}");
+    // An interpreter that does not exist is an error naming it, not a panic.
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "bench",
+            "mujoco",
+            "--repeats",
+            "1",
+            "--python",
+            "/nonexistent/python",
+        ],
+    );
+    assert!(!out.status.success());
+    let err = common::stderr(&out);
+    assert!(
+        err.contains("/nonexistent/python") && !err.contains("panicked"),
+        "{err}"
+    );
+}

@@ -179,7 +179,9 @@ fn replays_alike(swing: &[String], dir: &Path, outcome: &SwingOutcome) -> Result
     } else {
         Err(Error::Internal(format!(
             "the replayed swing differs: {} steps, {} m against {} steps, {} m",
-            replay["physics_steps"], replay["flight_distance_m"], outcome.physics_steps,
+            replay["physics_steps"],
+            replay["flight_distance_m"],
+            outcome.physics_steps,
             outcome.flight_distance_m
         )))
     }
