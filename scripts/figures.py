@@ -630,6 +630,7 @@ MUJOCO_LABELS = {
     "mujoco.joint_error_rad": "MuJoCo: joint error to the impact against a 40× finer step",
     "mujoco.instruction_ratio": "instructions per rollout, nac-sim / MuJoCo (callgrind; the load does not change it)",
     "mujoco.nac_sim_rollout_instructions": "nac-sim: instructions per rollout (the episode, flight included)",
+    "mujoco.nac_sim_physics_instructions": "nac-sim: of which Rapier's physics steps",
     "mujoco.rollout_instructions": "MuJoCo: instructions per rollout (its `mj_step` calls)",
 }
 
@@ -680,11 +681,13 @@ def render_bench_mujoco_arms(d: dict) -> str:
             continue
         g = lambda what: figs[f"arms.{key}.{what}"]
         rows.append([label, str(int(g("joints"))), str(int(g("steps"))), str(int(g("limit_hits"))),
-                     f"{g('nac_sim_step_instructions') / 1e3:.1f} k", f"{g('mujoco_step_instructions') / 1e3:.1f} k",
-                     f"{f(g('ratio'), 2)} ×"])
+                     f"{g('nac_sim_step_instructions') / 1e3:.1f} k",
+                     f"{g('nac_sim_physics_step_instructions') / 1e3:.1f} k",
+                     f"{g('mujoco_step_instructions') / 1e3:.1f} k",
+                     f"{f(g('physics_ratio'), 2)} ×", f"{f(g('ratio'), 2)} ×"])
     return ("```sh\nnac-sim bench mujoco-arms --python PY --robot-data DIR\n```\n\n"
-            + table(["arm", "driven joints", "physics steps", "stops struck", "nac-sim per step",
-                     "MuJoCo per step", "nac-sim / MuJoCo"], rows))
+            + table(["arm", "driven joints", "physics steps", "stops struck", "nac-sim episode per step",
+                     "of which Rapier's step", "MuJoCo step", "Rapier / MuJoCo", "episode / MuJoCo"], rows))
 
 
 @figure("bench_mujoco_arms", "instructions per physics step against driven joints, nac-sim and MuJoCo (callgrind; about 10 min; not re-run in CI)",

@@ -195,24 +195,30 @@ pub fn mujoco(rounds: usize, python: &str, figures: &mut Figures) -> Result<()> 
     );
     let swing = ["swing".to_string(), "--no-rrd".into()];
     match instructions(&run, &swing, "nac_sim::rollout::run_episode_in*")? {
-        Some((ours, theirs)) => {
+        Some(n) => {
             figures.single(
                 "mujoco.nac_sim_rollout_instructions",
                 "nac-sim: instructions per rollout (the episode, flight included)",
                 "instructions",
-                ours,
+                n.episode,
+            );
+            figures.single(
+                "mujoco.nac_sim_physics_instructions",
+                "nac-sim: of which Rapier's physics steps",
+                "instructions",
+                n.physics,
             );
             figures.single(
                 "mujoco.rollout_instructions",
                 "  MuJoCo: instructions per rollout (its mj_step calls)",
                 "instructions",
-                theirs,
+                n.mujoco,
             );
             figures.single(
                 "mujoco.instruction_ratio",
                 "nac-sim / MuJoCo, instructions per rollout",
                 "×",
-                ours / theirs,
+                n.episode / n.mujoco,
             );
         }
         None => println!("  note: valgrind is not on PATH; instructions per rollout not counted"),
@@ -232,7 +238,7 @@ pub(super) fn instructions(
     run: &MujocoRun,
     swing: &[String],
     within: &str,
-) -> Result<Option<(f64, f64)>> {
+) -> Result<Option<Instructions>> {
     if Command::new("valgrind").arg("--version").output().is_err() {
         return Ok(None);
     }
@@ -248,7 +254,7 @@ fn instructions_in(
     swing: &[String],
     within: &str,
     dir: &Path,
-) -> Result<(f64, f64)> {
+) -> Result<Instructions> {
     let exe = std::env::current_exe().map_err(|e| Error::environment("nac-sim's own path", e))?;
     let ours_out = dir.join("nac-sim.callgrind");
     let mut ours = Command::new("valgrind");
@@ -256,7 +262,8 @@ fn instructions_in(
         .arg(exe)
         .args(swing)
         .current_dir(dir);
-    let ours = collected(ours, &ours_out)?;
+    let episode = collected(ours, &ours_out)?;
+    let physics = inclusive(&ours_out, PHYSICS_STEP)?;
     let theirs_out = dir.join("mujoco.callgrind");
     let script = run.command(dir)?;
     let mut theirs = Command::new("valgrind");
@@ -269,8 +276,48 @@ fn instructions_in(
             "--repeats",
             &COUNTED_MUJOCO_ROLLOUTS.to_string(),
         ]);
-    let theirs = collected(theirs, &theirs_out)? / (COUNTED_MUJOCO_ROLLOUTS + 1) as f64;
-    Ok((ours, theirs))
+    let mujoco = collected(theirs, &theirs_out)? / (COUNTED_MUJOCO_ROLLOUTS + 1) as f64;
+    Ok(Instructions {
+        episode,
+        physics,
+        mujoco,
+    })
+}
+
+/// Instructions of one rollout ([`instructions`]).
+pub(super) struct Instructions {
+    /// nac-sim's whole episode.
+    pub(super) episode: f64,
+    /// Of which Rapier's physics steps ([`PHYSICS_STEP`]).
+    pub(super) physics: f64,
+    /// MuJoCo's `mj_step` calls.
+    pub(super) mujoco: f64,
+}
+
+/// Rapier's physics step, as callgrind_annotate names it.
+const PHYSICS_STEP: &str = ":rapier3d::pipeline::physics_world::PhysicsWorld::step [";
+
+/// The inclusive instructions of the function named by `function` in callgrind's output `out`
+/// (by `callgrind_annotate --inclusive=yes`).
+fn inclusive(out: &Path, function: &str) -> Result<f64> {
+    let what = "callgrind_annotate";
+    let report = Command::new(what)
+        .arg("--inclusive=yes")
+        .arg(out)
+        .output()
+        .map_err(|e| Error::environment(what, e))?;
+    String::from_utf8_lossy(&report.stdout)
+        .lines()
+        .filter(|l| l.contains(function))
+        .filter_map(|l| {
+            l.split_whitespace()
+                .next()?
+                .replace(',', "")
+                .parse::<f64>()
+                .ok()
+        })
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+        .ok_or_else(|| Error::environment(what, format!("no {function} in {}", out.display())))
 }
 
 /// Callgrind's options: its output to `out`, counting only inside functions matching `within`.

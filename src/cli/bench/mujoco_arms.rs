@@ -92,7 +92,7 @@ pub fn mujoco_arms(python: &str, robot_data: &Path, figures: &mut Figures) -> Re
         run.bare = arm.is_some();
         let counted = instructions(&run, &swing, "nac_sim::rollout::run_episode_in*");
         let _ = std::fs::remove_dir_all(&dir);
-        let Some((ours, theirs)) = counted? else {
+        let Some(n) = counted? else {
             return Err(Error::environment(
                 "valgrind",
                 "not on PATH: bench mujoco-arms counts instructions with callgrind",
@@ -100,41 +100,51 @@ pub fn mujoco_arms(python: &str, robot_data: &Path, figures: &mut Figures) -> Re
         };
         let per_step = |n: f64| n / steps as f64;
         println!("  {name}:");
-        figures.single(
-            &format!("arms.{name}.joints"),
-            "    driven joints",
-            "joints",
-            setup.dof() as f64,
-        );
-        figures.single(
-            &format!("arms.{name}.steps"),
+        let mut single = |what: &str, label: &str, unit: &str, value: f64| {
+            figures.single(&format!("arms.{name}.{what}"), label, unit, value);
+        };
+        single("joints", "    driven joints", "joints", setup.dof() as f64);
+        single(
+            "steps",
             "    physics steps of the swing",
             "steps",
             steps as f64,
         );
-        figures.single(
-            &format!("arms.{name}.limit_hits"),
+        single(
+            "limit_hits",
             "    stops struck (times a joint ran into a position limit)",
             "hits",
             outcome.joint_limit_hits as f64,
         );
-        figures.single(
-            &format!("arms.{name}.nac_sim_step_instructions"),
-            "    nac-sim: instructions per physics step",
+        single(
+            "nac_sim_step_instructions",
+            "    nac-sim: instructions per physics step (the whole episode)",
             "instructions",
-            per_step(ours),
+            per_step(n.episode),
         );
-        figures.single(
-            &format!("arms.{name}.mujoco_step_instructions"),
+        single(
+            "nac_sim_physics_step_instructions",
+            "    nac-sim: of which Rapier's physics step",
+            "instructions",
+            per_step(n.physics),
+        );
+        single(
+            "mujoco_step_instructions",
             "    MuJoCo: instructions per physics step",
             "instructions",
-            per_step(theirs),
+            per_step(n.mujoco),
         );
-        figures.single(
-            &format!("arms.{name}.ratio"),
-            "    nac-sim / MuJoCo",
+        single(
+            "physics_ratio",
+            "    Rapier's step / MuJoCo's",
             "×",
-            ours / theirs,
+            n.physics / n.mujoco,
+        );
+        single(
+            "ratio",
+            "    nac-sim's episode / MuJoCo's steps",
+            "×",
+            n.episode / n.mujoco,
         );
     }
     Ok(())
