@@ -15,6 +15,7 @@
 
 pub mod accuracy;
 pub mod demo;
+mod load;
 pub mod mount;
 pub mod swing;
 

@@ -12,12 +12,11 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
-use crate::dmp::{Demonstration, Dmp, DmpConfig, DmpState, fit_weights};
+use crate::dmp::{Dmp, DmpConfig, DmpState};
 use crate::error::{Error, Result, Within, check_range};
 use crate::sim::loader::LoadedRobot;
 use crate::sim::scene::SceneConfig;
 use crate::sim::swing::{ControlConfig, SwingModel, SwingOutcome, SwingSim, SwingTrace};
-use crate::tasks::baseball::{demo, mount};
 
 /// How a swing is set up: scene, controller, primitive and timing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,19 +102,6 @@ pub struct SwingSetup {
 }
 
 impl SwingSetup {
-    /// Loads the robot (once), places its mount, reads the demonstration (or generates one for
-    /// an arm the default demonstration does not fit) and fits the primitive by imitation.
-    pub fn load(config: SwingConfig) -> Result<Arc<Self>> {
-        config.validate()?;
-        let robot = config.scene.load_robot().within("scene")?;
-        let given = config.clone();
-        let mut config = config;
-        let joint_names = robot.model.actuated_joint_names();
-        let (dmp, generated_demo) =
-            primitive_for(&mut config, &robot, &joint_names).map_err(|e| robot.annotate(e))?;
-        Self::build(given, config, robot, joint_names, dmp, generated_demo)
-    }
-
     /// A setup with a given primitive (start, goal, duration and weights as given); the robot's
     /// mount is taken as configured.
     pub fn with_dmp(
@@ -127,7 +113,7 @@ impl SwingSetup {
         Self::build(config.clone(), config, robot, joint_names, dmp, false)
     }
 
-    fn build(
+    pub(super) fn build(
         given: SwingConfig,
         config: SwingConfig,
         robot: LoadedRobot,
@@ -394,33 +380,4 @@ fn adjusted_primitive(setup: &SwingSetup, scale: f64, goal_offset: &[f64]) -> Re
         }
     }
     Ok(dmp)
-}
-
-/// The primitive of `robot` (actuated joints `joint_names`) fitted by imitation, and whether its
-/// demonstration was generated: the configured demonstration at the stance searched for it, or,
-/// for an arm the default demonstration does not fit, one generated for it with its stance
-/// (`config.scene` is left as mounted).
-fn primitive_for(
-    config: &mut SwingConfig,
-    robot: &LoadedRobot,
-    joint_names: &[String],
-) -> Result<(Dmp, bool)> {
-    let demo_path = config.demonstration.clone();
-    let demo = Demonstration::load(&demo_path)?;
-    match demo.check_joints(joint_names, &demo_path) {
-        Ok(()) => {
-            config.scene = mount::stand(&config.scene, robot).within("scene")?;
-            Ok((fit_weights(&demo, config.dmp.clone())?, false))
-        }
-        // The default demonstration is the shipped arm's: another arm gets one generated for it
-        // (and the stance searched with it). A demonstration the user named must fit.
-        Err(mismatch) if config.demonstration != SwingConfig::default().demonstration => {
-            Err(mismatch)
-        }
-        Err(_) => {
-            let (scene, generated) = demo::stand_and_generate(config, robot)?;
-            config.scene = scene;
-            Ok((fit_weights(&generated.demo, config.dmp.clone())?, true))
-        }
-    }
 }
