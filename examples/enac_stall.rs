@@ -27,19 +27,23 @@ use nac_sim::policy::Policy;
 use nac_sim::rng::{Purpose, stream};
 use nac_sim::rollout::{Rollout, run_episode};
 use nac_sim::tasks::baseball::{Baseball, SwingResult};
-use nac_sim::train::{Observers, thread_pool};
+use nac_sim::train::{Observers, Streams, rollouts, thread_pool};
 use nalgebra::DVector;
 use rayon::prelude::*;
 
-/// `n` exploring rollouts of `policy` with noise streams `0..n` of seed 77.
-fn explore(task: &Baseball, policy: &Policy, n: u64) -> Vec<Rollout<SwingResult>> {
-    (0..n)
-        .into_par_iter()
-        .map(|k| {
-            let mut rng = stream(77, Purpose::Rollout, &[k]);
-            run_episode(task, policy, &mut rng, true).unwrap()
-        })
-        .collect()
+/// `n` exploring rollouts of `policy` on `pool` with noise streams `0..n` of seed 77.
+fn explore(
+    task: &Baseball,
+    pool: &rayon::ThreadPool,
+    policy: &Policy,
+    n: u64,
+) -> Vec<Rollout<SwingResult>> {
+    let streams = Streams {
+        seed: 77,
+        purpose: Purpose::Rollout,
+        prefix: &[],
+    };
+    rollouts(task, policy, pool, streams, n as usize, true).unwrap()
 }
 
 /// The mean swing's return of `policy`.
@@ -91,7 +95,7 @@ fn probe(
     let theta = DVector::from_column_slice(&best.theta);
     let d = theta.len();
     pool.install(|| {
-        let rollouts = explore(task, &best, 200);
+        let rollouts = explore(task, pool, &best, 200);
         let mut stats = EnacStatistics::default();
         for r in &rollouts {
             stats.add(&r.trajectory.discounted_score(1.0), r.trajectory.discounted_return(1.0));
@@ -154,7 +158,7 @@ fn probe(
             let at = &theta + &unit * s;
             let p = with_theta(&best, &at);
             let (r, dist) = mean_return(task, &p);
-            let noisy = explore(task, &p, 60);
+            let noisy = explore(task, pool, &p, 60);
             let expected = noisy.iter().map(|r| r.trajectory.discounted_return(1.0)).sum::<f64>() / 60.0;
             let tee = noisy.iter().filter(|r| r.outcome.outcome.tee_strike).count();
             let dist_noisy = noisy.iter().map(|r| r.outcome.outcome.flight_distance_m).sum::<f64>() / 60.0;
@@ -162,7 +166,7 @@ fn probe(
                 "   s {s:+.4}: mean swing {r:.3} ({dist:.3} m), expected {expected:.3} ({dist_noisy:.3} m, {tee}/60 tee)"
             );
         }
-        let base = explore(task, &best, 60);
+        let base = explore(task, pool, &best, 60);
         let expected0 = base.iter().map(|r| r.trajectory.discounted_return(1.0)).sum::<f64>() / 60.0;
         println!("   s 0: expected {expected0:.3}");
         // And along the mean-swing gradient itself, in the same metric.

@@ -5,21 +5,24 @@
 
 use nac_sim::experiment::baseball::BaseballExperiment;
 use nac_sim::policy::Policy;
-use nac_sim::rng::{Purpose, stream};
-use nac_sim::rollout::{Rollout, run_episode};
+use nac_sim::rng::Purpose;
+use nac_sim::rollout::Rollout;
 use nac_sim::tasks::baseball::{Baseball, SwingResult};
-use nac_sim::train::thread_pool;
-use rayon::prelude::*;
+use nac_sim::train::{Streams, rollouts, thread_pool};
 
-/// `n` exploring rollouts of `policy` with noise streams `0..n` of seed 77.
-fn explore(task: &Baseball, policy: &Policy, n: u64) -> Vec<Rollout<SwingResult>> {
-    (0..n)
-        .into_par_iter()
-        .map(|k| {
-            let mut rng = stream(77, Purpose::Rollout, &[k]);
-            run_episode(task, policy, &mut rng, true).unwrap()
-        })
-        .collect()
+/// `n` exploring rollouts of `policy` on `pool` with noise streams `0..n` of seed 77.
+fn explore(
+    task: &Baseball,
+    pool: &rayon::ThreadPool,
+    policy: &Policy,
+    n: u64,
+) -> Vec<Rollout<SwingResult>> {
+    let streams = Streams {
+        seed: 77,
+        purpose: Purpose::Rollout,
+        prefix: &[],
+    };
+    rollouts(task, policy, pool, streams, n as usize, true).unwrap()
 }
 
 /// `train.exploration_backoff`: each policy step halving rejects narrows the exploration by the
@@ -207,7 +210,7 @@ fn enac_can_leave_penalised_swings_out_of_its_regression() {
         sigma: nac_sim::policy::Sigma::Fixed { sigma: 40.0 },
     };
     let pool = thread_pool(2).unwrap();
-    let rollouts = pool.install(|| explore(&task, &policy, 90));
+    let rollouts = pool.install(|| explore(&task, &pool, &policy, 90));
     for r in &rollouts {
         assert_eq!(
             r.trajectory.penalised,

@@ -372,7 +372,7 @@ impl SwingSim {
             .map(|j| j.max_speed_ratio)
             .fold(0.0, f64::max);
         o.joint_limit_hits = self.joints.iter().map(|j| j.limit_hits).sum();
-        o.joints = self.joints.clone();
+        o.joints = std::mem::take(&mut self.joints);
         let field = &self.model.field;
         match std::mem::replace(&mut self.ball, Ball::OnTee) {
             Ball::OnTee => o.closest_gap_m = self.closest_gap,
