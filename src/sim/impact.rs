@@ -32,6 +32,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Result, check_range};
+use crate::sim::bat::BatModel;
 
 /// The collision model's constants.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -224,6 +225,47 @@ pub fn resolve(
     })
 }
 
+/// A square blow on a ball at rest (a tee): the material point of `bat` (in its own frame)
+/// `from_tip` m from the tip moves at `bat_speed` m/s across the bat's axis and meets the ball
+/// head-on there. The bat is a free body for the millisecond of contact (Nathan 2000), so the
+/// result depends on that point's velocity and the bat's mass and inertia, not on how the hands
+/// turn it; `None` for a bat at rest.
+pub fn square_blow_on_a_tee(
+    config: &ImpactConfig,
+    ball_mass: f64,
+    ball_radius: f64,
+    bat: &BatModel,
+    bat_speed: f64,
+    from_tip: f64,
+) -> Option<ImpactResult> {
+    let axis = bat.axis();
+    let across = if axis.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let normal = (across - axis * axis.dot(&across)).normalize();
+    let point = bat.point_from_tip(from_tip);
+    let state = BatState {
+        mass: bat.mass,
+        com: bat.com,
+        inertia: bat.inertia,
+        velocity: normal * bat_speed,
+        angular_velocity: Vector3::zeros(),
+    };
+    let ball = BallState {
+        position: point + normal * ball_radius,
+        velocity: Vector3::zeros(),
+        spin: Vector3::zeros(),
+    };
+    let contact = ContactGeometry {
+        point,
+        normal,
+        from_tip,
+    };
+    resolve(config, ball_mass, ball_radius, &ball, &state, &contact)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -308,6 +350,24 @@ mod tests {
         };
         let slide = resolve(&no_grip, m, r, &ball, &bat, &contact).unwrap();
         assert!(slide.ball.spin.norm() < 1e-9 && out.ball.spin.norm() > 100.0);
+    }
+
+    /// A square blow with a wood bat at the sweet spot: the ball leaves along the blow at
+    /// (1 + q) times the bat's speed, q the collision efficiency, which is about 0.2 at the sweet
+    /// spot of a wood bat (Nathan 2003, "Characterizing the performance of baseball bats", Am. J.
+    /// Phys. 71:134; hence the field rule exit ≈ 1.2 × bat speed on a tee); no spin.
+    #[test]
+    fn a_square_blow_on_a_tee_leaves_at_one_plus_q_times_the_bat() {
+        let config = ImpactConfig::default();
+        let spec = crate::sim::bat::BatPreset::Standard.spec();
+        let bat = BatModel::of(&spec.link("bat")).unwrap();
+        let out = square_blow_on_a_tee(&config, 0.145, 0.0366, &bat, 31.0, 0.15).unwrap();
+        let q = out.collision_efficiency;
+        assert!((0.15..0.3).contains(&q), "q {q}");
+        let exit = out.ball.velocity.norm();
+        assert!((exit - (1.0 + q) * 31.0).abs() < 1e-9, "exit {exit}");
+        assert!(out.ball.spin.norm() < 1e-9);
+        assert!(square_blow_on_a_tee(&config, 0.145, 0.0366, &bat, 0.0, 0.15).is_none());
     }
 
     #[test]

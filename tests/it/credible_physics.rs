@@ -364,6 +364,97 @@ fn the_flight_command_reports_carry_hang_time_apex_and_landing() {
     }
 }
 
+/// `flight --bat-speed`: the impact model's square blow on the tee ball sends it off at
+/// (1 + q) times the bat's speed, q the collision efficiency, near the 1.2 of Nathan's field
+/// rule for wood bats (Nathan 2003, Am. J. Phys. 71:134: q ≈ 0.2); a lighter bat gives less (a
+/// smaller effective mass), and the ball's flight starts at that exit speed. A bat that is a
+/// robot's end link, or both speeds at once, is refused.
+#[test]
+fn a_bat_speed_sends_the_tee_ball_off_as_the_impact_model_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let fly = |config: Option<&str>, bat_speed: &str| {
+        let mut args = vec![
+            "flight",
+            "--bat-speed",
+            bat_speed,
+            "--launch-angle",
+            "28",
+            "--summary",
+            "f.json",
+        ];
+        if let Some(text) = config {
+            std::fs::write(dir.path().join("scene.json"), text).unwrap();
+            args.extend(["--config", "scene.json"]);
+        }
+        let out = common::nac_sim(dir.path(), &args);
+        assert!(out.status.success(), "{}", common::stderr(&out));
+        let s: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("f.json")).unwrap()).unwrap();
+        s
+    };
+    let wood = fly(None, "31");
+    let q = wood["impact"]["collision_efficiency"].as_f64().unwrap();
+    let exit = wood["impact"]["exit_speed_mps"].as_f64().unwrap();
+    assert!((exit - (1.0 + q) * 31.0).abs() < 1e-9, "{wood}");
+    assert!((exit / 31.0 / 1.2 - 1.0).abs() < 0.08, "exit {exit} m/s");
+    assert_eq!(wood["launch"]["speed_mps"].as_f64().unwrap(), exit);
+    assert!(
+        wood["impact"]["bat"]
+            .as_str()
+            .unwrap()
+            .starts_with("standard")
+    );
+    assert!(wood["carry_m"].as_f64().unwrap() > 80.0, "{wood}");
+    let youth = fly(Some(r#"{"bat": "youth_tee_ball"}"#), "31");
+    let q_youth = youth["impact"]["collision_efficiency"].as_f64().unwrap();
+    assert!(q_youth < q, "youth {q_youth}, standard {q}");
+    for (args, culprit) in [
+        (
+            vec![
+                "flight",
+                "--bat-speed",
+                "31",
+                "--speed",
+                "40",
+                "--launch-angle",
+                "20",
+            ],
+            "--speed",
+        ),
+        (
+            vec!["flight", "--bat-speed", "NaN", "--launch-angle", "20"],
+            "--bat-speed",
+        ),
+    ] {
+        let out = common::nac_sim(dir.path(), &args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            common::stderr(&out).contains(culprit),
+            "{}",
+            common::stderr(&out)
+        );
+    }
+    std::fs::write(dir.path().join("own.json"), r#"{"bat": "end_link"}"#).unwrap();
+    let out = common::nac_sim(
+        dir.path(),
+        &[
+            "flight",
+            "--bat-speed",
+            "31",
+            "--launch-angle",
+            "20",
+            "--config",
+            "own.json",
+        ],
+    );
+    assert!(!out.status.success());
+    assert!(
+        common::stderr(&out).contains("--bat-speed") && common::stderr(&out).contains("end_link"),
+        "{}",
+        common::stderr(&out)
+    );
+}
+
 /// The actuators' default law (`auto`): Hill's hyperbola for the shipped arm, whose efforts are
 /// human joint strengths; for any other URDF its limits as a motor's, the full effort up to the
 /// speed limit (here the shipped arm under other joint names, as another vendor would name
