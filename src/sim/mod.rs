@@ -25,5 +25,6 @@ pub mod second_hand;
 pub mod srdf;
 pub mod strikes;
 pub mod swing;
+pub mod turns;
 pub mod urdf;
 pub mod urdf_document;

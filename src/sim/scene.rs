@@ -30,6 +30,7 @@ use crate::sim::model::RobotModel;
 use crate::sim::robot::Robot;
 use crate::sim::second_hand::{HeldBySecondHand, SecondHandConfig};
 use crate::sim::strikes::{Obstacle, Strike, StrikeDetector, StrikeKind};
+use crate::sim::turns::BodyTurn;
 use crate::sim::urdf::ActuatorLimit;
 
 /// [`SceneConfig::coriolis_refresh`] under the implicit PD drive (physics steps). Over the eight
@@ -141,6 +142,11 @@ pub struct SceneConfig {
     /// "bat"]`). Default none.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub sequence: Vec<String>,
+    /// Joints a generated demonstration turns on schedules of their own (a hitter's pelvis and
+    /// trunk, [`crate::sim::turns`]); inverse kinematics places the others. Default none: the
+    /// generator places every joint.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub demo_turns: Vec<BodyTurn>,
     /// Height of the tee's top above the ground (m). Default 0.70.
     pub tee_height: f64,
     /// Radius of the tee's post (m). Default 0.02.
@@ -189,6 +195,7 @@ impl Default for SceneConfig {
             up_axis: UpAxis::Z,
             second_hand: None,
             sequence: Vec::new(),
+            demo_turns: Vec::new(),
             tee_height: 0.70,
             tee_radius: 0.02,
             ball_mass: 0.145,
@@ -202,6 +209,25 @@ impl Default for SceneConfig {
             air: Aerodynamics::default(),
         }
     }
+}
+
+/// The full-body batter's demonstration turns: the pelvis from 45° closed to 45° open, then the
+/// trunk uncoiling from 30° behind the pelvis to 15° ahead of it, each by a minimum-jerk turn
+/// whose fastest moment comes before the next segment's and before contact (0.45 s into the
+/// 0.8 s demonstration), the order of Welch et al. 1995 (hips, then shoulders, then the bat).
+/// The angles are chosen within the joints' ranges, not fitted to a hitter's curves.
+fn hitter_turns() -> Vec<BodyTurn> {
+    let turn = |joint: &str, from_deg, to_deg, start_s, end_s| BodyTurn {
+        joint: joint.into(),
+        from_deg,
+        to_deg,
+        start_s,
+        end_s,
+    };
+    vec![
+        turn("pelvis_rotation", -45.0, 45.0, 0.08, 0.48),
+        turn("trunk_rotation", -30.0, 15.0, 0.16, 0.52),
+    ]
 }
 
 impl SceneConfig {
@@ -241,6 +267,9 @@ impl SceneConfig {
         self.bat.validate().within("bat")?;
         if let Some(hand) = &self.second_hand {
             hand.validate().within("second_hand")?;
+        }
+        for (i, turn) in self.demo_turns.iter().enumerate() {
+            turn.validate().within(&format!("demo_turns[{i}]"))?;
         }
         self.actuators.validate().within("actuators")?;
         self.impact.validate().within("impact")?;
@@ -300,6 +329,7 @@ impl SceneConfig {
             sequence: ["pelvis", "upper_trunk", "lead_upper_arm", "bat"]
                 .map(String::from)
                 .to_vec(),
+            demo_turns: hitter_turns(),
             bat: BatChoice::Named(crate::sim::bat::BatName::Standard),
             actuators,
             ..self

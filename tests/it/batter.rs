@@ -470,3 +470,40 @@ fn the_recorded_segment_speeds_peak_as_the_outcome_reports() {
         );
     }
 }
+
+/// The batter's demonstration is a hitter's: the pelvis and trunk turn on their own schedules
+/// (`scene.demo_turns`), the arms placed around them, and the imitation swing that comes of it
+/// peaks in the order of Welch et al. (1995): pelvis, then upper trunk, then the lead arm, then
+/// the bat, each faster than the one before, and meets the ball.
+#[test]
+fn the_batters_demonstration_turns_the_hips_then_the_trunk_then_the_bat() {
+    let mut config = SwingConfig::default();
+    config.scene = config.scene.with_human_batter();
+    assert_eq!(config.scene.demo_turns.len(), 2);
+    let generated = load_and_generate(&config).unwrap();
+    let outcome = &generated.outcome;
+    assert!(outcome.contact, "{:?}", outcome.strike);
+    let peaks = &outcome.sequence;
+    let links: Vec<&str> = peaks.iter().map(|p| p.link.as_str()).collect();
+    assert_eq!(links, ["pelvis", "upper_trunk", "lead_upper_arm", "bat"]);
+    for pair in peaks.windows(2) {
+        assert!(pair[0].time_s < pair[1].time_s, "{peaks:?}");
+        assert!(
+            pair[0].peak_speed_radps < pair[1].peak_speed_radps,
+            "{peaks:?}"
+        );
+    }
+}
+
+/// A turn of a joint the batter does not drive is refused, naming the field and the joint.
+#[test]
+fn a_turn_of_an_unknown_joint_is_refused_by_name() {
+    let mut config = SwingConfig::default();
+    config.scene = config.scene.with_human_batter();
+    config.scene.demo_turns[1].joint = "tail_wag".into();
+    let e = load_and_generate(&config).unwrap_err().to_string();
+    assert!(
+        e.contains("demo_turns[1].joint") && e.contains("tail_wag"),
+        "{e}"
+    );
+}

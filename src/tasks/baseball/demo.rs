@@ -28,6 +28,7 @@ use crate::sim::model::RobotModel;
 use crate::sim::scene::{Scene, SceneConfig};
 use crate::sim::strikes::Strike;
 use crate::sim::swing::{SwingOutcome, SwingTrace};
+use crate::sim::turns::BodyTurn;
 use crate::tasks::baseball::mount::{
     self, CONTACT_ITERATIONS, CONTACT_RESTARTS, MAX_CONTACT_ERROR,
 };
@@ -166,6 +167,59 @@ struct Plan {
     contact_error: f64,
 }
 
+/// The joints of [`SceneConfig::demo_turns`] as the generator applies them: each turned
+/// joint's index among the driven joints and its turn, and which joints inverse kinematics still
+/// moves.
+struct Turns {
+    turned: Vec<(usize, BodyTurn)>,
+    free: Vec<bool>,
+}
+
+impl Turns {
+    /// The turns of `scene` on `model`'s driven joints (`None` without any); an unknown joint
+    /// is an error that names it.
+    fn of(scene: &SceneConfig, model: &RobotModel) -> Result<Option<Self>> {
+        if scene.demo_turns.is_empty() {
+            return Ok(None);
+        }
+        let names = model.actuated_joint_names();
+        let mut free = vec![true; names.len()];
+        let mut turned = Vec::new();
+        for (i, turn) in scene.demo_turns.iter().enumerate() {
+            let Some(k) = names.iter().position(|n| *n == turn.joint) else {
+                return Err(Error::invalid(
+                    format!("scene.demo_turns[{i}].joint"),
+                    format!(
+                        "'{}' is not a driven joint of {} (its driven joints: {})",
+                        turn.joint,
+                        model.name(),
+                        names.join(", ")
+                    ),
+                ));
+            };
+            free[k] = false;
+            turned.push((k, turn.clone()));
+        }
+        Ok(Some(Self { turned, free }))
+    }
+
+    /// Puts the turned joints of `q` at their angles at `t` s.
+    fn set(&self, q: &mut [f64], t: f64) {
+        for (k, turn) in &self.turned {
+            q[*k] = turn.angle_at(t);
+        }
+    }
+}
+
+/// The turned joints of `turns` in `q` at `t` s, and the mask of the joints left to inverse
+/// kinematics (`None`: all of them).
+fn turned<'a>(turns: Option<&'a Turns>, q: &mut [f64], t: f64) -> Option<&'a [bool]> {
+    turns.map(|turns| {
+        turns.set(q, t);
+        turns.free.as_slice()
+    })
+}
+
 /// The smallest radius of an arc (m): a root nearer above the ball has nothing to swing around.
 const MIN_ARC_RADIUS_M: f64 = 0.1;
 
@@ -234,17 +288,25 @@ fn plan_arc(
         return Ok(Vec::new());
     };
     let bat = robot.bat_points(&scene.mount(), scene.impact.sweet_spot_from_tip);
-    // The usual contact pose first (from the seed, with restarts), then others.
+    let turns = Turns::of(scene, model)?;
+    // The usual contact pose first (from the seed, with restarts), then others (with turned
+    // joints, only the first: the others would turn them too).
     let mut first = ik_seed(model);
-    let first_error = bat.solve_with_restarts(
+    let free = turned(
+        turns.as_ref(),
+        &mut first,
+        contact_sample as f64 / DEMO_RATE_HZ,
+    );
+    let first_error = bat.solve_moving_with_restarts(
         &mut first,
         &targets[contact_sample],
         CONTACT_ITERATIONS,
         CONTACT_RESTARTS,
         MAX_CONTACT_ERROR,
+        free,
     );
     let mut contacts = vec![(first.clone(), first_error)];
-    if first_error <= MAX_CONTACT_ERROR {
+    if first_error <= MAX_CONTACT_ERROR && turns.is_none() {
         for q in bat.solutions(
             &first,
             &targets[contact_sample],
@@ -265,6 +327,7 @@ fn plan_arc(
             path_through(
                 robot,
                 &bat,
+                turns.as_ref(),
                 &targets,
                 contact_sample,
                 q,
@@ -283,6 +346,7 @@ fn plan_arc(
 fn path_through(
     robot: &LoadedRobot,
     bat: &crate::sim::ik::LinkPoints<'_>,
+    turns: Option<&Turns>,
     targets: &[[Vector3<f64>; 2]],
     contact_sample: usize,
     contact: Vec<f64>,
@@ -295,15 +359,16 @@ fn path_through(
     let samples = targets.len();
     let mut positions = vec![Vec::new(); samples];
     positions[contact_sample] = contact;
+    let solve = |i: usize, mut qi: Vec<f64>| {
+        let free = turned(turns, &mut qi, i as f64 / DEMO_RATE_HZ);
+        bat.solve_moving(&mut qi, &targets[i], 30, free);
+        qi
+    };
     for i in (0..contact_sample).rev() {
-        let mut qi = positions[i + 1].clone();
-        bat.solve(&mut qi, &targets[i], 30);
-        positions[i] = qi;
+        positions[i] = solve(i, positions[i + 1].clone());
     }
     for i in contact_sample + 1..samples {
-        let mut qi = positions[i - 1].clone();
-        bat.solve(&mut qi, &targets[i], 30);
-        positions[i] = qi;
+        positions[i] = solve(i, positions[i - 1].clone());
     }
     let hand_error = place_second_hand(robot, scene, &mut positions, contact_sample);
     let contact_error = contact_error.max(hand_error);
