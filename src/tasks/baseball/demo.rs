@@ -9,6 +9,10 @@
 //! ([`DEMO_MAX_SPEED_RATIO`]); where the planned path strikes the arm's own body, the ground or
 //! the tee, the arc is shortened (75°/45°, then 50°/30°).
 //!
+//! Joints that the scene turns on schedules of their own ([`SceneConfig::demo_turns`], a
+//! hitter's pelvis and trunk) take their scheduled angle at every sample, and inverse kinematics
+//! moves only the others (and finds only the first contact pose).
+//!
 //! The plan is then checked in simulation and the loop closed on it: a joint-space PD lags its
 //! targets, so the swing is run, each joint's tracking error against the plan is added to the
 //! demonstration (iterative learning control, Arimoto et al. 1984, with a gain of
