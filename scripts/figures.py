@@ -433,6 +433,135 @@ def make_pycma(ctx: Context) -> dict:
     return {"runs": runs, "nac_sim_cmaes": cmaes}
 
 
+# --- the full-body batter against measured hitters ------------------------------------------
+
+#: Welch, Banks, Cook & Draovitch 1995 (J. Orthop. Sports Phys. Ther. 22:193), professional
+#: hitters: peak hip and shoulder angular speeds, in that order, then the bat's linear speed.
+WELCH = {"pelvis_dps": 714.0, "shoulders_dps": 937.0, "bat_mps": 31.0}
+BATTER_EPISODES = 1600
+BATTER_RUNS = [("hitter", "from the hitter's demonstration (the default)"),
+               ("arc", "from the plain arc (`scene.demo_turns: []`)"),
+               ("strong", "from the hitter's demonstration, every joint twice as strong")]
+
+
+def batter_limits() -> dict:
+    """The batter's joints' URDF limits: {joint: (effort N·m, velocity rad/s)}."""
+    text = (ROOT / "urdf" / "batter.urdf").read_text(encoding="utf-8")
+    return {m.group(1): (float(m.group(2)), float(m.group(3))) for m in re.finditer(
+        r'<joint name="([a-z_]+)" type="revolute">.*?<limit [^>]*effort="([0-9.]+)" velocity="([0-9.]+)"', text, re.S)}
+
+
+def episodes_to(curve: list, share: float) -> Optional[int]:
+    """The first episode count at which the mean swing reached `share` of the run's final."""
+    final = curve[-1]["distance_m"]
+    first = curve[0]["distance_m"]
+    goal = first + share * (final - first)
+    return next((c["episodes"] for c in curve if c["distance_m"] >= goal), None)
+
+
+def render_batter(d: dict) -> str:
+    runs = [d["runs"][k] for k, _ in BATTER_RUNS]
+    welch_hit = d["welch_blow"]
+
+    def peak(run, link):
+        p = next(p for p in run["summary"]["final_swing"]["sequence"] if p["link"] == link)
+        contact = run["summary"]["final_swing"]["contact_time_s"]
+        return p, contact
+
+    def speed(run, link):
+        p, contact = peak(run, link)
+        lead = round(1000 * (contact - p["time_s"]))
+        when = f"{lead} ms before contact" if lead > 0 else "at contact" if lead == 0 else f"{-lead} ms after contact"
+        return f"{math.degrees(p['peak_speed_radps']):.0f}°/s, {when}"
+
+    def hill_power_bound(run, joint, curvature):
+        """The largest power the joint's Hill law allows (W): effort × speed limit × the peak of
+        x (1 − x) / (1 + x / κ) over x = ω / ω_max."""
+        effort, velocity = run["limits"][joint]
+        shape = max(x * (1 - x) / (1 + x / curvature) for x in (i / 10000 for i in range(10001)))
+        return effort * velocity * shape
+
+    def power(run):
+        joints = run["summary"]["final_swing"]["joints"]
+        names = run["joint_names"]
+        k = max(range(len(joints)), key=lambda i: joints[i]["peak_power_w"])
+        bound = hill_power_bound(run, names[k], run["hill_curvature"])
+        return (f"{joints[k]['peak_power_w']:.0f} W at `{names[k]}` ({100 * joints[k]['peak_power_w'] / bound:.0f} % of "
+                f"its Hill bound); all 18: {sum(j['peak_power_w'] for j in joints):.0f} W")
+
+    def order(run):
+        seq = sorted(run["summary"]["final_swing"]["sequence"], key=lambda p: p["time_s"])
+        names = {"pelvis": "pelvis", "upper_trunk": "trunk", "lead_upper_arm": "lead arm", "bat": "bat"}
+        text = " → ".join(names[p["link"]] for p in seq)
+        return text + (" (in order)" if [p["link"] for p in seq] == ["pelvis", "upper_trunk", "lead_upper_arm", "bat"] else " (out of order)")
+
+    def swing(run, key, fmt):
+        return fmt(run["summary"]["final_swing"][key])
+
+    def square(run):
+        s = run["blow"]["impact"]
+        return f"{s['exit_speed_mps']:.1f} m/s (q = {s['collision_efficiency']:.3f})"
+
+    rows = [
+        ["peak pelvis speed", f"{WELCH['pelvis_dps']:.0f}°/s (hips)", *[speed(r, "pelvis") for r in runs]],
+        ["peak upper-trunk speed", f"{WELCH['shoulders_dps']:.0f}°/s (shoulders)", *[speed(r, "upper_trunk") for r in runs]],
+        ["peak lead upper-arm speed", "—", *[speed(r, "lead_upper_arm") for r in runs]],
+        ["peak bat angular speed", "—", *[speed(r, "bat") for r in runs]],
+        ["order of the peaks", "hips → shoulders → bat", *[order(r) for r in runs]],
+        ["bat speed at contact", f"{WELCH['bat_mps']:.0f} m/s", *[swing(r, "bat_speed_mps", lambda v: f"{v:.1f} m/s") for r in runs]],
+        ["exit speed, square blow on the tee (nac-sim's impact)",
+         f"{welch_hit['impact']['exit_speed_mps']:.1f} m/s (q = {welch_hit['impact']['collision_efficiency']:.3f})",
+         *[square(r) for r in runs]],
+        ["exit speed, the simulated swing", "—", *[swing(r, "exit_speed_mps", lambda v: f"{v:.1f} m/s") for r in runs]],
+        ["launch, backspin", "—", *[f"{r['summary']['final_swing']['launch_angle_deg']:.1f}°, {r['summary']['final_swing']['backspin_rpm']:.0f} rpm" for r in runs]],
+        ["carry (nac-sim's flight model)",
+         f"{welch_hit['carry_m']:.0f} m at {welch_hit['launch']['launch_angle_deg']:.1f}°, {welch_hit['launch']['backspin_rpm']:.0f} rpm",
+         *[f"{r['summary']['final_distance_m']:.1f} m (imitation {r['summary']['initial_distance_m']:.1f} m)" for r in runs]],
+        ["episodes to 90 % of the final distance", "—",
+         *[f"{episodes_to(r['summary']['curve'], 0.9)} of {r['summary']['episodes']}" for r in runs]],
+        ["peak joint power: the largest, and the sum of the joints' peaks", "—", *[power(r) for r in runs]],
+    ]
+    header = ["", "Welch et al. 1995, professional hitters", *[f"nac-sim batter, learned {what}" for _, what in BATTER_RUNS]]
+    return table(header, rows)
+
+
+@figure("batter_hitters", "the full-body batter's learned swings beside Welch et al. 1995's hitters (about 3 min; not re-run in CI)")(render_batter)
+def make_batter(ctx: Context) -> dict:
+    runs = {}
+    for name, _ in BATTER_RUNS:
+        work = ctx.work / f"batter_{name}"
+        work.mkdir(parents=True, exist_ok=True)
+        learn = ["--episodes", str(BATTER_EPISODES), "--no-rrd", "--summary", "summary.json",
+                 "--run-dir", "run", "--policy-out", "policy.json"]
+        limits = batter_limits()
+        if name == "hitter":
+            ctx.run(["baseball", "--batter", "human", *learn], cwd=work)
+        elif name == "strong":
+            limits = {j: (2 * e, v) for j, (e, v) in limits.items()}
+            strong = {"swing": {"scene": {"joint_limits": {j: {"effort": e, "velocity": v} for j, (e, v) in limits.items()}}}}
+            (work / "strong.json").write_text(json.dumps(strong, indent=1))
+            ctx.run(["baseball", "--batter", "human", "--config", "strong.json", *learn], cwd=work)
+        else:
+            config = json.loads(ctx.run(["baseball", "--batter", "human", "--print-config"], cwd=work))
+            config["swing"]["scene"]["demo_turns"] = []
+            (work / "arc.json").write_text(json.dumps(config, indent=1))
+            ctx.run(["baseball", "--config", "arc.json", *learn], cwd=work)
+        summary = ctx.json(work / "summary.json")
+        summary["curve"] = [{"episodes": c["episodes"], "distance_m": c["distance_m"]} for c in summary["curve"]]
+        final = summary["final_swing"]
+        ctx.run(["flight", "--bat-speed", f"{final['bat_speed_mps']:.6f}", "--launch-angle", f"{final['launch_angle_deg']:.6f}",
+                 "--backspin-rpm", f"{final['backspin_rpm']:.6f}", "--summary", "blow.json"], cwd=work)
+        policy = ctx.json(work / "policy.json")
+        runs[name] = {"summary": summary, "blow": ctx.json(work / "blow.json"), "joint_names": policy["joint_names"],
+                      "limits": limits,
+                      "hill_curvature": policy["swing"]["scene"]["actuators"]["torque_velocity"]["curvature"]}
+    # Welch's bat speed, launched as the default run's learned swing.
+    hitter = runs["hitter"]["summary"]["final_swing"]
+    ctx.run(["flight", "--bat-speed", f"{WELCH['bat_mps']}", "--launch-angle", f"{hitter['launch_angle_deg']:.6f}",
+             "--backspin-rpm", f"{hitter['backspin_rpm']:.6f}", "--summary", "welch.json"])
+    return {"runs": runs, "welch_blow": ctx.json(ctx.work / "welch.json")}
+
+
 # --- the arms --------------------------------------------------------------------------------
 
 # (name, URDF in the share folder, end link, further options): the ten arms of tests/it/any_arm.rs,
