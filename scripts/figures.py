@@ -452,10 +452,8 @@ def batter_limits() -> dict:
 
 
 def episodes_to(curve: list, share: float) -> Optional[int]:
-    """The first episode count at which the mean swing reached `share` of the run's final."""
-    final = curve[-1]["distance_m"]
-    first = curve[0]["distance_m"]
-    goal = first + share * (final - first)
+    """The first episode count at which the mean swing carried `share` of the run's final distance."""
+    goal = share * curve[-1]["distance_m"]
     return next((c["episodes"] for c in curve if c["distance_m"] >= goal), None)
 
 
@@ -490,10 +488,19 @@ def render_batter(d: dict) -> str:
                 f"its Hill bound); all 18: {sum(j['peak_power_w'] for j in joints):.0f} W")
 
     def order(run):
+        """The peaks in time, those at the same time joined by `=`."""
         seq = sorted(run["summary"]["final_swing"]["sequence"], key=lambda p: p["time_s"])
         names = {"pelvis": "pelvis", "upper_trunk": "trunk", "lead_upper_arm": "lead arm", "bat": "bat"}
-        text = " → ".join(names[p["link"]] for p in seq)
-        return text + (" (in order)" if [p["link"] for p in seq] == ["pelvis", "upper_trunk", "lead_upper_arm", "bat"] else " (out of order)")
+        groups: list = []
+        for p in seq:
+            if groups and abs(p["time_s"] - groups[-1][0]) < 1e-9:
+                groups[-1][1].append(names[p["link"]])
+            else:
+                groups.append((p["time_s"], [names[p["link"]]]))
+        text = " → ".join(" = ".join(g) for _, g in groups)
+        ordered = [p["link"] for p in seq] == ["pelvis", "upper_trunk", "lead_upper_arm", "bat"]
+        return text + (" (in order)" if ordered and len(groups) == 4 else
+                       " (in order, the later ones still speeding up at contact)" if ordered else " (out of order)")
 
     def swing(run, key, fmt):
         return fmt(run["summary"]["final_swing"][key])
