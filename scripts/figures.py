@@ -532,7 +532,7 @@ def render_batter(d: dict) -> str:
     return table(header, rows)
 
 
-@figure("batter_hitters", "the full-body batter's learned swings beside Welch et al. 1995's hitters (about 3 min; not re-run in CI)")(render_batter)
+@figure("batter_hitters", "the full-body batter's learned swings beside Welch et al. 1995's hitters (about 8 min on 2 cores; not re-run in CI)")(render_batter)
 def make_batter(ctx: Context) -> dict:
     runs = {}
     for name, _ in BATTER_RUNS:
