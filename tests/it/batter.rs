@@ -495,15 +495,25 @@ fn the_batters_demonstration_turns_the_hips_then_the_trunk_then_the_bat() {
     }
 }
 
-/// A turn of a joint the batter does not drive is refused, naming the field and the joint.
+/// A turn of a joint the batter does not drive, or one past its joint's range, is refused,
+/// naming the field and the joint.
 #[test]
-fn a_turn_of_an_unknown_joint_is_refused_by_name() {
+fn a_turn_of_an_unknown_joint_or_past_its_range_is_refused_by_name() {
     let mut config = SwingConfig::default();
     config.scene = config.scene.with_human_batter();
     config.scene.demo_turns[1].joint = "tail_wag".into();
     let e = load_and_generate(&config).unwrap_err().to_string();
     assert!(
         e.contains("demo_turns[1].joint") && e.contains("tail_wag"),
+        "{e}"
+    );
+    let mut config = SwingConfig::default();
+    config.scene = config.scene.with_human_batter();
+    // The pelvis turns ±90° on the stance.
+    config.scene.demo_turns[0].to_deg = 120.0;
+    let e = load_and_generate(&config).unwrap_err().to_string();
+    assert!(
+        e.contains("demo_turns[0].to_deg") && e.contains("pelvis_rotation"),
         "{e}"
     );
 }

@@ -180,13 +180,14 @@ struct Turns {
 }
 
 impl Turns {
-    /// The turns of `scene` on `model`'s driven joints (`None` without any); an unknown joint
-    /// is an error that names it.
+    /// The turns of `scene` on `model`'s driven joints (`None` without any); an unknown joint,
+    /// or a turn past its joint's limits, is an error that names it.
     fn of(scene: &SceneConfig, model: &RobotModel) -> Result<Option<Self>> {
         if scene.demo_turns.is_empty() {
             return Ok(None);
         }
         let names = model.actuated_joint_names();
+        let limits = model.actuated_limits();
         let mut free = vec![true; names.len()];
         let mut turned = Vec::new();
         for (i, turn) in scene.demo_turns.iter().enumerate() {
@@ -201,6 +202,20 @@ impl Turns {
                     ),
                 ));
             };
+            let (lower, upper) = limits[k];
+            for (field, deg) in [("from_deg", turn.from_deg), ("to_deg", turn.to_deg)] {
+                if !(lower..=upper).contains(&deg.to_radians()) {
+                    return Err(Error::invalid(
+                        format!("scene.demo_turns[{i}].{field}"),
+                        format!(
+                            "{deg}° is outside {}'s limits [{:.1}°, {:.1}°]",
+                            turn.joint,
+                            lower.to_degrees(),
+                            upper.to_degrees()
+                        ),
+                    ));
+                }
+            }
             free[k] = false;
             turned.push((k, turn.clone()));
         }
