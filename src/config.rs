@@ -29,6 +29,16 @@ impl ConfigFile {
             value,
         }
     }
+
+    /// The configuration's JSON value.
+    pub fn value(&self) -> &Value {
+        &self.value
+    }
+
+    /// Where it came from (a file's path, or the name given to [`Self::from_value`]).
+    pub fn source(&self) -> &Path {
+        &self.path
+    }
 }
 
 /// What a learning run's caller may set over its configuration (the command line's

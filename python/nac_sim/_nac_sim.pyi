@@ -26,7 +26,10 @@ class Swing:
         config: ConfigLike = None,
         learn_duration: bool = True,
         learn_goal: bool = False,
-    ) -> None: ...
+        batter: Optional[str] = None,
+    ) -> None:
+        """``batter``: ``"arm"`` or ``"human"`` (the full-body batter, both hands on the bat), as
+        ``--batter``, dressed over ``config``'s scene."""
     @property
     def dim(self) -> int:
         """Entries of θ: joints × basis functions, plus the log-duration and goal offsets learned."""
@@ -70,6 +73,7 @@ class SwingControl:
         end_link: Optional[str] = None,
         config: ConfigLike = None,
         record: bool = False,
+        batter: Optional[str] = None,
     ) -> None: ...
     @property
     def dof(self) -> int: ...
@@ -93,5 +97,7 @@ def learn(
     step_size: Optional[float] = None,
     threads: Optional[int] = None,
     run_dir: Optional[Union[str, os.PathLike]] = None,
+    batter: Optional[str] = None,
 ) -> dict[str, Any]:
-    """The command line's learning loop: {episodes, score, score_label, theta, summary}."""
+    """The command line's learning loop: {episodes, score, score_label, theta, summary};
+    ``batter`` (baseball only) is ``--batter``."""

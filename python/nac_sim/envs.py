@@ -93,6 +93,7 @@ class _SwingParameters:
         duration_scale: float = DURATION_SCALE,
         goal_scale: float = GOAL_SCALE,
         tee_heights: Optional[Sequence[float]] = None,
+        batter: Optional[str] = None,
     ):
         for name, value in [("weight_scale", weight_scale), ("duration_scale", duration_scale), ("goal_scale", goal_scale)]:
             if not (math.isfinite(value) and value > 0):
@@ -102,7 +103,8 @@ class _SwingParameters:
             if not (math.isfinite(low) and math.isfinite(high) and 0 < low <= high):
                 raise ValueError(f"tee_heights must be (low, high) with 0 < low <= high (m), got {tee_heights}")
             tee_heights = (low, high)
-        self._kwargs = dict(urdf=urdf, end_link=end_link, learn_duration=learn_duration, learn_goal=learn_goal)
+        self._kwargs = dict(urdf=urdf, end_link=end_link, learn_duration=learn_duration, learn_goal=learn_goal,
+                            batter=batter)
         self._config = config
         self.tee_heights = tee_heights
         self.swing = Swing(config=config, **self._kwargs)
@@ -162,9 +164,9 @@ class SwingEpisodeEnv(gym.Env):
 
     def __init__(self, urdf=None, end_link=None, config=None, learn_duration=True, learn_goal=False,
                  weight_scale=WEIGHT_SCALE, duration_scale=DURATION_SCALE, goal_scale=GOAL_SCALE,
-                 tee_heights=None):
+                 tee_heights=None, batter=None):
         self.parameters = _SwingParameters(urdf, end_link, config, learn_duration, learn_goal,
-                                           weight_scale, duration_scale, goal_scale, tee_heights)
+                                           weight_scale, duration_scale, goal_scale, tee_heights, batter)
         self.action_space = self.parameters.action_space
         self.observation_space = self.parameters.observation_space
         self._swing = self.parameters.swing
@@ -249,10 +251,11 @@ class SwingControlEnv(gym.Env):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, urdf=None, end_link=None, config=None, forcing_scale=FORCING_SCALE, residual=True, record=False):
+    def __init__(self, urdf=None, end_link=None, config=None, forcing_scale=FORCING_SCALE, residual=True, record=False,
+                 batter=None):
         if not (math.isfinite(forcing_scale) and forcing_scale > 0):
             raise ValueError(f"forcing_scale must be positive and finite, got {forcing_scale}")
-        self.control = SwingControl(urdf=urdf, end_link=end_link, config=config, record=record)
+        self.control = SwingControl(urdf=urdf, end_link=end_link, config=config, record=record, batter=batter)
         self.forcing_scale = float(forcing_scale)
         self.residual = bool(residual)
         dof = self.control.dof

@@ -56,15 +56,16 @@ impl SwingControl {
 #[pymethods]
 impl SwingControl {
     #[new]
-    #[pyo3(signature = (urdf=None, end_link=None, config=None, record=false))]
+    #[pyo3(signature = (urdf=None, end_link=None, config=None, record=false, batter=None))]
     fn new(
         py: Python<'_>,
         urdf: Option<PathBuf>,
         end_link: Option<String>,
         config: Option<&Bound<'_, PyAny>>,
         record: bool,
+        batter: Option<&str>,
     ) -> PyResult<Self> {
-        let setup = load_setup(py, urdf, end_link, config)?;
+        let setup = load_setup(py, urdf, end_link, config, batter)?;
         let features = vec![0.0; setup.basis_count()];
         Ok(Self {
             task: Baseball::new(setup.clone(), record),

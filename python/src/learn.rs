@@ -115,9 +115,10 @@ fn run<E: Experiment + Send + Sync>(
 /// run_dir` (checkpoints after every update, default `<task>_run`). Returns a dict: `episodes`
 /// and `score` (the learning curve: exploring episodes and the mean policy's score after each
 /// update), `score_label`, `theta` (the final policy's parameters) and `summary` (what
-/// `--summary` writes).
+/// `--summary` writes). `batter` (`arm` or `human`, baseball only) is `--batter`: the shipped
+/// batter's scene over the configuration's.
 #[pyfunction]
-#[pyo3(signature = (task="baseball", algo=None, episodes=None, seed=None, config=None, rollouts=None, step_size=None, threads=None, run_dir=None))]
+#[pyo3(signature = (task="baseball", algo=None, episodes=None, seed=None, config=None, rollouts=None, step_size=None, threads=None, run_dir=None, batter=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn learn<'py>(
     py: Python<'py>,
@@ -130,6 +131,7 @@ pub fn learn<'py>(
     step_size: Option<f64>,
     threads: Option<usize>,
     run_dir: Option<PathBuf>,
+    batter: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let algo = algo
         .map(|name| Algorithm::parse_among(name, Algorithm::ALL))
@@ -145,7 +147,15 @@ pub fn learn<'py>(
         rollouts,
         step_size,
     };
-    let file = config_file(config)?;
+    let file = match batter {
+        None => config_file(config)?,
+        Some(name) if task == "baseball" => Some(with_batter(config_file(config)?, name)?),
+        Some(_) => {
+            return Err(InputError::new_err(format!(
+                "batter: the {task} task has no batter (only baseball)"
+            )));
+        }
+    };
     let run_dir = run_dir.unwrap_or_else(|| format!("{task}_run").into());
     let threads = threads.unwrap_or(0);
     let learned = match task {
@@ -164,4 +174,29 @@ pub fn learn<'py>(
     out.set_item("theta", PyArray1::from_vec(py, learned.theta))?;
     out.set_item("summary", to_python(py, &learned.summary)?)?;
     Ok(out)
+}
+
+/// The baseball configuration `file` with the shipped batter `name` dressed over its scene (as
+/// `nac-sim baseball --config FILE --batter NAME`).
+fn with_batter(
+    file: Option<nac_sim::config::ConfigFile>,
+    name: &str,
+) -> PyResult<nac_sim::config::ConfigFile> {
+    let experiment: BaseballExperiment =
+        nac_sim::config::layered(&BaseballExperiment::default(), file.as_ref()).map_err(to_py)?;
+    let scene = experiment.swing.scene.with_batter(name).map_err(to_py)?;
+    let scene = serde_json::to_value(&scene).map_err(|e| InputError::new_err(e.to_string()))?;
+    let (mut value, source) = match file {
+        Some(f) => (f.value().clone(), f.source().to_path_buf()),
+        None => (serde_json::json!({}), PathBuf::from("<config>")),
+    };
+    let Some(map) = value.as_object_mut() else {
+        return Err(InputError::new_err("config: expected a JSON object"));
+    };
+    let swing = map.entry("swing").or_insert_with(|| serde_json::json!({}));
+    let Some(swing) = swing.as_object_mut() else {
+        return Err(InputError::new_err("config: swing must be a JSON object"));
+    };
+    swing.insert("scene".into(), scene);
+    Ok(nac_sim::config::ConfigFile::from_value(value, source))
 }

@@ -24,16 +24,21 @@ pub struct Swing {
 }
 
 /// The swing's setup, loaded with the GIL released from its configuration: the defaults,
-/// `config` merged over them (the keys and errors of `--config`), then `urdf` and `end_link`.
+/// `config` merged over them (the keys and errors of `--config`), then the shipped `batter`
+/// (`arm` or `human`, as `--batter`), then `urdf` and `end_link`.
 pub fn load_setup(
     py: Python<'_>,
     urdf: Option<PathBuf>,
     end_link: Option<String>,
     config: Option<&Bound<'_, PyAny>>,
+    batter: Option<&str>,
 ) -> PyResult<Arc<SwingSetup>> {
     let file = config_file(config)?;
     let mut swing =
         nac_sim::config::layered(&SwingConfig::default(), file.as_ref()).map_err(to_py)?;
+    if let Some(name) = batter {
+        swing.scene = swing.scene.with_batter(name).map_err(to_py)?;
+    }
     if let Some(urdf) = urdf {
         swing.scene.urdf = urdf;
     }
@@ -106,7 +111,7 @@ impl Swing {
 #[pymethods]
 impl Swing {
     #[new]
-    #[pyo3(signature = (urdf=None, end_link=None, config=None, learn_duration=true, learn_goal=false))]
+    #[pyo3(signature = (urdf=None, end_link=None, config=None, learn_duration=true, learn_goal=false, batter=None))]
     fn new(
         py: Python<'_>,
         urdf: Option<PathBuf>,
@@ -114,8 +119,9 @@ impl Swing {
         config: Option<&Bound<'_, PyAny>>,
         learn_duration: bool,
         learn_goal: bool,
+        batter: Option<&str>,
     ) -> PyResult<Self> {
-        let setup = load_setup(py, urdf, end_link, config)?;
+        let setup = load_setup(py, urdf, end_link, config, batter)?;
         let layout = ThetaLayout::new(&setup, learn_duration, learn_goal);
         Ok(Self { setup, layout })
     }

@@ -25,6 +25,10 @@ def test_the_environments_are_registered_with_their_keywords():
     observation, _ = env.reset(seed=5)
     assert observation.shape == (2 * env.unwrapped.control.dof + 1,)
     assert env.unwrapped.forcing_scale == 20.0
+    env = gym.make(nac_sim.SWING_EPISODE_ENV, batter="human")
+    assert env.action_space.shape == (18 * 8 + 1,)
+    env = gym.make(nac_sim.SWING_CONTROL_ENV, batter="human")
+    assert env.unwrapped.control.dof == 18
 
 
 def test_actions_are_scaled_around_the_imitation():

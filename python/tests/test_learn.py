@@ -99,3 +99,18 @@ def test_a_run_directory_with_a_planted_link_is_refused_and_its_target_untouched
     nac_sim.learn("toy", episodes=30, run_dir=run_dir)
     assert victim.read_text() == "the user's words\n"
     assert json.loads((run_dir / "checkpoint.json").read_text())["format"] == "nac-sim checkpoint"
+
+
+def test_the_human_batter_learns_as_on_the_command_line(nac_sim_binary, tmp_path):
+    ours = nac_sim.learn("baseball", episodes=8, seed=1, batter="human", run_dir=tmp_path / "py_run")
+    out = tmp_path / "batter.json"
+    subprocess.run(
+        [nac_sim_binary, "baseball", "--batter", "human", "--episodes", "8", "--seed", "1", "--no-rrd",
+         "--run-dir", "cli_run", "--summary", out],
+        cwd=tmp_path, check=True, capture_output=True,
+    )
+    cli = json.loads(out.read_text())
+    assert ours["summary"]["final_distance_m"] == cli["final_distance_m"]
+    assert ours["summary"]["final_swing"]["sequence"] == cli["final_swing"]["sequence"]
+    with pytest.raises(nac_sim.InputError, match="batter"):
+        nac_sim.learn("toy", batter="human", run_dir=tmp_path / "r")

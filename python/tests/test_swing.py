@@ -100,3 +100,17 @@ def test_theta_is_the_learners_weights_then_the_log_duration(swing):
     assert with_goal.dim == swing.dim + len(swing.joint_names)
     assert with_goal.parameter_names[-1] == f"goal_offset[{swing.joint_names[-1]}]"
     assert swing.duration == pytest.approx(0.736)
+
+
+def test_the_human_batter_is_the_command_lines(nac_sim_binary, tmp_path):
+    batter = nac_sim.Swing(batter="human")
+    assert len(batter.joint_names) == 18 and "pelvis_rotation" in batter.joint_names
+    out = tmp_path / "batter.json"
+    subprocess.run([nac_sim_binary, "swing", "--batter", "human", "--no-rrd", "--summary", out],
+                   cwd=tmp_path, check=True, capture_output=True)
+    cli = json.loads(out.read_text())
+    ours = batter.evaluate(batter.imitation_parameters())
+    for key in ("flight_distance_m", "bat_speed_mps", "sequence", "second_hand"):
+        assert ours[key] == cli[key], key
+    with pytest.raises(nac_sim.InputError, match="batter"):
+        nac_sim.Swing(batter="lefty")

@@ -336,6 +336,20 @@ impl SceneConfig {
         }
     }
 
+    /// This scene with the shipped batter named `name` (`--batter`): `arm`, the one-arm batter
+    /// (the scene as it is), or `human`, the full-body batter ([`Self::with_human_batter`]); any
+    /// other name is an error that names `batter`.
+    pub fn with_batter(self, name: &str) -> Result<Self> {
+        match name {
+            "arm" => Ok(self),
+            "human" => Ok(self.with_human_batter()),
+            other => Err(Error::invalid(
+                "batter",
+                format!("unknown batter '{other}' (arm or human)"),
+            )),
+        }
+    }
+
     /// Where the robot comes from and how it is compiled.
     pub fn robot_source(&self) -> RobotSource<'_> {
         RobotSource {

@@ -195,7 +195,7 @@ impl Turns {
                 return Err(Error::invalid(
                     format!("scene.demo_turns[{i}].joint"),
                     format!(
-                        "'{}' is not a driven joint of {} (its driven joints: {})",
+                        "'{}' is not a driven joint of {} (its driven joints: {}); drive it, or leave its turn out (\"demo_turns\": [] for none)",
                         turn.joint,
                         model.name(),
                         names.join(", ")
@@ -502,7 +502,20 @@ fn path_strike(
 /// the ball on the sweet spot; else the best candidate found (with contact first, then nearest
 /// the sweet spot, then the closest miss).
 pub fn generate(config: &SwingConfig, robot: &LoadedRobot) -> Result<GeneratedDemo> {
-    search_swing(config, robot)?.map_err(no_swing)
+    search_swing(config, robot)?.map_err(|why| no_swing(with_turns(&config.scene, why)))
+}
+
+/// `why` no swing was found, with the turned joints named when the scene turns some (the
+/// generator tried no swing without them).
+fn with_turns(scene: &SceneConfig, why: String) -> String {
+    if scene.demo_turns.is_empty() {
+        return why;
+    }
+    let joints: Vec<&str> = scene.demo_turns.iter().map(|t| t.joint.as_str()).collect();
+    format!(
+        "{why} (with scene.demo_turns turning {}; \"demo_turns\": [] lets inverse kinematics place them)",
+        joints.join(", ")
+    )
 }
 
 /// The error of a mount where no swing was found (`why`).
@@ -552,7 +565,7 @@ pub fn stand_and_generate(
         }
     }
     if let [why] = whys.as_slice() {
-        return Err(no_swing(why.clone()));
+        return Err(no_swing(with_turns(&config.scene, why.clone())));
     }
     // Each distinct reason once, with the stances (1-based, in the order tried) it stopped.
     let mut distinct: Vec<(&str, Vec<String>)> = Vec::new();
@@ -566,10 +579,13 @@ pub fn stand_and_generate(
         .iter()
         .map(|(why, at)| format!("{why} (stance {})", at.join(", ")))
         .collect();
-    Err(no_swing(format!(
-        "at {} stances of different yaws and heights: {}",
-        whys.len(),
-        listed.join("; ")
+    Err(no_swing(with_turns(
+        &config.scene,
+        format!(
+            "at {} stances of different yaws and heights: {}",
+            whys.len(),
+            listed.join("; ")
+        ),
     )))
 }
 
