@@ -133,8 +133,7 @@ fn configure(args: &BaseballArgs) -> nac_sim::Result<BaseballExperiment> {
             if let Some(demo) = &args.demo {
                 cfg.swing.demonstration = demo.clone();
             }
-            args.robot.apply(&mut cfg.swing.scene);
-            Ok(())
+            args.robot.apply(&mut cfg.swing.scene)
         },
     )
 }

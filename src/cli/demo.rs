@@ -24,7 +24,7 @@ pub struct DemoArgs {
 
 pub fn run(args: DemoArgs) -> Result<()> {
     let mut config = config::with_file(&SwingConfig::default(), &args.config)?;
-    args.robot.apply(&mut config.scene);
+    args.robot.apply(&mut config.scene)?;
     config.validate()?;
     if print_config(&args.config, &config)? {
         return Ok(());

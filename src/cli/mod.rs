@@ -165,9 +165,9 @@ impl RobotArgs {
     }
 
     /// Sets the given options on `scene` (package paths are added to the configured ones).
-    pub fn apply(&self, scene: &mut SceneConfig) {
-        if self.batter.as_deref() == Some("human") {
-            *scene = std::mem::take(scene).with_human_batter();
+    pub fn apply(&self, scene: &mut SceneConfig) -> nac_sim::Result<()> {
+        if let Some(name) = &self.batter {
+            *scene = std::mem::take(scene).with_batter(name)?;
         }
         if let Some(urdf) = &self.urdf {
             scene.urdf = urdf.clone();
@@ -193,6 +193,7 @@ impl RobotArgs {
         if let Some(up) = self.up_axis {
             scene.up_axis = up;
         }
+        Ok(())
     }
 }
 

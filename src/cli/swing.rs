@@ -62,7 +62,7 @@ pub fn run(args: SwingArgs) -> Result<()> {
         .as_ref()
         .map_or_else(SwingConfig::default, |p| p.swing.clone());
     let mut config = config::with_file(&base, &args.config)?;
-    args.robot.apply(&mut config.scene);
+    args.robot.apply(&mut config.scene)?;
     if let Some(demo) = &args.demo {
         config.demonstration = demo.clone();
     }

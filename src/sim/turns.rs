@@ -39,15 +39,17 @@ impl BodyTurn {
 
     /// The joint's angle at `t` s of the demonstration (rad).
     pub fn angle_at(&self, t: f64) -> f64 {
-        let u = ((t - self.start_s) / (self.end_s - self.start_s)).clamp(0.0, 1.0);
-        let shape = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-        (self.from_deg + (self.to_deg - self.from_deg) * shape).to_radians()
+        let u = (t - self.start_s) / (self.end_s - self.start_s);
+        (self.from_deg + (self.to_deg - self.from_deg) * min_jerk(u)).to_radians()
     }
+}
 
-    /// When the turn is fastest (s).
-    pub fn peak_s(&self) -> f64 {
-        0.5 * (self.start_s + self.end_s)
-    }
+/// The minimum-jerk profile 10u³ − 15u⁴ + 6u⁵ (Flash & Hogan 1985, J. Neurosci. 5:1688) at
+/// progress `u`, clamped into [0, 1]: 0 → 1 with zero speed and acceleration at both ends,
+/// fastest at `u` = ½.
+pub fn min_jerk(u: f64) -> f64 {
+    let u = u.clamp(0.0, 1.0);
+    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
 }
 
 #[cfg(test)]

@@ -252,17 +252,23 @@ fn the_generator_writes_the_shipped_files() {
     }
 }
 
-/// Standing beside the tee with its SRDF, the batter holds the standard bat in its lead hand
-/// and the demonstration generated for its lead arm and trunk (11 joints; the trail arm held)
-/// meets the ball.
-#[test]
-fn the_batter_holds_a_bat_and_meets_the_ball_with_its_lead_arm() {
+/// The batter with its SRDF, standing 0.85 m from the tee, the bat in its lead hand alone.
+fn one_handed() -> SwingConfig {
     let mut config = SwingConfig::default();
     config.scene.urdf = "urdf/batter.urdf".into();
     config.scene.srdf = Some("urdf/batter.srdf".into());
     config.scene.end_link = "lead_hand".into();
     config.scene.auto_mount = Some(false);
     config.scene.mount_position = [0.0, 0.85, 0.0];
+    config
+}
+
+/// Standing beside the tee with its SRDF, the batter holds the standard bat in its lead hand
+/// and the demonstration generated for its lead arm and trunk (11 joints; the trail arm held)
+/// meets the ball.
+#[test]
+fn the_batter_holds_a_bat_and_meets_the_ball_with_its_lead_arm() {
+    let config = one_handed();
     let robot = config.scene.load_robot().unwrap();
     assert_eq!(robot.model.dof(), 11);
     let held = robot.held.as_ref().expect("a bat in the lead hand");
@@ -277,12 +283,7 @@ fn the_batter_holds_a_bat_and_meets_the_ball_with_its_lead_arm() {
 /// one hand's breadth (the hand box's 0.08 m) above it, the bottom hand against the knob as in
 /// the normal grip of Escamilla et al. (2009, J. Appl. Biomech. 25:203).
 fn two_handed() -> SwingConfig {
-    let mut config = SwingConfig::default();
-    config.scene.urdf = "urdf/batter.urdf".into();
-    config.scene.srdf = Some("urdf/batter.srdf".into());
-    config.scene.end_link = "lead_hand".into();
-    config.scene.auto_mount = Some(false);
-    config.scene.mount_position = [0.0, 0.85, 0.0];
+    let mut config = one_handed();
     config.scene.grip = Some([0.065, 0.0, 0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2]);
     config.scene.second_hand = Some(SecondHandConfig {
         link: "trail_hand".into(),

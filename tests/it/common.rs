@@ -138,3 +138,11 @@ pub fn snapshot(dir: &std::path::Path) -> std::collections::BTreeMap<PathBuf, Ve
     }
     out
 }
+
+/// Runs `nac-sim ARGS` in `dir` and asserts that it is refused with exit code 2 and a message
+/// that names `culprit`.
+pub fn assert_refused(dir: &std::path::Path, args: &[&str], culprit: &str) {
+    let out = nac_sim(dir, args);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    assert!(stderr(&out).contains(culprit), "{}", stderr(&out));
+}

@@ -354,13 +354,7 @@ fn the_flight_command_reports_carry_hang_time_apex_and_landing() {
         ),
         (vec!["flight", "--launch-angle", "20"], "--speed"),
     ] {
-        let out = common::nac_sim(dir.path(), &args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            common::stderr(&out).contains(culprit),
-            "{}",
-            common::stderr(&out)
-        );
+        common::assert_refused(dir.path(), &args, culprit);
     }
 }
 
@@ -426,13 +420,7 @@ fn a_bat_speed_sends_the_tee_ball_off_as_the_impact_model_says() {
             "--bat-speed",
         ),
     ] {
-        let out = common::nac_sim(dir.path(), &args);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(
-            common::stderr(&out).contains(culprit),
-            "{}",
-            common::stderr(&out)
-        );
+        common::assert_refused(dir.path(), &args, culprit);
     }
     std::fs::write(dir.path().join("own.json"), r#"{"bat": "end_link"}"#).unwrap();
     let out = common::nac_sim(

@@ -32,7 +32,7 @@ use crate::sim::model::RobotModel;
 use crate::sim::scene::{Scene, SceneConfig};
 use crate::sim::strikes::Strike;
 use crate::sim::swing::{SwingOutcome, SwingTrace};
-use crate::sim::turns::BodyTurn;
+use crate::sim::turns::{BodyTurn, min_jerk};
 use crate::tasks::baseball::mount::{
     self, CONTACT_ITERATIONS, CONTACT_RESTARTS, MAX_CONTACT_ERROR,
 };
@@ -157,12 +157,6 @@ fn retimed(model: &RobotModel, positions: &[Vec<f64>]) -> Vec<f64> {
             Some(*t)
         }))
         .collect()
-}
-
-/// Minimum-jerk progress 10u³ − 15u⁴ + 6u⁵.
-fn min_jerk(u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
 }
 
 /// A planned arc: its joint path and how well inverse kinematics met it at contact.
