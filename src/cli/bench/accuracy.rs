@@ -295,7 +295,7 @@ pub(super) struct Instructions {
 }
 
 /// Rapier's physics step, as callgrind_annotate names it.
-const PHYSICS_STEP: &str = ":rapier3d::pipeline::physics_world::PhysicsWorld::step [";
+const PHYSICS_STEP: &str = "rapier3d::pipeline::physics_world::PhysicsWorld::step";
 
 /// The inclusive instructions of the function named by `function` in callgrind's output `out`
 /// (by `callgrind_annotate --inclusive=yes`).
@@ -306,18 +306,24 @@ fn inclusive(out: &Path, function: &str) -> Result<f64> {
         .arg(out)
         .output()
         .map_err(|e| Error::environment(what, e))?;
-    String::from_utf8_lossy(&report.stdout)
+    inclusive_in(&String::from_utf8_lossy(&report.stdout), function)
+        .ok_or_else(|| Error::environment(what, format!("no {function} in {}", out.display())))
+}
+
+/// The largest inclusive count that `report` (callgrind_annotate's text) gives `function`. A
+/// function's line reads `count (share) file:function`, followed by ` [object]` unless the object
+/// lies under the directory it was run from.
+fn inclusive_in(report: &str, function: &str) -> Option<f64> {
+    report
         .lines()
-        .filter(|l| l.contains(function))
         .filter_map(|l| {
-            l.split_whitespace()
-                .next()?
-                .replace(',', "")
-                .parse::<f64>()
-                .ok()
+            let mut words = l.split_whitespace();
+            let count = words.next()?.replace(',', "").parse::<f64>().ok()?;
+            let _share = words.next()?;
+            let (_file, name) = words.next()?.rsplit_once(".rs:")?;
+            (name == function).then_some(count)
         })
         .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
-        .ok_or_else(|| Error::environment(what, format!("no {function} in {}", out.display())))
 }
 
 /// Callgrind's options: its output to `out`, counting only inside functions matching `within`.
@@ -625,5 +631,24 @@ impl Drop for MujocoServer {
         drop(self.stdin.take());
         let _ = self.child.wait();
         let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{PHYSICS_STEP, inclusive_in};
+
+    #[test]
+    fn the_physics_step_is_read_with_or_without_its_object() {
+        let away = "28,980,127 (81.45%)  /work/main/vendor/rapier3d/src/pipeline/physics_world.rs:\
+                    rapier3d::pipeline::physics_world::PhysicsWorld::step [/work/main/target/release/nac-sim]\n\
+                    28,967,950 (81.42%)  vendor/rapier3d/src/pipeline/physics_pipeline/mod.rs:\
+                    rapier3d::pipeline::physics_world::PhysicsWorld::step\n";
+        let within = away.replace(" [/work/main/target/release/nac-sim]", "");
+        assert_eq!(inclusive_in(away, PHYSICS_STEP), Some(28_980_127.0));
+        assert_eq!(inclusive_in(&within, PHYSICS_STEP), Some(28_980_127.0));
+        let callee = "1,000 (1.00%)  src/a.rs:rapier3d::pipeline::physics_world::PhysicsWorld::step_inner\n\
+                      2,000 (2.00%)  => src/b.rs:rapier3d::pipeline::physics_world::PhysicsWorld::step (451x)\n";
+        assert_eq!(inclusive_in(callee, PHYSICS_STEP), None);
     }
 }
