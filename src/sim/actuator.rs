@@ -90,8 +90,10 @@ pub enum Drive {
     /// row, and limit rows only near a limit ([`crate::sim::robot::Robot::set_implicit_drives`]).
     /// Whether the step saturates is decided at its predicted midpoint, blended over
     /// [`ActuatorConfig::saturation_band`] so that the step is continuous in the state; a step
-    /// in which a joint strikes its stop is driven by motor rows, and one that starts on a stop
-    /// is solved at 8 substeps (a strike at 16). At 1 substep it is closer to the converged swing than motor rows at 4, three
+    /// in which a joint strikes its stop is driven by motor rows at 16 substeps; limit rows are
+    /// speculative ([`crate::sim::robot::Robot::set_speculative_limits`]), so a step resting on a
+    /// stop needs no more than the one substep of a free step. At 1 substep it is closer to the
+    /// converged swing than motor rows at 4, three
     /// times faster (`bench accuracy`).
     #[default]
     ImplicitPd,

@@ -336,6 +336,18 @@ impl Robot {
         }
     }
 
+    /// Sets whether the arm's limit rows act before a limit is crossed, letting a joint travel
+    /// exactly its gap to the stop within the step and holding it there
+    /// (`Multibody::set_speculative_limits`, nac-sim's Rapier patch 11): on for
+    /// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd), whose steps resting on a
+    /// stop then need no more substeps than a free step; off (Rapier's rows, on only past the
+    /// limit) for the motor-row drive and its converged reference.
+    pub fn set_speculative_limits(&self, world: &mut PhysicsWorld, on: bool) {
+        if let Some(mb) = world.multibody_joints.get_multibody_mut(self.multibody) {
+            mb.set_speculative_limits(on);
+        }
+    }
+
     /// Clamps every joint's velocity to its URDF speed limit (an inelastic velocity stop, applied
     /// after a physics step); the next step starts from the clamped velocities.
     pub fn clamp_joint_speeds(&self, world: &mut PhysicsWorld) {

@@ -496,6 +496,8 @@ impl Scene {
             robot.end_link,
         )?;
         robot_in_world.set_coriolis_refresh(&mut world, config.effective_coriolis_refresh());
+        robot_in_world
+            .set_speculative_limits(&mut world, config.actuators.drive == Drive::ImplicitPd);
         let strikes = StrikeDetector::new(
             &robot.model,
             &robot_in_world.shapes,

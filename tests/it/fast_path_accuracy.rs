@@ -7,8 +7,10 @@
 use crate::common;
 
 use nac_sim::sim::actuator::Drive;
+use nac_sim::sim::actuator::LIMIT_RELEASE;
+use nac_sim::sim::swing::{LIMIT_STRIKE_SPEED, STRIKE_SUBSTEPS};
 use nac_sim::tasks::baseball::accuracy::{swing_errors, swing_set};
-use nac_sim::tasks::baseball::{SwingConfig, SwingSetup, run_swing};
+use nac_sim::tasks::baseball::{SwingConfig, SwingEpisode, SwingSetup, run_swing};
 
 fn with(drive: Drive, substeps: usize) -> std::sync::Arc<SwingSetup> {
     let mut config = SwingConfig::default();
@@ -96,11 +98,9 @@ fn the_motor_row_drive_at_four_substeps_is_within_its_stated_tolerances() {
 
 /// The follow-through too: after the imitation swing's wrist strikes its stop and rests on it,
 /// the default implicit PD drive stays about as close to the converged swing as motor rows at
-/// four substeps over the whole recorded swing, within 5 % (measured: 0.378 rad against 0.374;
-/// without the stop rules, 2.2 rad). The saturation band costs the follow-through, where joints
-/// brake at their caps for long: 0.359 rad with the hard switch (band 0), 0.369, 0.378, 0.384
-/// and 0.420 at bands 0.02, 0.05, 0.1 and 0.2; the errors up to the impact, which decide the
-/// ball's flight, do not change with it (the tolerances test above).
+/// four substeps over the whole recorded swing, within 5 % (measured when written: 0.328 rad
+/// against 0.374; with Rapier's own limit rows at one substep, which act only past the limit, the
+/// wrist chatters off its stop and departs by 2.2 rad).
 #[test]
 fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {
     let implicit = common::default_setup();
@@ -121,6 +121,69 @@ fn the_implicit_pd_drive_follows_through_a_stop_strike_as_well_as_motor_rows() {
     assert!(
         ours <= 1.05 * theirs,
         "implicit PD {ours} rad, motor rows at 4 substeps {theirs} rad"
+    );
+}
+
+/// A joint resting on its stop costs what a free step does and stays on it. The imitation
+/// swing's wrist strikes its stop in the follow-through and rests there for the rest of the
+/// recorded swing. The speculative limit rows (Rapier patch 11) hold it at one substep per
+/// step: only the steps that strike a stop take more (measured when written: 920 steps, 236 of
+/// them with `wrist_yaw` on its stop, 20 strikes, 1220 substeps; with Rapier's own rows at one
+/// substep the wrists leave and strike their stops again 89 times). Each wrist enters its stop
+/// at most twice, as in the converged swing (once each).
+#[test]
+fn a_joint_resting_on_its_stop_costs_a_free_step_and_stays_on_it() {
+    let setup = common::default_setup();
+    let mut episode = SwingEpisode::new(setup.clone(), true).unwrap();
+    let forcing = vec![0.0; setup.joint_names.len()];
+    while !episode.done() {
+        episode.step(&forcing).unwrap();
+    }
+    let (steps, substeps) = (
+        episode.sim().physics_steps(),
+        episode.sim().solver_substeps(),
+    );
+    let trace = episode.finish().trace.unwrap();
+    let limits = &setup.model.scene().robot.limits;
+    let dt = setup.config.scene.dt;
+    let on_stop =
+        |q: f64, (lower, upper): (f64, f64)| q - lower < LIMIT_RELEASE || upper - q < LIMIT_RELEASE;
+    // The steps starting on a stop and the entries onto one, per joint; the steps that strike a
+    // stop (the drive's rule, from each step's starting state).
+    let mut resting = vec![0usize; limits.len()];
+    let mut entries = vec![0usize; limits.len()];
+    let mut strikes = 0;
+    for i in 0..steps {
+        let (q, qd) = (&trace.q[i], &trace.qd[i]);
+        for (k, &range) in limits.iter().enumerate() {
+            if on_stop(q[k], range) {
+                resting[k] += 1;
+                if i == 0 || !on_stop(trace.q[i - 1][k], range) {
+                    entries[k] += 1;
+                }
+            }
+        }
+        strikes += usize::from(limits.iter().enumerate().any(|(k, &(lower, upper))| {
+            let ahead = q[k] + qd[k] * dt;
+            qd[k].abs() > LIMIT_STRIKE_SPEED
+                && ((qd[k] > 0.0 && ahead >= upper) || (qd[k] < 0.0 && ahead <= lower))
+        }));
+    }
+    let (k, &rested) = resting.iter().enumerate().max_by_key(|(_, n)| **n).unwrap();
+    assert!(
+        rested >= 200,
+        "{} rests {rested} steps",
+        setup.joint_names[k]
+    );
+    assert_eq!(
+        substeps,
+        steps + (STRIKE_SUBSTEPS - 1) * strikes,
+        "{steps} steps, {strikes} of them striking a stop, {rested} on one"
+    );
+    assert!(strikes <= 30, "{strikes} strikes");
+    assert!(
+        entries.iter().all(|&n| n <= 2),
+        "entries onto a stop: {entries:?}"
     );
 }
 

@@ -3,8 +3,8 @@
 //! springs or as motor rows (a step that strikes a stop), the counterbalance springs' torques,
 //! the solver's substeps for the step, and what the step asked of each joint.
 
-use super::{LIMIT_STRIKE_SPEED, RESTING_SUBSTEPS, STRIKE_SUBSTEPS, SwingSim};
-use crate::sim::actuator::{Drive, LIMIT_RELEASE};
+use super::{LIMIT_STRIKE_SPEED, STRIKE_SUBSTEPS, SwingSim};
+use crate::sim::actuator::Drive;
 
 impl SwingSim {
     /// Sets every joint's drive for the next physics step toward `q_des` (rad) and `qd_des`
@@ -64,12 +64,8 @@ impl SwingSim {
                 .robot
                 .add_joint_torques(&mut self.world, &springs);
         }
-        let resting = implicit && self.rests_on_a_stop();
-        let params = &mut self.world.integration_parameters;
-        params.num_solver_iterations = if strike {
+        self.world.integration_parameters.num_solver_iterations = if strike {
             substeps.max(STRIKE_SUBSTEPS)
-        } else if resting {
-            substeps.max(RESTING_SUBSTEPS)
         } else {
             substeps
         };
@@ -87,18 +83,6 @@ impl SwingSim {
             let ahead = q + qd * self.model.dt;
             qd.abs() > LIMIT_STRIKE_SPEED
                 && ((qd > 0.0 && ahead >= upper) || (qd < 0.0 && ahead <= lower))
-        })
-    }
-
-    /// Whether a joint starts this step within [`LIMIT_RELEASE`] of a position limit: its limit
-    /// row is then solved at [`RESTING_SUBSTEPS`] under
-    /// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd) (at one substep a
-    /// wrist resting on its stop under the implicit springs chatters off it).
-    pub(super) fn rests_on_a_stop(&self) -> bool {
-        let robot = &self.model.scene.robot;
-        (0..self.q.len()).any(|k| {
-            let (lower, upper) = robot.limits[k];
-            self.q[k] - lower < LIMIT_RELEASE || upper - self.q[k] < LIMIT_RELEASE
         })
     }
 

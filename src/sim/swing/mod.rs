@@ -134,11 +134,6 @@ pub const LIMIT_STRIKE_SPEED: f64 = 0.5;
 /// Solver substeps of a step in which a joint strikes its stop under
 /// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd).
 pub const STRIKE_SUBSTEPS: usize = 16;
-/// Solver substeps of a step that starts with a joint on its stop under
-/// [`Drive::ImplicitPd`](crate::sim::actuator::Drive::ImplicitPd)
-/// (of 2, 4, 8, 16: the imitation swing's follow-through departs from the converged one by 2.2,
-/// 1.9, 0.34 and 0.28 rad; motor rows at 4 substeps: 0.37).
-pub const RESTING_SUBSTEPS: usize = 8;
 
 /// Largest joint speed (rad/s) that is not taken as a diverged simulation.
 const DIVERGENCE_SPEED: f64 = 1000.0;
@@ -167,6 +162,8 @@ pub struct SwingSim {
     joints: Vec<JointUse>,
     on_limit: Vec<bool>,
     steps: usize,
+    /// Rapier's solver substeps over the steps so far.
+    substeps: usize,
     q: Vec<f64>,
     qd: Vec<f64>,
     /// The joint speeds at the current step's start.
@@ -208,6 +205,7 @@ impl SwingSim {
             joints: Vec::new(),
             on_limit: Vec::new(),
             steps: 0,
+            substeps: 0,
             q: Vec::new(),
             qd: Vec::new(),
             qd0: Vec::new(),
@@ -243,6 +241,7 @@ impl SwingSim {
         self.on_limit.clear();
         self.on_limit.resize(dof, false);
         self.steps = 0;
+        self.substeps = 0;
         for v in [&mut self.q, &mut self.qd, &mut self.qd0, &mut self.torque0] {
             v.clear();
             v.resize(dof, 0.0);
@@ -297,6 +296,12 @@ impl SwingSim {
         self.steps
     }
 
+    /// Rapier's solver substeps over the physics steps so far: one per step at the default
+    /// drive, more in a step that strikes a stop ([`STRIKE_SUBSTEPS`]).
+    pub fn solver_substeps(&self) -> usize {
+        self.substeps
+    }
+
     /// Simulated time so far (s).
     pub fn time(&self) -> f64 {
         self.steps as f64 * self.model.dt
@@ -341,6 +346,7 @@ impl SwingSim {
         std::mem::swap(&mut self.before, &mut self.after);
         self.world.step();
         self.steps += 1;
+        self.substeps += self.world.integration_parameters.num_solver_iterations;
         let robot = &self.model.scene.robot;
         robot.clamp_joint_speeds(&mut self.world);
         robot.body_poses(&self.world, &mut self.after);
