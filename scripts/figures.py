@@ -324,7 +324,7 @@ def render_compare(command: str):
     return render
 
 
-BASEBALL_COMPARE = ["--task", "baseball", "--seeds", "10", "--episodes", "600", "--reference", "24.49"]
+BASEBALL_COMPARE = ["--task", "baseball", "--seeds", "10", "--episodes", "600", "--reference", "27.07"]
 
 
 @figure("compare_baseball", "baseball, 10 seeds × 600 episodes per learner", fresh=True)(
