@@ -93,8 +93,7 @@ pub enum Drive {
     /// in which a joint strikes its stop is driven by motor rows at 16 substeps; limit rows are
     /// speculative ([`crate::sim::robot::Robot::set_speculative_limits`]), so a step resting on a
     /// stop needs no more than the one substep of a free step. At 1 substep it is closer to the
-    /// converged swing than motor rows at 4, three
-    /// times faster (`bench accuracy`).
+    /// converged swing than motor rows at 4, three times faster (`bench accuracy`).
     #[default]
     ImplicitPd,
 }
